@@ -1,0 +1,1 @@
+"""Planner service: commands to waypoints, pre-upload checks, exports."""

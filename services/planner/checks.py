@@ -1,0 +1,101 @@
+"""Pre-upload checks (§4 of the contract): language rules, vehicle limits, geofence.
+
+Errors block upload, warnings are shown. Each check has a stable code; the message names the
+command (1-based, with its tokens) and the offending value.
+"""
+
+from __future__ import annotations
+
+from typing import Iterator
+
+from pyproj import Geod
+
+from shared.language import Mission, format_number
+from shared.language.validate import Issue, Level, issue
+from shared.plan import Plan
+
+from .geofence import Geofence
+from .profile import VehicleProfile
+
+_GEOD = Geod(ellps="WGS84")
+
+
+def _fmt(v: float) -> str:
+    return format_number(round(v, 3))
+
+
+def _vehicle(mission: Mission, p: VehicleProfile) -> Iterator[Issue]:
+    for i, c in enumerate(mission.commands):
+        z_mode, z = getattr(c, "z_mode", "n"), getattr(c, "z_m", None)
+        if z_mode == "d" and z is not None and z > p.max_depth_m:
+            yield issue(Level.ERROR, "VEHICLE_MAX_DEPTH", i, c,
+                        f"depth {_fmt(z)} m exceeds the vehicle's maximum depth {_fmt(p.max_depth_m)} m")
+        if z_mode == "a" and z is not None and 0 <= z < p.min_altitude_m:
+            yield issue(Level.ERROR, "VEHICLE_MIN_ALTITUDE", i, c,
+                        f"altitude {_fmt(z)} m is below the vehicle's minimum altitude {_fmt(p.min_altitude_m)} m")
+        if c.kind == "Mv":
+            if c.speed_mps > p.max_speed_mps:
+                yield issue(Level.ERROR, "VEHICLE_MAX_SPEED", i, c,
+                            f"speed {_fmt(c.speed_mps)} m/s exceeds the maximum {_fmt(p.max_speed_mps)} m/s")
+            if 0 < c.speed_mps < p.min_speed_mps:
+                yield issue(Level.ERROR, "VEHICLE_MIN_SPEED", i, c,
+                            f"speed {_fmt(c.speed_mps)} m/s is below the minimum {_fmt(p.min_speed_mps)} m/s")
+            if c.distance_m > p.max_leg_m:
+                yield issue(Level.ERROR, "VEHICLE_MAX_LEG", i, c,
+                            f"leg of {_fmt(c.distance_m)} m exceeds the maximum leg {_fmt(p.max_leg_m)} m")
+        if c.kind in ("Cr", "Sp") and 0 < c.radius_m < p.min_turn_radius_m:
+            yield issue(Level.ERROR, "VEHICLE_TURN_RADIUS", i, c,
+                        f"radius {_fmt(c.radius_m)} m is tighter than the minimum turning radius "
+                        f"{_fmt(p.min_turn_radius_m)} m")
+        if c.kind == "Tr" and 0 < c.spacing_m < 2 * p.min_turn_radius_m:
+            yield issue(Level.WARNING, "VEHICLE_TRACK_TURN", i, c,
+                        f"spacing {_fmt(c.spacing_m)} m is less than twice the minimum turning radius "
+                        f"({_fmt(2 * p.min_turn_radius_m)} m): the vehicle will overshoot each turn")
+
+
+def _end(mission: Mission, plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
+    last = len(mission.commands) - 1
+    end = mission.commands[last]
+    if end.kind != "E" or last < 1 or plan.positions[last] is None or plan.positions[last - 1] is None:
+        return
+    (lat0, lon0), (lat1, lon1) = plan.positions[last - 1], plan.positions[last]
+    before = [w for w in plan.waypoints if w.command < last]
+    if before:  # the vehicle leaves from its last waypoint, which after a circle is the exit point
+        lat0, lon0 = before[-1].lat, before[-1].lon
+    _, _, gap = _GEOD.inv(lon0, lat0, lon1, lat1)
+    if gap > p.end_far_m:
+        yield issue(Level.WARNING, "END_FAR", last, end,
+                    f"the end is {_fmt(gap)} m from the last planned position (more than {_fmt(p.end_far_m)} m)")
+    if gap > p.max_leg_m:
+        yield issue(Level.ERROR, "VEHICLE_MAX_LEG", last, end,
+                    f"transit of {_fmt(gap)} m to the end exceeds the maximum leg {_fmt(p.max_leg_m)} m")
+
+
+def _endurance(plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
+    usable = p.endurance_s * (1 - p.endurance_reserve)
+    if plan.stats.duration_s > usable:
+        yield issue(Level.ERROR, "VEHICLE_ENDURANCE", None, None,
+                    f"estimated duration {_fmt(plan.stats.duration_s / 3600)} h exceeds the endurance "
+                    f"{_fmt(p.endurance_s / 3600)} h less {_fmt(p.endurance_reserve * 100)} % reserve "
+                    f"({_fmt(usable / 3600)} h)")
+
+
+def _geofence(mission: Mission, plan: Plan, fence: Geofence) -> Iterator[Issue]:
+    reported: set[int] = set()
+    for w in plan.waypoints:
+        if w.command not in reported and not fence.contains(w.lat, w.lon):
+            reported.add(w.command)
+            yield issue(Level.ERROR, "GEOFENCE_OUTSIDE", w.command, mission.commands[w.command],
+                        f"waypoint {w.lat:.6f}, {w.lon:.6f} is outside the operating area")
+
+
+def run_checks(mission: Mission, plan: Plan, profile: VehicleProfile,
+               geofence: Geofence | None = None) -> list[Issue]:
+    """All checks: the plan's language issues first, then vehicle, end, endurance, geofence."""
+    found = list(plan.checks)
+    found += _vehicle(mission, profile)
+    found += _end(mission, plan, profile)
+    found += _endurance(plan, profile)
+    if geofence is not None:
+        found += _geofence(mission, plan, geofence)
+    return found

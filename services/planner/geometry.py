@@ -1,0 +1,178 @@
+"""Commands to waypoints on the WGS-84 ellipsoid, per §3 of the language contract.
+
+Every position is found with forward geodesics (pyproj ``Geod``); there is no flat-earth
+shortcut anywhere, so long legs and high latitudes stay right.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from pyproj import Geod
+
+from shared.language import DEFAULT_SPEED_MPS, Command, Mission, print_mission, validate_mission
+from shared.plan import BoundingBox, Plan, PlanStats, Waypoint
+
+GEOD = Geod(ellps="WGS84")
+MAX_CHORD_DEVIATION_M = 0.5
+# Keep a little margin under the 0.5 m bound: the sagitta formula is exact on a plane circle,
+# a geodesic circle of a few hundred metres differs from it by far less than this.
+_SAGITTA_MARGIN = 0.95
+_MIN_STEPS_PER_TURN = 8
+
+
+def max_step_rad(radius_m: float) -> float:
+    """Largest angle between samples of an arc of this radius that keeps chords within bound."""
+    allowed = MAX_CHORD_DEVIATION_M * _SAGITTA_MARGIN
+    if radius_m <= allowed:
+        return 2 * math.pi / _MIN_STEPS_PER_TURN
+    return min(2 * math.acos(1 - allowed / radius_m), 2 * math.pi / _MIN_STEPS_PER_TURN)
+
+
+@dataclass
+class _State:
+    lat: float | None = None
+    lon: float | None = None
+    bearing_deg: float = 0.0
+    last_leg_m: float | None = None
+    z_mode: str = "d"
+    z_m: float = 0.0
+    waypoints: list[Waypoint] = field(default_factory=list)
+
+    def apply_z(self, command) -> None:
+        if getattr(command, "z_mode", "n") != "n":
+            self.z_mode, self.z_m = command.z_mode, command.z_m
+
+    def add(self, lats, lons, speed_mps: float, index: int) -> None:
+        depth = self.z_m if self.z_mode == "d" else None
+        alt = self.z_m if self.z_mode == "a" else None
+        for lat, lon in zip(np.atleast_1d(lats), np.atleast_1d(lons)):
+            self.waypoints.append(Waypoint(lat=float(lat), lon=float(lon), depth_m=depth,
+                                           altitude_m=alt, speed_mps=speed_mps, command=index))
+
+
+def _forward(lat: float, lon: float, az_deg, dist_m):
+    az = np.asarray(az_deg, dtype=float)
+    dist = np.broadcast_to(np.asarray(dist_m, dtype=float), az.shape)
+    lons, lats, _ = GEOD.fwd(np.full(az.shape, lon), np.full(az.shape, lat), az, dist)
+    return lats, lons
+
+
+def _circle(state: _State, c, index: int) -> None:
+    steps = max(1, math.ceil(c.turns * 2 * math.pi / max_step_rad(c.radius_m)))
+    sign = 1.0 if c.direction == "cw" else -1.0
+    az = state.bearing_deg + sign * np.linspace(0.0, 360.0 * c.turns, steps + 1)
+    lats, lons = _forward(state.lat, state.lon, az, c.radius_m)
+    state.add(lats, lons, DEFAULT_SPEED_MPS, index)
+
+
+def _spiral(state: _State, c, index: int) -> None:
+    total = 2 * math.pi * c.turns
+    phis = [0.0]
+    while phis[-1] < total:
+        # The arc is flattest at its outer end, so size each step by the radius it reaches.
+        reach = c.radius_m * min(phis[-1] + 2 * math.pi / _MIN_STEPS_PER_TURN, total) / total
+        phis.append(min(total, phis[-1] + max_step_rad(reach)))
+    phi = np.array(phis)
+    sign = 1.0 if c.direction == "cw" else -1.0
+    lats, lons = _forward(state.lat, state.lon, state.bearing_deg + sign * np.degrees(phi),
+                          c.radius_m * phi / total)
+    state.add(lats, lons, DEFAULT_SPEED_MPS, index)
+
+
+def _track(state: _State, c, index: int) -> None:
+    lines = math.floor(c.extent_m / c.spacing_m + 0.5)
+    shift_az = state.bearing_deg + (-90.0 if c.side == "left" else 90.0)
+    line_az = state.bearing_deg
+    lat, lon = state.lat, state.lon
+    for _ in range(lines):
+        lats, lons = _forward(lat, lon, [shift_az], c.spacing_m)
+        state.add(lats, lons, DEFAULT_SPEED_MPS, index)
+        line_az = (line_az + 180.0) % 360.0
+        lats, lons = _forward(float(lats[0]), float(lons[0]), [line_az], state.last_leg_m)
+        lat, lon = float(lats[0]), float(lons[0])
+        state.add(lats, lons, DEFAULT_SPEED_MPS, index)
+    state.lat, state.lon, state.bearing_deg = lat, lon, line_az
+
+
+def _step(state: _State, c: Command, index: int) -> None:
+    if c.kind == "S":
+        state.lat, state.lon = c.lat_deg, c.lon_deg
+        state.z_mode, state.z_m = "d", 0.0
+        state.add(c.lat_deg, c.lon_deg, DEFAULT_SPEED_MPS, index)
+        return
+    if state.lat is None:
+        return  # nothing can be placed before a valid start; the checks say why
+    if c.kind == "E":
+        state.lat, state.lon = c.lat_deg, c.lon_deg
+        state.add(c.lat_deg, c.lon_deg, DEFAULT_SPEED_MPS, index)
+    elif c.kind == "Mv":
+        state.apply_z(c)
+        lats, lons = _forward(state.lat, state.lon, [c.bearing_deg], c.distance_m)
+        state.lat, state.lon = float(lats[0]), float(lons[0])
+        state.bearing_deg, state.last_leg_m = c.bearing_deg % 360.0, c.distance_m
+        state.add(lats, lons, c.speed_mps, index)
+    elif c.kind == "Az":
+        state.apply_z(c)
+        state.add(state.lat, state.lon, DEFAULT_SPEED_MPS, index)
+    elif c.kind == "Tr":
+        if state.last_leg_m is None:
+            return
+        state.apply_z(c)
+        _track(state, c, index)
+    elif c.kind == "Cr":
+        state.apply_z(c)
+        _circle(state, c, index)
+    elif c.kind == "Sp":
+        state.apply_z(c)
+        _spiral(state, c, index)
+
+
+def _stats(waypoints: list[Waypoint]) -> PlanStats:
+    if not waypoints:
+        return PlanStats(waypoint_count=0, path_length_m=0.0, duration_s=0.0)
+    lats = np.array([w.lat for w in waypoints])
+    lons = np.array([w.lon for w in waypoints])
+    if len(waypoints) > 1:
+        _, _, seg = GEOD.inv(lons[:-1], lats[:-1], lons[1:], lats[1:])
+        seg = np.atleast_1d(seg)
+    else:
+        seg = np.zeros(0)
+    z = np.array([w.depth_m if w.depth_m is not None else w.altitude_m for w in waypoints])
+    same_mode = np.array([(a.depth_m is None) == (b.depth_m is None)
+                          for a, b in zip(waypoints[:-1], waypoints[1:])], dtype=bool)
+    dz = np.where(same_mode, np.abs(np.diff(z)) if len(z) > 1 else 0.0, 0.0)
+    speeds = np.array([w.speed_mps for w in waypoints[1:]])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        durations = np.where(speeds > 0, np.hypot(seg, dz) / speeds, 0.0)
+    depths = [w.depth_m for w in waypoints if w.depth_m is not None]
+    alts = [w.altitude_m for w in waypoints if w.altitude_m is not None]
+    return PlanStats(
+        waypoint_count=len(waypoints),
+        path_length_m=float(seg.sum()),
+        duration_s=float(durations.sum()),
+        depth_range_m=(min(depths), max(depths)) if depths else None,
+        altitude_range_m=(min(alts), max(alts)) if alts else None,
+        bbox=BoundingBox(min_lat=float(lats.min()), min_lon=float(lons.min()),
+                         max_lat=float(lats.max()), max_lon=float(lons.max())),
+    )
+
+
+def plan_mission(mission: Mission) -> Plan:
+    """Waypoints and statistics for a mission. Commands with language errors are not placed
+    (their errors are in ``checks``); everything that can be placed is."""
+    issues = validate_mission(mission)
+    unplaceable = {i.command for i in issues if i.code.startswith("RANGE_") and i.command is not None}
+    state = _State()
+    positions: list[tuple[float, float] | None] = []
+    for index, command in enumerate(mission.commands):
+        if index in unplaceable:
+            if command.kind == "S":
+                state.lat = state.lon = None
+        else:
+            _step(state, command, index)
+        positions.append(None if state.lat is None else (state.lat, state.lon))
+    return Plan(tokens=print_mission(mission), waypoints=tuple(state.waypoints),
+                positions=tuple(positions), stats=_stats(state.waypoints), checks=tuple(issues))

@@ -1,0 +1,54 @@
+"""Vehicle profile: the limits of one vehicle, read from TOML and refused when nonsensical."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from shared.language import W2WError
+
+DEFAULT_PROFILE_PATH = Path(__file__).with_name("default_vehicle.toml")
+
+
+class ProfileError(W2WError):
+    """A vehicle profile or geofence file that cannot be used."""
+
+
+class VehicleProfile(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    name: str = "vehicle"
+    max_depth_m: float = Field(gt=0)
+    min_altitude_m: float = Field(ge=0)
+    min_speed_mps: float = Field(gt=0)
+    max_speed_mps: float = Field(gt=0)
+    min_turn_radius_m: float = Field(ge=0)
+    endurance_s: float = Field(gt=0)
+    endurance_reserve: float = Field(ge=0, lt=1)
+    max_leg_m: float = Field(gt=0)
+    end_far_m: float = Field(gt=0)
+
+    @model_validator(mode="after")
+    def _speeds_ordered(self):
+        if self.min_speed_mps > self.max_speed_mps:
+            raise ValueError("min_speed_mps is larger than max_speed_mps")
+        return self
+
+
+def load_profile(path: str | Path | None = None) -> VehicleProfile:
+    """The profile in ``path``; the shipped NemoSens-class defaults when None."""
+    path = Path(path) if path is not None else DEFAULT_PROFILE_PATH
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ProfileError(f"cannot read vehicle profile {path}: {exc.strerror}") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ProfileError(f"vehicle profile {path} is not valid TOML: {exc}") from None
+    try:
+        return VehicleProfile.model_validate(data)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(p) for p in first["loc"]) or "profile"
+        raise ProfileError(f"vehicle profile {path}: {where}: {first['msg']}") from None

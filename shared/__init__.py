@@ -1,0 +1,1 @@
+"""Word2Wave shared definitions: the mission language (and, later, messages and the bus)."""

@@ -1,0 +1,21 @@
+"""One error root for the mission language, with specific subclasses."""
+
+from __future__ import annotations
+
+
+class W2WError(Exception):
+    """Root of every error raised by the mission language."""
+
+
+class ParseError(W2WError):
+    """The token string is not valid W2W; carries the 0-based column and what was expected."""
+
+    def __init__(self, message: str, position: int, text: str) -> None:
+        self.position = position
+        self.text = text
+        self.reason = message
+        super().__init__(f"at column {position + 1}: {message}")
+
+
+class NumberFormatError(W2WError):
+    """A value cannot be written as a canonical W2W number (NaN, infinity)."""
