@@ -45,6 +45,28 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return 1 if plan.has_errors else 0
 
 
+SAMPLE_MISSION = ("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1] [Mv: 180, 30, 1, n, n] [Mv: 180, 10, 1, n, n] "
+                  "[Mv: 180, 100, 1, n, n] [Tr: left, 14, 100, n, n] [E: 38.7968, -75.1535]")
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """Until the bus services land, `run` plans the paper's first mission and writes its GeoJSON."""
+    from services.planner.exports import to_geojson
+    from services.planner.pipeline import plan_and_check
+    from shared.language import parse_mission
+
+    mission = parse_mission(SAMPLE_MISSION)
+    plan = plan_and_check(mission)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(to_geojson(mission, plan), encoding="utf-8")
+    s = plan.stats
+    print(f"planned {len(mission.commands)} commands: {s.waypoint_count} waypoints, "
+          f"{s.path_length_m:.0f} m, {s.duration_s / 60:.1f} min; {len(plan.checks)} checks")
+    print(f"wrote {out}")
+    return 1 if plan.has_errors else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="w2w", description="Word2Wave: plain English to AUV missions.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -56,6 +78,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=["json", "geojson", "qgc", "kml", "csv"], default="json")
     p.add_argument("-o", "--output", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("run", help="start the system on the embedded default")
+    p.add_argument("--out", default="out/sample-mission.geojson", help="where the sample plan's GeoJSON goes")
+    p.set_defaults(func=cmd_run)
     return parser
 
 

@@ -76,11 +76,11 @@ class _Scanner:
 
 
 def _parse_number(sc: _Scanner, what: str) -> float:
+    sc.skip_space()
     start = sc.pos
     text = sc.match(_NUMBER)
     if text is None or (not sc.at_end() and (sc.text[sc.pos].isalnum() or sc.text[sc.pos] == "_")):
         sc.pos = start
-        sc.skip_space()
         raise sc.fail(f"a number for {what}")
     value = float(text)
     if not math.isfinite(value):

@@ -1,0 +1,11 @@
+"""Errors of the translator, under the language's error root."""
+
+from shared.language import W2WError
+
+
+class TranslationError(W2WError):
+    """The text describes no valid mission; the message says why."""
+
+
+class ModelMissingError(W2WError):
+    """No trained checkpoint where one was expected."""

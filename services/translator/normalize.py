@@ -1,0 +1,240 @@
+"""Deterministic text normalisation before the model.
+
+Spoken numbers become digits (text2num), coordinates in every common format become signed
+decimal pairs, measured values become SI, and then every number and coordinate pair is
+replaced by a placeholder (``<n0>``, ``<p0>``) that the model copies. The model therefore
+never sees or writes a digit: it cannot alter one.
+"""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+from dataclasses import dataclass, field
+
+from text_to_num import alpha2digit
+
+from shared.language import round_converted
+
+COMPASS_DEG: dict[str, float] = {
+    "north": 0, "nne": 22.5, "northeast": 45, "ene": 67.5, "east": 90, "ese": 112.5,
+    "southeast": 135, "sse": 157.5, "south": 180, "ssw": 202.5, "southwest": 225,
+    "wsw": 247.5, "west": 270, "wnw": 292.5, "northwest": 315, "nnw": 337.5,
+}
+_ABBREV = {"n": "north", "s": "south", "e": "east", "w": "west", "ne": "northeast",
+           "nw": "northwest", "se": "southeast", "sw": "southwest"}
+_POINT_WORDS = {"north": "n", "south": "s", "east": "e", "west": "w"}
+
+# (regex of the unit as written, canonical unit word the model sees, factor to SI)
+_UNITS: tuple[tuple[str, str, float], ...] = (
+    (r"(?:meters?|metres?|m) (?:per|a) (?:second|sec|s)|m/s|m/sec|mps|m s", "mps", 1.0),
+    (r"(?:kilometers?|kilometres?|km) (?:per|an|a) hour|km/h|kmh|kph", "mps", 1 / 3.6),
+    (r"knots?|kn|kts?", "mps", 0.514444),
+    (r"nautical miles?|nmi|nm", "m", 1852.0),
+    (r"kilometers?|kilometres?|kms?", "m", 1000.0),
+    (r"feet|foot|ft", "m", 0.3048),
+    (r"yards?|yds?|yd", "m", 0.9144),
+    (r"meters?|metres?|mtrs?|m", "m", 1.0),
+    (r"°|degrees?|degs?|deg", "deg", 1.0),
+)
+_UNIT_RE = "|".join(f"(?P<u{i}>{pat})" for i, (pat, _, _) in enumerate(_UNITS))
+_NUM = r"-?\d+(?:\.\d+)?"
+_NUMBER_WITH_UNIT = re.compile(rf"(?<![\w.])(?P<num>{_NUM})(?:\s*(?:{_UNIT_RE})(?![a-z]))?")
+
+_DIGIT_WORDS = {w: str(i) for i, w in enumerate(
+    ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine"])}
+_DIGIT_WORDS["oh"] = "0"
+
+
+_SMALL_NUMBER_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|thirteen|fourteen|"
+                       "fifteen|sixteen|seventeen|eighteen|nineteen|twenty|thirty|forty|fifty|sixty|seventy|"
+                       "eighty|ninety")
+
+
+def _join_digit_runs(t: str) -> str:
+    """Read "heading zero four five" or "one eight zero" as 045 / 180, as radio operators say
+    bearings. text2num splits such runs apart. Runs after "point" are decimals: left alone."""
+    words = t.split(" ")
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        j = i
+        while j < len(words) and words[j] in _DIGIT_WORDS:
+            j += 1
+        run = words[i:j]
+        after = words[j] if j < len(words) else ""
+        before = out[-1] if out else ""
+        joinable = (len(run) >= 3 or (len(run) == 2 and run[0] in ("zero", "oh"))) and \
+            before != "point" and after not in ("hundred", "thousand", "point")
+        if joinable:
+            out.append("".join(_DIGIT_WORDS[w] for w in run))
+            i = j
+        elif run and before == "point":
+            out.extend(run)
+            i = j
+        else:
+            out.append(words[i])
+            i += 1
+    return " ".join(out)
+
+
+def _comp(prefix: str, hem: str) -> str:
+    """One coordinate component: optional hemisphere before or after, D, D M or D M S."""
+    p = prefix
+    return (
+        rf"(?:(?<![a-z])(?P<{p}h1>{hem})(?![a-z])\.?\s*)?"
+        rf"(?P<{p}neg>-\s?)?(?P<{p}d>\d+(?:\.\d+)?)\s*(?:°|\bdeg(?:rees?|s)?\b)?"
+        rf"(?:\s*(?P<{p}m>\d+(?:\.\d+)?)\s*(?:'|\bmin(?:utes?|s)?\b)"
+        rf"(?:\s*(?P<{p}s>\d+(?:\.\d+)?)\s*(?:\"|''|\bsec(?:onds?|s)?\b))?)?"
+        rf"(?:\s*(?P<{p}h2>{hem})(?![a-z]))?"
+    )
+
+
+_NS = r"n|s|north|south"
+_EW = r"e|w|east|west"
+_SEP = r"\s*(?:,|;|/|\band\b|\s)\s*"
+_PAIR_HEM = re.compile(_comp("a", _NS) + _SEP + _comp("b", _EW))
+_PAIR_KEYWORD = re.compile(
+    r"\blat(?:itude)?\b\s*(?:of\s*|is\s*|:\s*)?" + _comp("a", _NS) + r"\s*(?:,|;|\band\b)?\s*"
+    + r"\b(?:lon|long|lng|longitude)\b\s*(?:of\s*|is\s*|:\s*)?" + _comp("b", _EW)
+)
+# A bare "38.79, -75.15" is only a position after a word that introduces one, and never when a
+# list of values goes on ("radii of 27.8, 55.6 and 83.4 m").
+_PAIR_BARE = re.compile(
+    r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark)"
+    r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*,\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
+    r"(?!\.?\d)(?!\s*(?:,\s*-?\d|and\s+-?\d|m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
+)
+
+
+class CoordinateError(ValueError):
+    """A coordinate that is written wrong (minutes of 60 or more, say)."""
+
+
+def _component_value(m: re.Match, p: str) -> float:
+    d = float(m.group(f"{p}d"))
+    minutes = m.groupdict().get(f"{p}m")
+    seconds = m.groupdict().get(f"{p}s")
+    if minutes is not None:
+        if float(minutes) >= 60 or (seconds is not None and float(seconds) >= 60):
+            raise CoordinateError(f"minutes or seconds of 60 or more in {m.group(0).strip()!r}")
+        d += float(minutes) / 60 + (float(seconds) / 3600 if seconds is not None else 0)
+    hem = m.groupdict().get(f"{p}h1") or m.groupdict().get(f"{p}h2")
+    negative = bool(m.groupdict().get(f"{p}neg")) or (hem is not None and hem[0] in "sw")
+    return round(-d if negative else d, 7)
+
+
+def _has_hemisphere(m: re.Match, p: str) -> bool:
+    return bool(m.group(f"{p}h1") or m.group(f"{p}h2"))
+
+
+@dataclass
+class Normalized:
+    """The model's input words and the values behind their placeholders."""
+
+    words: list[str]
+    numbers: list[float] = field(default_factory=list)
+    coords: list[tuple[float, float]] = field(default_factory=list)
+
+    @property
+    def text(self) -> str:
+        return " ".join(self.words)
+
+
+def _prepare(text: str) -> str:
+    t = unicodedata.normalize("NFKC", text)
+    t = t.translate(str.maketrans({"’": "'", "‘": "'", "′": "'", "″": '"', "“": '"', "”": '"',
+                                   "º": "°", "˚": "°", "–": "-", "—": "-", "−": "-"}))
+    t = t.lower()
+    t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)
+    t = re.sub(r"(?<=\d)-(?=[a-z])", " ", t)
+    t = re.sub(r"\b(\d{1,3}(?:,\d{3})+)(?![\d.])", lambda m: m.group(1).replace(",", ""), t)
+    t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
+    t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
+    t = re.sub(r"\bonce\b", " 1 times ", t)
+    t = re.sub(r"\btwice\b", " 2 times ", t)
+    t = re.sub(r"\bthrice\b", " 3 times ", t)
+    t = re.sub(r"\bx ?(\d+)\b", r" \1 times ", t)
+    # text2num reads "second" as the ordinal 2nd; as a unit it is always a second of time or arc.
+    t = re.sub(r"\bseconds?\b", "sec", t)
+    t = re.sub(r"\s+", " ", t).strip()
+    t = _join_digit_runs(t)
+    # "twenty forty and one hundred" is a list, but text2num would read "forty and one hundred" as 4100.
+    t = re.sub(rf"\b({_SMALL_NUMBER_WORDS}) and (?=(?:a|one|two|three|four|five|six|seven|eight|nine) (?:hundred|thousand)\b)",
+               r"\1 , and ", t)
+    t = alpha2digit(t, "en", threshold=0)
+    # "at point five meters per second": a decimal with its zero left out
+    t = re.sub(r"\b(at|of|to|is|by|and|for|about|only) point (\d+)\b(?![.\d])", r"\1 0.\2", t)
+    t = re.sub(r"\b(?:minus|negative)\s+(?=\d)", "-", t)
+    return t
+
+
+def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
+    def pair(a: float, b: float) -> str:
+        coords.append((a, b))
+        return f" <p{len(coords) - 1}> "
+
+    def keyed(m: re.Match) -> str:
+        return pair(_component_value(m, "a"), _component_value(m, "b"))
+
+    def hemispheric(m: re.Match) -> str:
+        if not (_has_hemisphere(m, "a") and _has_hemisphere(m, "b")):
+            return m.group(0)
+        return keyed(m)
+
+    t = _PAIR_KEYWORD.sub(keyed, t)
+    t = _PAIR_HEM.sub(hemispheric, t)
+    def bare(m: re.Match) -> str:
+        a, b = m.group("ad"), m.group("bd")
+        if "." not in a + b and "-" not in a + b:
+            return m.group(0)  # "at 10, 20" is more likely two values than a position
+        return m.group("cue") + pair(round(float(a), 7), round(float(b), 7))
+
+    return _PAIR_BARE.sub(bare, t)
+
+
+def _take_numbers(t: str, numbers: list[float]) -> str:
+    def repl(m: re.Match) -> str:
+        value = float(m.group("num"))
+        unit = ""
+        for i, (_, word, factor) in enumerate(_UNITS):
+            if m.group(f"u{i}") is not None:
+                unit = word
+                if factor != 1.0:
+                    value = round_converted(value * factor)
+                break
+        numbers.append(value)
+        return f" <n{len(numbers) - 1}> {unit} "
+
+    return _NUMBER_WITH_UNIT.sub(repl, t)
+
+
+def _canonical_words(t: str) -> list[str]:
+    t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b", r"\1\2", t)
+    t = re.sub(r"\b(north|south|east|west)(?:erly|ward|wards|bound)\b", r"\1", t)
+    words = re.findall(r"<[np]\d+>|[a-z]+|\d+", t)
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        w = words[i]
+        # north north east -> nne, east south east -> ese
+        if (w in _POINT_WORDS and i + 1 < len(words)
+                and words[i + 1] in ("northeast", "northwest", "southeast", "southwest")):
+            short = _POINT_WORDS[w] + "".join(_POINT_WORDS[x] for x in re.findall("north|south|east|west", words[i + 1]))
+            if short in COMPASS_DEG:
+                out.append(short)
+                i += 2
+                continue
+        out.append(_ABBREV.get(w, w))
+        i += 1
+    return out
+
+
+def normalize(text: str) -> Normalized:
+    """Normalise operator text for the model. Raises CoordinateError for malformed coordinates."""
+    coords: list[tuple[float, float]] = []
+    numbers: list[float] = []
+    t = _prepare(text)
+    t = _take_coordinates(t, coords)
+    t = _take_numbers(t, numbers)
+    return Normalized(words=_canonical_words(t), numbers=numbers, coords=coords)

@@ -1,0 +1,152 @@
+"""Train the translator from scratch: corpus -> tokenizer -> T5 -> checkpoint (``w2w train``).
+
+Seeded end to end. Sized by measurement on 2 CPU cores: see the issue note and README.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import random
+import time
+from dataclasses import asdict, dataclass
+from multiprocessing import Pool
+from pathlib import Path
+
+from .corpus import generate
+from .dataset import pairs
+from .vocab import MAX_NUMBERS, build_tokenizer, encode_words
+
+DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
+
+
+@dataclass
+class TrainConfig:
+    examples: int = 160_000
+    minutes: float = 60.0
+    seed: int = 0
+    d_model: int = 256
+    d_ff: int = 512
+    layers: int = 3
+    heads: int = 4
+    batch_size: int = 64
+    lr: float = 1.5e-3
+    warmup_steps: int = 300
+    threads: int = 2
+    eval_examples: int = 600
+    bf16: bool = True
+
+
+def _chunk(args: tuple[int, int]) -> list[tuple[list[str], list[str]]]:
+    n, seed = args
+    return list(pairs(generate(n, seed=seed)))
+
+
+def make_pairs(n: int, seed: int, workers: int = 2) -> list[tuple[list[str], list[str]]]:
+    per = 5000
+    jobs = [(min(per, n - i), seed * 1_000_003 + i // per) for i in range(0, n, per)]
+    if workers > 1 and len(jobs) > 1:
+        with Pool(workers) as pool:
+            chunks = pool.map(_chunk, jobs)
+    else:
+        chunks = [_chunk(j) for j in jobs]
+    return [p for c in chunks for p in c]
+
+
+def model_config(vocab_size: int, cfg: TrainConfig):
+    from transformers import T5Config
+
+    return T5Config(
+        vocab_size=vocab_size, d_model=cfg.d_model, d_kv=cfg.d_model // cfg.heads, d_ff=cfg.d_ff,
+        num_layers=cfg.layers, num_decoder_layers=cfg.layers, num_heads=cfg.heads,
+        relative_attention_num_buckets=32, relative_attention_max_distance=128,
+        dropout_rate=0.05, feed_forward_proj="relu", tie_word_embeddings=True,
+        pad_token_id=0, eos_token_id=1, decoder_start_token_id=0,
+    )
+
+
+def _batches(data, batch_size: int, rng: random.Random):
+    """Length-bucketed batches, padded to a multiple of 8 (odd lengths make the CPU allocator balloon)."""
+    import torch
+
+    order = sorted(range(len(data)), key=lambda i: (len(data[i][0]) + rng.random() * 6))
+    batches = [order[i:i + batch_size] for i in range(0, len(order), batch_size)]
+    rng.shuffle(batches)
+    for b in batches:
+        src = [data[i][0] for i in b]
+        tgt = [data[i][1] for i in b]
+        ls = -(-max(map(len, src)) // 8) * 8
+        lt = -(-max(map(len, tgt)) // 8) * 8
+        x = torch.zeros(len(b), ls, dtype=torch.long)
+        m = torch.zeros(len(b), ls, dtype=torch.long)
+        y = torch.full((len(b), lt), -100, dtype=torch.long)
+        for j, (s, t) in enumerate(zip(src, tgt)):
+            x[j, :len(s)] = torch.tensor(s)
+            m[j, :len(s)] = 1
+            y[j, :len(t)] = torch.tensor(t)
+        yield x, m, y
+
+
+def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> dict:
+    import torch
+    from transformers import T5ForConditionalGeneration
+
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)
+    rng = random.Random(cfg.seed)
+    t0 = time.time()
+    raw = make_pairs(cfg.examples + cfg.eval_examples, cfg.seed, workers=max(1, cfg.threads))
+    log(f"corpus: {len(raw)} pairs in {time.time() - t0:.0f} s")
+    eval_raw, train_raw = raw[:cfg.eval_examples], raw[cfg.eval_examples:]
+    tok = build_tokenizer(src for src, _ in train_raw)
+    log(f"vocabulary: {tok.get_vocab_size()} tokens")
+    enc = lambda words: encode_words(tok, words)
+    data = [(enc(s), enc(t)) for s, t in train_raw]
+
+    model = T5ForConditionalGeneration(model_config(tok.get_vocab_size(), cfg))
+    n_params = sum(p.numel() for p in model.parameters())
+    log(f"model: {n_params / 1e6:.2f} M parameters")
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=0.01)
+    deadline = time.time() + cfg.minutes * 60
+    steps_per_epoch = math.ceil(len(data) / cfg.batch_size)
+    est_total = steps_per_epoch * 50  # schedule by time: decay is driven by the deadline below
+    step, seen, losses = 0, 0, []
+    model.train()
+    start = time.time()
+    done = False
+    epoch = 0
+    while not done:
+        epoch += 1
+        for x, m, y in _batches(data, cfg.batch_size, rng):
+            frac = min(1.0, (time.time() - start) / max(1.0, deadline - start))
+            warm = min(1.0, (step + 1) / cfg.warmup_steps)
+            for g in opt.param_groups:
+                g["lr"] = cfg.lr * warm * max(0.02, 0.5 * (1 + math.cos(math.pi * frac)))
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=cfg.bf16):
+                loss = model(input_ids=x, attention_mask=m, labels=y).loss
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+            opt.step()
+            step += 1
+            seen += len(x)
+            losses.append(loss.item())
+            if step % 100 == 0:
+                el = time.time() - start
+                log(f"step {step} epoch {epoch} loss {sum(losses[-100:]) / 100:.4f} {seen / el:.0f} ex/s {el / 60:.1f} min")
+            if time.time() >= deadline or step >= est_total:
+                done = True
+                break
+    model.eval()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    model.half().save_pretrained(out_dir, safe_serialization=True)  # fp16 on disk halves the checkpoint
+    tok.save(str(out_dir / "tokenizer.json"))
+    info = {"config": asdict(cfg), "parameters": n_params, "steps": step, "examples_seen": seen,
+            "final_loss": sum(losses[-100:]) / max(1, len(losses[-100:])),
+            "train_minutes": (time.time() - start) / 60, "vocab_size": tok.get_vocab_size(),
+            "max_numbers": MAX_NUMBERS}
+    (out_dir / "training.json").write_text(json.dumps(info, indent=1))
+    log(json.dumps(info))
+    return info
