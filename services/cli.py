@@ -45,6 +45,91 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return 1 if plan.has_errors else 0
 
 
+def _translator(args: argparse.Namespace):
+    from services.translator.translate import Translator
+
+    return Translator(backend=args.backend, device=args.device)
+
+
+def _read_jsonl(path: str) -> list[dict]:
+    """Objects of a JSON-lines file; a bad line is an error naming its number."""
+    cases = []
+    with open(path, encoding="utf-8") as fh:
+        for n, line in enumerate(fh, 1):
+            if not line.strip():
+                continue
+            try:
+                obj = json.loads(line)
+            except json.JSONDecodeError as exc:
+                raise W2WError(f"{path} line {n}: not JSON ({exc.msg})") from None
+            if not isinstance(obj, dict) or not isinstance(obj.get("text"), str):
+                raise W2WError(f"{path} line {n}: expected an object with a string 'text'")
+            cases.append(obj)
+    return cases
+
+
+def cmd_translate(args: argparse.Namespace) -> int:
+    from services.translator.errors import TranslationError
+
+    translator = _translator(args)
+    if args.jsonl:
+        for case in _read_jsonl(args.jsonl):
+            try:
+                out = {"id": case.get("id"), "tokens": translator.translate(case["text"]).tokens}
+            except TranslationError as exc:
+                out = {"id": case.get("id"), "error": str(exc)}
+            print(json.dumps(out), flush=True)
+        return 0
+    text = args.text if args.text is not None else sys.stdin.read()
+    result = translator.translate(text)
+    print(result.tokens)
+    if args.confidence:
+        from services.translator.translate import describe_confidence
+
+        for line in describe_confidence(result):
+            print(line, file=sys.stderr)
+    return 0
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from services.translator.errors import TranslationError
+    from services.translator.evaluate import Report
+
+    translator = _translator(args)
+    report = Report()
+    for case in _read_jsonl(args.file):
+        if "expect" not in case or "kind" not in case or "style" not in case:
+            raise W2WError(f"{args.file}: case {case.get('id')!r} lacks 'kind', 'style' or 'expect'")
+        try:
+            report.add(case, translator.translate(case["text"]).tokens, None)
+        except TranslationError as exc:
+            report.add(case, None, str(exc))
+    print(report.table())
+    if args.failures:
+        for f in report.failures:
+            print(json.dumps(f), file=sys.stderr)
+    return 0
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from services.translator.config import TrainConfig
+    from services.translator.train import DEFAULT_CHECKPOINT, train
+
+    cfg = TrainConfig(examples=args.examples, minutes=args.minutes, seed=args.seed, d_model=args.d_model,
+                      d_ff=args.d_ff, layers=args.layers, heads=args.heads, batch_size=args.batch_size,
+                      threads=args.threads)
+    train(cfg, Path(args.out) if args.out else DEFAULT_CHECKPOINT)
+    return 0
+
+
+def cmd_corpus(args: argparse.Namespace) -> int:
+    from services.translator.corpus import generate, to_case
+
+    lines = [json.dumps(to_case(ex, f"g{i:05d}")) for i, ex in enumerate(generate(args.n, seed=args.seed))]
+    _write("\n".join(lines), args.output)
+    return 0
+
+
 SAMPLE_MISSION = ("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1] [Mv: 180, 30, 1, n, n] [Mv: 180, 10, 1, n, n] "
                   "[Mv: 180, 100, 1, n, n] [Tr: left, 14, 100, n, n] [E: 38.7968, -75.1535]")
 
@@ -78,6 +163,45 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=["json", "geojson", "qgc", "kml", "csv"], default="json")
     p.add_argument("-o", "--output", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_plan)
+
+    def model_flags(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--backend", choices=["ctranslate2", "transformers"], default="ctranslate2")
+        p.add_argument("--device", default="auto", help="auto (CUDA when present), cpu or cuda")
+
+    p = sub.add_parser("translate", help="plain English to W2W tokens")
+    p.add_argument("text", nargs="?", help="the mission in words (standard input when absent)")
+    p.add_argument("--jsonl", help="file of {id, text} objects; prints {id, tokens} or {id, error} per line")
+    p.add_argument("--confidence", action="store_true", help="print per-command confidence on stderr")
+    model_flags(p)
+    p.set_defaults(func=cmd_translate)
+
+    p = sub.add_parser("eval", help="score the translator on an evaluation file (JSON lines)")
+    p.add_argument("file")
+    p.add_argument("--failures", action="store_true", help="print each failed case on stderr")
+    model_flags(p)
+    p.set_defaults(func=cmd_eval)
+
+    from services.translator.config import TrainConfig as _TC
+
+    d = _TC()
+    p = sub.add_parser("train", help="train the translator from scratch (seeded)")
+    p.add_argument("--minutes", type=float, default=d.minutes, help="training time budget")
+    p.add_argument("--examples", type=int, default=d.examples, help="generated training pairs")
+    p.add_argument("--seed", type=int, default=d.seed)
+    p.add_argument("--d-model", type=int, default=d.d_model)
+    p.add_argument("--d-ff", type=int, default=d.d_ff)
+    p.add_argument("--layers", type=int, default=d.layers)
+    p.add_argument("--heads", type=int, default=d.heads)
+    p.add_argument("--batch-size", type=int, default=d.batch_size)
+    p.add_argument("--threads", type=int, default=d.threads)
+    p.add_argument("--out", help="checkpoint folder (default: the shipped one)")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("corpus", help="write generated examples in the evaluation-file format")
+    p.add_argument("--n", type=int, default=500)
+    p.add_argument("--seed", type=int, default=12345, help="a seed the training run did not use")
+    p.add_argument("-o", "--output")
+    p.set_defaults(func=cmd_corpus)
 
     p = sub.add_parser("run", help="start the system on the embedded default")
     p.add_argument("--out", default="out/sample-mission.geojson", help="where the sample plan's GeoJSON goes")

@@ -174,7 +174,8 @@ class _Generator:
     def turns(self, say: _Say, n: float) -> str:
         r = self.rng
         if n == 1 and r.random() < 0.5:
-            return r.choice(["once", "one time", "one turn", "for one turn", "1 time", "for 1 turn", "one full turn"])
+            forms = ["once", "one time", "one turn", "for one turn", "one full turn"]
+            return r.choice(forms if say.spoken else forms + ["1 time", "for 1 turn"])
         if n == 2 and r.random() < 0.3:
             return "twice"
         num = say.number(n)
@@ -441,6 +442,15 @@ class _Generator:
         text = (r.choice(P.PREFIX) + text + r.choice(P.SUFFIX)).strip()
         return Example(text=self.surface(text, spoken) or "?", mission=None, style="spoken" if spoken else "typed",
                        kind="reject")
+
+
+def to_case(ex: Example, case_id: str) -> dict:
+    """An example in the evaluation-file format; a mission the language refuses expects an error."""
+    from shared.language import validate_mission
+
+    valid = ex.mission is not None and not any(i.level == "error" for i in validate_mission(ex.mission))
+    return {"id": case_id, "kind": ex.kind if valid else "reject", "style": ex.style, "text": ex.text,
+            "expect": [ex.tokens] if valid else []}
 
 
 def generate(n: int, seed: int = 0, reject_rate: float = 0.06, spoken_rate: float = 0.45):

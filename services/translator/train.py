@@ -10,32 +10,16 @@ import math
 import os
 import random
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from multiprocessing import Pool
 from pathlib import Path
 
+from .config import TrainConfig
 from .corpus import generate
 from .dataset import pairs
 from .vocab import MAX_NUMBERS, build_tokenizer, encode_words
 
 DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
-
-
-@dataclass
-class TrainConfig:
-    examples: int = 160_000
-    minutes: float = 60.0
-    seed: int = 0
-    d_model: int = 256
-    d_ff: int = 512
-    layers: int = 3
-    heads: int = 4
-    batch_size: int = 64
-    lr: float = 1.5e-3
-    warmup_steps: int = 300
-    threads: int = 2
-    eval_examples: int = 600
-    bf16: bool = True
 
 
 def _chunk(args: tuple[int, int]) -> list[tuple[list[str], list[str]]]:
@@ -86,6 +70,29 @@ def _batches(data, batch_size: int, rng: random.Random):
             m[j, :len(s)] = 1
             y[j, :len(t)] = torch.tensor(t)
         yield x, m, y
+
+
+def save_checkpoint(model, tok, out_dir: Path) -> None:
+    """fp16 safetensors (half the size; the CPU path loads it back as fp32), the tokenizer in the
+    form transformers and CTranslate2's converter read, and the int8 CTranslate2 model."""
+    from transformers import PreTrainedTokenizerFast
+
+    from .vocab import EOS, PAD, UNK
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    model.half().save_pretrained(out_dir, safe_serialization=True)
+    PreTrainedTokenizerFast(tokenizer_object=tok, pad_token=PAD, eos_token=EOS, unk_token=UNK).save_pretrained(out_dir)
+    export_ct2(out_dir)
+
+
+def export_ct2(checkpoint: Path) -> Path:
+    from ctranslate2.converters import TransformersConverter
+
+    from .backends import CT2_DIR
+
+    target = checkpoint / CT2_DIR
+    TransformersConverter(str(checkpoint)).convert(str(target), quantization="int8", force=True)
+    return target
 
 
 def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> dict:
@@ -140,10 +147,9 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
                 done = True
                 break
     model.eval()
-    out_dir.mkdir(parents=True, exist_ok=True)
-    model.half().save_pretrained(out_dir, safe_serialization=True)  # fp16 on disk halves the checkpoint
-    tok.save(str(out_dir / "tokenizer.json"))
+    save_checkpoint(model, tok, out_dir)
     info = {"config": asdict(cfg), "parameters": n_params, "steps": step, "examples_seen": seen,
+            "initial_loss": sum(losses[:20]) / max(1, len(losses[:20])),
             "final_loss": sum(losses[-100:]) / max(1, len(losses[-100:])),
             "train_minutes": (time.time() - start) / 60, "vocab_size": tok.get_vocab_size(),
             "max_numbers": MAX_NUMBERS}

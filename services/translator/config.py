@@ -1,0 +1,22 @@
+"""Training settings, kept apart from the trainer so the CLI can show defaults without loading it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class TrainConfig:
+    examples: int = 160_000
+    minutes: float = 60.0
+    seed: int = 0
+    d_model: int = 256
+    d_ff: int = 512
+    layers: int = 3
+    heads: int = 4
+    batch_size: int = 64
+    lr: float = 1.5e-3
+    warmup_steps: int = 300
+    threads: int = 2
+    eval_examples: int = 600
+    bf16: bool = True

@@ -1,0 +1,116 @@
+"""Text in, a validated mission (or a clear refusal) out.
+
+Decoding is trusted only after the language core has parsed and validated it: the n-best list
+is walked in score order and the first hypothesis that is well formed and valid wins. Two
+guards keep the fallback from inventing a mission: a hypothesis whose values break a range rule
+stops the walk (those values are what the operator said), and alternatives must score close
+to the best one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from shared.language import Mission, print_command, print_mission, validate_mission
+
+from .backends import Backend, load_backend
+from .compact import SYMBOLS, CompactError, decode
+from .errors import TranslationError
+from .normalize import CoordinateError, Normalized, normalize
+from .vocab import MAX_NUMBERS, MAX_PAIRS
+
+DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
+MAX_TEXT_CHARS = 4000
+NBEST = 5
+# Alternatives further than this (in mean log-probability per token) below the best are not
+# taken: at that distance the model itself did not believe them.
+FALLBACK_MARGIN = 0.25
+
+
+@dataclass
+class Translation:
+    tokens: str
+    mission: Mission
+    confidence: list[float]  # per command, 0..1: the least likely token of the command
+    compact: list[str]
+    rank: int  # which n-best hypothesis was taken (0 = the best)
+    rejected: list[str] = field(default_factory=list)  # why better-scored hypotheses were passed over
+
+
+def check_text(text: object) -> str:
+    if not isinstance(text, str):
+        raise TranslationError(f"expected text, got {type(text).__name__}")
+    stripped = text.strip()
+    if not stripped:
+        raise TranslationError("the text is empty: describe a mission, e.g. 'start at 38.7969 N, 75.1538 W …'")
+    if len(stripped) > MAX_TEXT_CHARS:
+        raise TranslationError(f"the text is {len(stripped)} characters long; at most {MAX_TEXT_CHARS} are accepted")
+    return stripped
+
+
+def prepare(text: object) -> Normalized:
+    """Normalise and refuse what cannot be a mission before any model runs."""
+    stripped = check_text(text)
+    try:
+        norm = normalize(stripped)
+    except CoordinateError as exc:
+        raise TranslationError(f"bad coordinate: {exc}") from None
+    if not norm.coords:
+        raise TranslationError("no start position found: a mission starts at a coordinate, "
+                               "e.g. 'start at 38.7969 N, 75.1538 W'")
+    if len(norm.numbers) > MAX_NUMBERS or len(norm.coords) > MAX_PAIRS:
+        raise TranslationError(f"too many values in one mission ({len(norm.numbers)} numbers, {len(norm.coords)} "
+                               f"positions; at most {MAX_NUMBERS} and {MAX_PAIRS}): split it into shorter missions")
+    return norm
+
+
+def command_confidence(compact: list[str], logprobs: list[float]) -> list[float]:
+    """Per command, the probability of its least likely token (EOS counts towards the last)."""
+    spans: list[list[float]] = []
+    for tok, lp in zip(compact, logprobs):
+        if tok in SYMBOLS or not spans:
+            spans.append([])
+        spans[-1].append(lp)
+    if len(logprobs) > len(compact) and spans:
+        spans[-1].extend(logprobs[len(compact):])
+    return [round(math.exp(min(s)), 4) for s in spans]
+
+
+class Translator:
+    def __init__(self, backend: Backend | str = "ctranslate2", checkpoint: Path = DEFAULT_CHECKPOINT,
+                 device: str = "auto", nbest: int = NBEST) -> None:
+        self.backend = load_backend(backend, checkpoint, device) if isinstance(backend, str) else backend
+        self.nbest = nbest
+
+    def translate(self, text: object) -> Translation:
+        norm = prepare(text)
+        max_len = min(512, 8 + 3 * len(norm.words))
+        hyps = self.backend.nbest(norm.words, self.nbest, max_len)
+        rejected: list[str] = []
+        best = hyps[0].score if hyps else -math.inf
+        for rank, hyp in enumerate(hyps):
+            if rank and hyp.score < best - FALLBACK_MARGIN:
+                break
+            try:
+                mission = decode(hyp.tokens, norm)
+            except CompactError as exc:
+                rejected.append(f"hypothesis {rank + 1}: {exc}")
+                continue
+            errors = [i for i in validate_mission(mission) if i.level == "error"]
+            if errors:
+                rejected.append(f"hypothesis {rank + 1}: {errors[0].message}")
+                if any(e.code.startswith("RANGE_") for e in errors):
+                    break  # the operator said these values; another reading would be a guess
+                continue
+            logprobs = self.backend.token_logprobs(norm.words, hyp.tokens)
+            return Translation(tokens=print_mission(mission), mission=mission,
+                               confidence=command_confidence(hyp.tokens, logprobs),
+                               compact=hyp.tokens, rank=rank, rejected=rejected)
+        reason = rejected[0].split(": ", 1)[1] if rejected else "the model produced no output"
+        raise TranslationError(f"no valid mission in this text: {reason}")
+
+
+def describe_confidence(t: Translation) -> list[str]:
+    return [f"{c:.2f} {print_command(cmd)}" for c, cmd in zip(t.confidence, t.mission.commands)]

@@ -1,0 +1,72 @@
+import pytest
+
+from services.translator.compact import REJECT, CompactError, decode, encode
+from services.translator.corpus import generate
+from services.translator.dataset import pairs, to_pair
+from services.translator.normalize import normalize
+from shared.language import parse_mission
+
+
+def test_generated_corpus_round_trips_through_placeholders():
+    examples = list(generate(400, seed=3))
+    errors = []
+    got = list(pairs(examples, errors))
+    assert len(errors) <= 4, errors[:3]  # spoken lists like "seventy one hundred" are ambiguous: dropped
+    assert len(got) == len(examples) - len(errors)
+    for words, target in got:
+        if target != [REJECT]:  # garbage such as "y75" keeps its digits, as <unk>
+            assert not any(ch.isdigit() for w in words if not w.startswith("<") for ch in w)
+        assert all(not t[0].isdigit() or t == "1" for t in target)
+
+
+def test_generator_is_seeded():
+    assert [e.text for e in generate(30, seed=9)] == [e.text for e in generate(30, seed=9)]
+    assert [e.text for e in generate(30, seed=9)] != [e.text for e in generate(30, seed=10)]
+
+
+def test_generator_covers_its_categories():
+    examples = list(generate(3000, seed=4))
+    kinds = {e.kind for e in examples}
+    assert kinds >= {"lawnmower", "polygon", "ripple", "spiral", "mixed", "short", "bad", "reject"}
+    assert {e.style for e in examples} == {"typed", "spoken"}
+    lengths = {len(e.mission.commands) for e in examples if e.mission}
+    assert min(lengths) == 3 and max(lengths) == 14
+    spoken = [e.text for e in examples if e.style == "spoken" and e.mission]
+    assert all(not any(ch.isdigit() for ch in t) for t in spoken)
+
+
+def test_decode_resolves_placeholders():
+    norm = normalize("start at 38.7969 N, 75.1538 W circle once cw radius 10 m at 1 m altitude move south 30 m "
+                     "end at 38.7968 N, 75.1535 W")
+    tokens = "S <p0> Cr <n0> <n1> cw a <n2> Mv south <n3> E <p1>".split()
+    m = decode(tokens, norm)
+    assert str(m) == ("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1] [Mv: 180, 30, 1, n, n] "
+                      "[E: 38.7968, -75.1535]")
+    meta = [{}, {}, {"bearing_word": "south"}, {}]
+    assert encode(m, meta, norm) == tokens
+
+
+@pytest.mark.parametrize("tokens, message", [
+    ([], "empty output"),
+    ([REJECT], "describes no mission"),
+    (["S", "<p5>"], "coordinate from the text"),
+    (["S", "<p0>", "Mv", "south", "<n9>"], "refers to no number"),
+    (["S", "<p0>", "Mv", "south"], "output ends"),
+    (["S", "<p0>", "Cr", "1", "<n0>", "left"], "cw or ccw"),
+    (["Q"], "a command"),
+])
+def test_decode_errors(tokens, message):
+    norm = normalize("start at 38.7969 N, 75.1538 W and go 30 m")
+    with pytest.raises(CompactError, match=message):
+        decode(tokens, norm)
+
+
+def test_unspoken_single_turn_and_return_to_start():
+    norm = normalize("start at 1.5 N, 2.5 E and circle cw with a radius of 20 m then return to the start")
+    m = decode("S <p0> Cr 1 <n0> cw E <p0>".split(), norm)
+    assert m == parse_mission("[S: 1.5, 2.5] [Cr: 1, 20, cw, n, n] [E: 1.5, 2.5]")
+
+
+def test_to_pair_for_reject():
+    ex = next(e for e in generate(200, seed=5) if e.mission is None)
+    assert to_pair(ex)[1] == [REJECT]

@@ -1,0 +1,91 @@
+import pytest
+
+from services.translator.normalize import CoordinateError, normalize
+
+
+def norm(text):
+    n = normalize(text)
+    return n.text, n.numbers, n.coords
+
+
+@pytest.mark.parametrize("text, coord", [
+    ("38.7969 N, 75.1538 W", (38.7969, -75.1538)),
+    ("38.7969° N, 75.1538° W", (38.7969, -75.1538)),
+    ("38.7969N 75.1538W", (38.7969, -75.1538)),
+    ("N 38.7969, W 75.1538", (38.7969, -75.1538)),
+    ("27.47 S, 153.03 E", (-27.47, 153.03)),
+    ("N 38° 47.814', W 75° 09.228'", (38.7969, -75.1538)),
+    ("38°47'48.84\"N 75°09'13.68\"W", (38.7969, -75.1538)),
+    ("latitude 38.7969, longitude -75.1538", (38.7969, -75.1538)),
+    ("lat 38.7969 lon -75.1538", (38.7969, -75.1538)),
+    ("start at 38.7969, -75.1538", (38.7969, -75.1538)),
+    ("start at (38.7969, -75.1538).", (38.7969, -75.1538)),
+    ("thirty eight point seven nine six nine north seventy five point one five three eight west", (38.7969, -75.1538)),
+    ("latitude thirty eight point seven nine six nine longitude minus seventy five point one five three eight",
+     (38.7969, -75.1538)),
+    ("thirty eight degrees forty seven point eight one four minutes north seventy five degrees nine point two two "
+     "eight minutes west", (38.7969, -75.1538)),
+])
+def test_coordinate_formats(text, coord):
+    _, _, coords = norm(f"start at {text} then move east 10 m")
+    assert len(coords) == 1
+    assert coords[0] == pytest.approx(coord, abs=1e-6)
+
+
+def test_coordinates_become_placeholders_and_numbers_too():
+    text, numbers, coords = norm("Start at 38.7969 N, 75.1538 W. Move south 30 m. End at 38.7968 N, 75.1535 W.")
+    assert text == "start at <p0> move south <n0> m end at <p1>"
+    assert numbers == [30.0] and coords == [(38.7969, -75.1538), (38.7968, -75.1535)]
+
+
+@pytest.mark.parametrize("phrase, value, unit", [
+    ("500 feet", 152.4, "m"), ("30 ft", 9.144, "m"), ("100 yards", 91.44, "m"), ("1.5 km", 1500, "m"),
+    ("2 nautical miles", 3704, "m"), ("0.5 nmi", 926, "m"), ("3 knots", 1.543332, "mps"), ("2 kn", 1.028888, "mps"),
+    ("1.5 m/s", 1.5, "mps"), ("one point five meters per second", 1.5, "mps"), ("10 metres", 10, "m"),
+    ("10m", 10, "m"), ("60 degrees", 60, "deg"), ("135°", 135, "deg"), ("7.2 km/h", 2, "mps"),
+])
+def test_units_to_si(phrase, value, unit):
+    text, numbers, _ = norm(f"go {phrase} now")
+    assert numbers == [pytest.approx(value, abs=1e-6)]
+    assert text == f"go <n0> {unit} now"
+
+
+@pytest.mark.parametrize("spoken, value", [
+    ("one hundred and twenty", 120), ("one hundred twenty", 120), ("two hundred fifty", 250),
+    ("zero point five", 0.5), ("thirty five", 35), ("one thousand two hundred", 1200),
+    ("heading zero four five", 45), ("heading one eight zero", 180), ("minus ten", -10), ("at point five", 0.5),
+])
+def test_spoken_numbers(spoken, value):
+    _, numbers, _ = norm(spoken)
+    assert numbers == [value]
+
+
+@pytest.mark.parametrize("text, words", [
+    ("circle once", "circle <n0> times"), ("circle twice", "circle <n0> times"), ("orbit x3", "orbit <n0> times"),
+    ("counter clockwise", "ccw"), ("counter-clockwise", "ccw"), ("anticlockwise", "ccw"), ("clockwise", "cw"),
+    ("move SE", "move southeast"), ("south west", "southwest"), ("north-northeast", "nne"), ("NNW", "nnw"),
+    ("head northward", "head north"), ("east south east", "ese"),
+])
+def test_words_are_canonical(text, words):
+    assert normalize(text).text == words
+
+
+def test_radius_lists_are_not_coordinates():
+    text, numbers, coords = norm("circle cw at radii of 27.8, 55.6 and 83.4 m")
+    assert coords == [] and numbers == [27.8, 55.6, 83.4]
+
+
+def test_spoken_lists_are_not_merged():
+    _, numbers, _ = norm("circles of twenty forty and one hundred metres")
+    assert numbers == [20, 40, 100]
+
+
+def test_bad_minutes_are_refused():
+    with pytest.raises(CoordinateError, match="minutes"):
+        normalize("start at N 38° 67.5', W 75° 09.2'")
+
+
+def test_garbage_is_harmless():
+    n = normalize("@@@@ [[[ Tr: Sp: ]]] 42")
+    assert n.coords == [] and n.numbers == [42]
+    assert normalize("").words == []

@@ -1,0 +1,39 @@
+"""A tiny training run from scratch: the loss falls and the checkpoint loads on both backends."""
+
+import pytest
+
+from services.translator.config import TrainConfig
+from services.translator.train import train
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ckpt")
+    cfg = TrainConfig(examples=600, minutes=0.3, seed=1, d_model=64, d_ff=128, layers=1, heads=2, batch_size=16,
+                      lr=3e-3, warmup_steps=10, threads=1, eval_examples=0)
+    info = train(cfg, out, log=lambda *_: None)
+    return out, info
+
+
+def test_loss_falls(tiny):
+    _, info = tiny
+    assert info["steps"] >= 20
+    assert info["final_loss"] < 0.7 * info["initial_loss"]
+
+
+def test_checkpoint_files_and_both_backends_load(tiny):
+    from services.translator.errors import TranslationError
+    from services.translator.translate import Translator
+
+    out, _ = tiny
+    assert (out / "model.safetensors").exists() and (out / "tokenizer.json").exists()
+    assert (out / "ct2-int8" / "model.bin").exists()
+    text = "start at 38.7969 N, 75.1538 W move south 30 m end at 38.7968 N, 75.1535 W"
+    for backend in ("ctranslate2", "transformers"):
+        t = Translator(backend=backend, checkpoint=out, device="cpu")
+        # an untrained model may well be wrong; it must answer with a valid mission or a clear error
+        try:
+            result = t.translate(text)
+            assert result.tokens.startswith("[S: ")
+        except TranslationError as exc:
+            assert str(exc).startswith("no valid mission")

@@ -1,0 +1,80 @@
+"""Trustworthy decoding, with a scripted backend standing in for the model."""
+
+import pytest
+
+from services.translator.backends import Hypothesis
+from services.translator.errors import TranslationError
+from services.translator.translate import Translator, command_confidence
+
+TEXT = "start at 38.7969 N, 75.1538 W move south 30 m then circle cw 2 times at 10 m end at 38.7968 N, 75.1535 W"
+GOOD = "S <p0> Mv south <n0> Cr <n1> <n2> cw E <p1>"
+
+
+class ScriptedBackend:
+    name, device = "scripted", "cpu"
+
+    def __init__(self, *hyps: tuple[str, float]) -> None:
+        self.hyps = [Hypothesis(t.split(), s) for t, s in hyps]
+        self.calls = 0
+
+    def nbest(self, words, n, max_len):
+        self.calls += 1
+        return self.hyps[:n]
+
+    def token_logprobs(self, words, target):
+        return [-0.01] * len(target) + [-0.02]
+
+
+def translate(*hyps, text=TEXT):
+    return Translator(backend=ScriptedBackend(*hyps)).translate(text)
+
+
+def test_best_valid_hypothesis():
+    t = translate((GOOD, -0.01))
+    assert t.tokens == ("[S: 38.7969, -75.1538] [Mv: 180, 30, 1, n, n] [Cr: 2, 10, cw, n, n] "
+                        "[E: 38.7968, -75.1535]")
+    assert t.rank == 0 and len(t.confidence) == 4 and all(0.97 < c <= 1 for c in t.confidence)
+
+
+def test_falls_back_past_malformed_and_structurally_invalid_hypotheses():
+    t = translate(("S <p0> Mv south", -0.05), ("S <p0> Tr left <n2> <n0> E <p1>", -0.06), (GOOD, -0.07))
+    assert t.rank == 2 and t.tokens.startswith("[S: 38.7969")
+    assert "output ends" in t.rejected[0] and "preceding move" in t.rejected[1]
+
+
+def test_range_errors_are_final_no_other_reading_is_guessed():
+    # hypothesis 1 says 0 turns (what the operator might have said); hypothesis 2 would "fix" it
+    text = TEXT.replace("2 times", "0 times")
+    with pytest.raises(TranslationError, match="turns 0 must be greater than 0"):
+        translate((GOOD, -0.01), ("S <p0> Mv south <n0> Cr 1 <n2> cw E <p1>", -0.02), text=text)
+
+
+def test_unlikely_alternatives_are_not_taken():
+    with pytest.raises(TranslationError, match="output ends"):
+        translate(("S <p0> Mv south", -0.05), (GOOD, -1.5))
+
+
+def test_reject_token_is_a_refusal():
+    with pytest.raises(TranslationError, match="describes no mission"):
+        translate(("REJECT", -0.01))
+
+
+@pytest.mark.parametrize("text, message", [
+    ("Hello, can you hear me?", "no start position"),
+    ("@@@@ [[[ Tr: Sp: ]]] 42", "no start position"),
+    ("", "empty"),
+    ("   ", "empty"),
+    (None, "expected text"),
+    ("x" * 5000, "characters long"),
+    ("start at N 38° 61.0', W 75° 09.2'", "bad coordinate"),
+])
+def test_refused_before_the_model(text, message):
+    backend = ScriptedBackend((GOOD, -0.01))
+    with pytest.raises(TranslationError, match=message):
+        Translator(backend=backend).translate(text)
+    assert backend.calls == 0
+
+
+def test_confidence_takes_the_weakest_token_of_each_command():
+    conf = command_confidence("S <p0> Mv south <n0> E <p1>".split(), [-0.1, -0.2, -0.0, -2.0, -0.1, -0.0, -0.05, -0.3])
+    assert conf == pytest.approx([0.8187, 0.1353, 0.7408], abs=1e-4)
