@@ -130,29 +130,72 @@ def cmd_corpus(args: argparse.Namespace) -> int:
     return 0
 
 
-SAMPLE_MISSION = ("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1] [Mv: 180, 30, 1, n, n] [Mv: 180, 10, 1, n, n] "
-                  "[Mv: 180, 100, 1, n, n] [Tr: left, 14, 100, n, n] [E: 38.7968, -75.1535]")
+SERVICES = {
+    # name: (module with main(settings), settings class path)
+    "router": ("services.router.node", "RouterSettings"),
+    "translator": ("services.translator.node", "TranslatorSettings"),
+    "planner": ("services.planner.node", "PlannerSettings"),
+    "asr": ("services.asr.node", "ASRSettings"),
+    "recorder": ("services.recorder.node", "RecorderSettings"),
+    "ui": ("services.ui.app", "UISettings"),
+}
+
+
+def _service_module(service: str):
+    import importlib
+
+    module, settings_name = SERVICES[service]
+    mod = importlib.import_module(module)
+    return mod, getattr(mod, settings_name)
+
+
+def cmd_service(args: argparse.Namespace) -> int:
+    import importlib
+
+    from services.settings_cli import build
+    from shared.service import setup_logging
+
+    _, settings_cls = _service_module(args.command)
+    settings = build(settings_cls, args)
+    setup_logging()
+    node = importlib.import_module(SERVICES[args.command][0].replace(".app", ".node"))
+    return node.main(settings)
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    from shared.bus import ZenohBus
+    from shared.replay import replay
+    from shared.service import stop_event
+    from shared.settings import ServiceSettings
+
+    settings = ServiceSettings(**({"connect": args.connect} if args.connect else {}),
+                               **({"vessel": args.vessel} if args.vessel else {}))
+    bus = ZenohBus.open(settings.vessel, settings.connect)
+    try:
+        result = replay(bus, args.file, speed=args.speed, stop=stop_event())
+    finally:
+        bus.close()
+    print(f"replayed {len(result.messages)} messages from {args.file}")
+    if result.damage:
+        print(f"note: {result.damage}; replayed up to there", file=sys.stderr)
+    return 0
+
+
+def cmd_record_info(args: argparse.Namespace) -> int:
+    from shared.recording import summarise
+
+    print(summarise(args.file))
+    return 0
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    """Until the bus services land, `run` plans the paper's first mission and writes its GeoJSON."""
-    from services.planner.exports import to_geojson
-    from services.planner.pipeline import plan_and_check
-    from shared.language import parse_mission
+    from services.launcher import Stack, main as launch
 
-    mission = parse_mission(SAMPLE_MISSION)
-    plan = plan_and_check(mission)
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(to_geojson(mission, plan), encoding="utf-8")
-    s = plan.stats
-    print(f"planned {len(mission.commands)} commands: {s.waypoint_count} waypoints, "
-          f"{s.path_length_m:.0f} m, {s.duration_s / 60:.1f} min; {len(plan.checks)} checks")
-    print(f"wrote {out}")
-    return 1 if plan.has_errors else 0
+    return launch(Stack(endpoint=args.endpoint, vessel=args.vessel, ui_host=args.host, ui_port=args.port,
+                        recordings=Path(args.recordings), translators=args.translator or ["default"]))
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="w2w", description="Word2Wave: plain English to AUV missions.")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -203,14 +246,41 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output")
     p.set_defaults(func=cmd_corpus)
 
-    p = sub.add_parser("run", help="start the system on the embedded default")
-    p.add_argument("--out", default="out/sample-mission.geojson", help="where the sample plan's GeoJSON goes")
+    from services.settings_cli import add_flags
+
+    chosen = (argv if argv is not None else sys.argv[1:])[:1]
+    for service in SERVICES:
+        p = sub.add_parser(service, help=f"run the {service} service")
+        if chosen == [service]:  # importing every service to list its flags would slow every command
+            add_flags(p, _service_module(service)[1])
+        p.set_defaults(func=cmd_service)
+
+    p = sub.add_parser("replay", help="republish a recording onto the bus")
+    p.add_argument("file")
+    p.add_argument("--speed", type=float, default=1.0, help="2 = twice as fast; 0 = as fast as possible")
+    p.add_argument("--connect", help="router endpoint(s), comma-separated (env W2W_CONNECT)")
+    p.add_argument("--vessel", help="vessel namespace (env W2W_VESSEL)")
+    p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("record", help="recordings")
+    rsub = p.add_subparsers(dest="record_command", required=True)
+    p = rsub.add_parser("info", help="summarise a recording (a damaged one is read up to the damage)")
+    p.add_argument("file")
+    p.set_defaults(func=cmd_record_info)
+
+    p = sub.add_parser("run", help="start the whole system on this machine (router, services, UI)")
+    p.add_argument("--endpoint", default="tcp/127.0.0.1:7447", help="the router's endpoint")
+    p.add_argument("--vessel", default="local")
+    p.add_argument("--host", default="127.0.0.1", help="UI address")
+    p.add_argument("--port", type=int, default=8000, help="UI port")
+    p.add_argument("--recordings", default="recordings", help="folder for MCAP recordings")
+    p.add_argument("--translator", action="append", help="a translator instance name (repeat for several)")
     p.set_defaults(func=cmd_run)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args = build_parser(argv).parse_args(argv)
     try:
         return args.func(args)
     except W2WError as exc:

@@ -20,3 +20,5 @@ class TrainConfig:
     threads: int = 2
     eval_examples: int = 600
     bf16: bool = True
+    log_every: int = 100
+    structured_placeholders: bool = True  # give <n0>, <n1>, … related starting embeddings (see train.py)

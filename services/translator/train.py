@@ -95,6 +95,33 @@ def export_ct2(checkpoint: Path) -> Path:
     return target
 
 
+def structure_placeholder_embeddings(model, tok, seed: int) -> None:
+    """Start <nK> (and <pK>) as one shared "a number" vector plus a sinusoid of K.
+
+    The model mostly copies placeholders in order: after <n4> comes <n5>. With unrelated random
+    starting embeddings it must learn that successor relation separately for each K, which kept
+    the loss on a plateau for thousands of steps; with sinusoids the successor is one fixed
+    rotation of the embedding, learnt once for all K.
+    """
+    import torch
+
+    emb = model.get_input_embeddings().weight
+    d = emb.shape[1]
+    g = torch.Generator().manual_seed(seed)
+    freqs = torch.exp(-torch.arange(0, d, 2, dtype=torch.float32) * (torch.log(torch.tensor(200.0)) / d))
+    with torch.no_grad():
+        for prefix, count in (("<n", MAX_NUMBERS), ("<p", 8)):
+            base = torch.randn(d, generator=g)
+            for k in range(count):
+                tid = tok.token_to_id(f"{prefix}{k}>")
+                if tid is None:
+                    continue
+                pe = torch.zeros(d)
+                pe[0::2] = torch.sin(k * freqs)
+                pe[1::2] = torch.cos(k * freqs)
+                emb[tid] = base + 1.5 * pe
+
+
 def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> dict:
     import torch
     from transformers import T5ForConditionalGeneration
@@ -113,6 +140,8 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
     data = [(enc(s), enc(t)) for s, t in train_raw]
 
     model = T5ForConditionalGeneration(model_config(tok.get_vocab_size(), cfg))
+    if cfg.structured_placeholders:
+        structure_placeholder_embeddings(model, tok, cfg.seed)
     n_params = sum(p.numel() for p in model.parameters())
     log(f"model: {n_params / 1e6:.2f} M parameters")
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=0.01)
@@ -140,9 +169,9 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
             step += 1
             seen += len(x)
             losses.append(loss.item())
-            if step % 100 == 0:
+            if step % cfg.log_every == 0:
                 el = time.time() - start
-                log(f"step {step} epoch {epoch} loss {sum(losses[-100:]) / 100:.4f} {seen / el:.0f} ex/s {el / 60:.1f} min")
+                log(f"step {step} epoch {epoch} loss {sum(losses[-cfg.log_every:]) / cfg.log_every:.4f} {seen / el:.0f} ex/s {el / 60:.1f} min")
             if time.time() >= deadline or step >= est_total:
                 done = True
                 break

@@ -1,0 +1,1 @@
+"""Speech service: audio chunks in, partial and final transcripts out."""

@@ -1,0 +1,162 @@
+"""``w2w run``: the whole system as plain processes on one machine, started in order, each one
+waited for on the bus (liveliness), all stopped cleanly on Ctrl-C.
+
+Every service runs the same command here as in ``docker-compose.yml`` (``w2w <service>``), with
+its settings in ``W2W_*`` environment variables.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+import subprocess
+import sys
+import threading
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from shared.bus import ZenohBus
+from shared.language import W2WError
+from services.router.node import READY_LINE
+
+log = logging.getLogger("w2w.launcher")
+
+# The command of each service, exactly as compose runs it (entrypoint `w2w`).
+SERVICE_COMMANDS: dict[str, list[str]] = {
+    "router": ["router"],
+    "translator": ["translator"],
+    "planner": ["planner"],
+    "asr": ["asr"],
+    "recorder": ["recorder"],
+    "ui": ["ui"],
+}
+START_ORDER = ["router", "recorder", "translator", "planner", "asr", "ui"]
+
+
+class LaunchError(W2WError):
+    """A service that did not come up."""
+
+
+@dataclass
+class Stack:
+    endpoint: str = "tcp/127.0.0.1:7447"
+    vessel: str = "local"
+    ui_host: str = "127.0.0.1"
+    ui_port: int = 8000
+    recordings: Path = Path("recordings")
+    translators: list[str] = field(default_factory=lambda: ["default"])
+    extra_env: dict[str, str] = field(default_factory=dict)
+
+    def env_for(self, service: str, name: str | None = None) -> dict[str, str]:
+        env = {"W2W_VESSEL": self.vessel, "W2W_CONNECT": self.endpoint, **self.extra_env}
+        if service == "router":
+            env = {"W2W_ROUTER_LISTEN": self.endpoint}
+        elif service == "ui":
+            env.update(W2W_HOST=self.ui_host, W2W_PORT=str(self.ui_port), W2W_NAME="ui")
+        elif service == "recorder":
+            env.update(W2W_DIR=str(self.recordings), W2W_NAME="recorder")
+        else:
+            env["W2W_NAME"] = name or "default"
+        return env
+
+    def processes(self) -> list[tuple[str, str, list[str], dict[str, str]]]:
+        """(service, instance name, argv, env) in start order."""
+        out = []
+        for service in START_ORDER:
+            names = self.translators if service == "translator" else [service if service in ("ui", "recorder") else "default"]
+            for name in names:
+                argv = [sys.executable, "-m", "services.cli", *SERVICE_COMMANDS[service]]
+                out.append((service, name, argv, self.env_for(service, name)))
+        return out
+
+
+class Launcher:
+    def __init__(self, stack: Stack, start_timeout_s: float = 60.0) -> None:
+        self.stack = stack
+        self.timeout = start_timeout_s
+        self.children: list[tuple[str, subprocess.Popen]] = []
+        self.bus: ZenohBus | None = None
+
+    def _spawn(self, service: str, name: str, argv: list[str], env: dict[str, str], **kw) -> subprocess.Popen:
+        full_env = {**os.environ, **env, "PYTHONUNBUFFERED": "1"}
+        proc = subprocess.Popen(argv, env=full_env, cwd=Path(__file__).resolve().parents[1], **kw)
+        self.children.append((f"{service}/{name}", proc))
+        return proc
+
+    def _wait_router(self, proc: subprocess.Popen) -> None:
+        ready = threading.Event()
+
+        def watch() -> None:
+            for line in proc.stdout:
+                sys.stdout.write(line)
+                if line.startswith(READY_LINE):
+                    ready.set()
+
+        threading.Thread(target=watch, daemon=True).start()
+        if not ready.wait(self.timeout) or proc.poll() is not None:
+            raise LaunchError(f"the router did not start on {self.stack.endpoint} (exit code {proc.poll()})")
+
+    def start(self) -> None:
+        alive: dict[str, threading.Event] = {}
+        for service, name, argv, env in self.stack.processes():
+            if service == "router":
+                proc = self._spawn(service, name, argv, env, stdout=subprocess.PIPE, text=True)
+                self._wait_router(proc)
+                self.bus = ZenohBus.open(self.stack.vessel, [self.stack.endpoint])
+                self.bus.watch_alive(self.bus.keys.alive(), lambda key, up: up and alive.setdefault(
+                    "/".join(key.split("/")[3:]), threading.Event()).set())
+                continue
+            key = f"{service}/{name}"
+            alive.setdefault(key, threading.Event())
+            proc = self._spawn(service, name, argv, env)
+            log.info("started %s (pid %d)", key, proc.pid)
+        for key, ev in alive.items():
+            if not ev.wait(self.timeout):
+                dead = [k for k, p in self.children if p.poll() is not None]
+                raise LaunchError(f"{key} did not come up within {self.timeout:g} s"
+                                  + (f"; exited: {', '.join(dead)}" if dead else ""))
+        print(f"Word2Wave is up: UI on http://{self.stack.ui_host}:{self.stack.ui_port}, "
+              f"recordings in {self.stack.recordings}/, router {self.stack.endpoint}. Ctrl-C stops everything.",
+              flush=True)
+
+    def wait(self, stop: threading.Event) -> int:
+        """Until Ctrl-C, or until a service dies (then everything stops: a half system misleads)."""
+        while not stop.wait(0.5):
+            for key, proc in self.children:
+                if proc.poll() is not None:
+                    log.error("%s exited with code %s: stopping the system", key, proc.returncode)
+                    return 1
+        return 0
+
+    def stop(self, grace_s: float = 10.0) -> None:
+        if self.bus is not None:
+            self.bus.close()
+            self.bus = None
+        for key, proc in reversed(self.children):
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGTERM)
+        for key, proc in reversed(self.children):
+            try:
+                proc.wait(grace_s)
+            except subprocess.TimeoutExpired:
+                log.warning("%s did not stop in %g s: killed", key, grace_s)
+                proc.kill()
+                proc.wait()
+        self.children = []
+
+
+def main(stack: Stack) -> int:
+    from shared.service import setup_logging, stop_event
+
+    setup_logging()
+    stop = stop_event()
+    launcher = Launcher(stack)
+    try:
+        launcher.start()
+        return launcher.wait(stop)
+    except LaunchError as exc:
+        log.error("%s", exc)
+        return 1
+    finally:
+        launcher.stop()

@@ -1,0 +1,1 @@
+"""Operator UI service: the HTTP/WebSocket API bridging browsers and the bus."""

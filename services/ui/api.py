@@ -1,0 +1,56 @@
+"""Request and response bodies of the HTTP API (the bus messages are reused as they are)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from shared.messages import Draft
+from shared.plan import Plan
+
+
+class _Body(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class TranslateBody(_Body):
+    text: str = Field(min_length=1, max_length=4000)
+    translator: str | None = Field(default=None, description="a translator's name; any live one when absent")
+    author: str = Field(default="operator", min_length=1, max_length=100)
+
+
+class PlanBody(_Body):
+    tokens: str = Field(min_length=1, max_length=20_000)
+    author: str = Field(default="operator", min_length=1, max_length=100)
+    text: str | None = Field(default=None, max_length=4000)
+
+
+class ApproveBody(_Body):
+    version: int = Field(ge=1)
+    author: str = Field(default="operator", min_length=1, max_length=100)
+
+
+class TranslateResponse(BaseModel):
+    tokens: str
+    plan: Plan
+    draft: Draft
+    translator: str
+    confidence: list[float]
+
+
+class ServiceInfo(BaseModel):
+    service: str
+    name: str
+    state: str
+    detail: str = ""
+    model: str | None = None
+    device: str | None = None
+
+
+class Health(BaseModel):
+    status: str
+    vessel: str
+    services: list[ServiceInfo]
+
+
+class ErrorBody(BaseModel):
+    detail: str

@@ -1,0 +1,370 @@
+"""The one bus wrapper every service uses: publish, subscribe, query/reply, liveliness.
+
+`ZenohBus` runs on a real Zenoh session; `MemoryBus` is an in-process transport with the same
+behaviour for unit tests of node wiring. Both decode with the shared codec: a malformed message
+is logged and dropped (subscribers) or answered with an error (queryables); it never kills the
+service.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import json
+import logging
+import threading
+import time
+from dataclasses import dataclass
+from typing import Callable, TypeVar
+
+from shared.codec import CodecError, decode, encode
+from shared.keys import Keys
+from shared.language import W2WError
+from shared.messages import Message
+
+log = logging.getLogger("w2w.bus")
+M = TypeVar("M", bound=Message)
+R = TypeVar("R", bound=Message)
+
+
+class BusError(W2WError):
+    """A request that got no usable answer (no replier, timeout, an error reply)."""
+
+
+class NoReplier(BusError):
+    """Nobody is serving that key right now."""
+
+
+@dataclass
+class RawSample:
+    key: str
+    data: bytes
+    encoding: str
+    timestamp_ns: int
+
+
+class Bus:
+    """Transport-independent part: typed decoding, error handling, query tracing."""
+
+    def __init__(self, vessel: str) -> None:
+        self.keys = Keys(vessel)
+        self._lock = threading.Lock()
+        self.dropped = 0  # malformed messages seen and dropped
+
+    # -- to be provided by a transport ------------------------------------------------
+    def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
+        raise NotImplementedError
+
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]):
+        raise NotImplementedError
+
+    def _serve_raw(self, key: str, handler: Callable[[str, bytes, str], tuple[bytes, str]]):
+        raise NotImplementedError
+
+    def _get_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
+        raise NotImplementedError
+
+    def declare_alive(self, key: str):
+        raise NotImplementedError
+
+    def alive(self, pattern: str) -> list[str]:
+        raise NotImplementedError
+
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]):
+        raise NotImplementedError
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+    # -- typed API ----------------------------------------------------------------------
+    def publish(self, key: str, msg: Message) -> None:
+        data, enc = encode(msg)
+        self.publish_raw(key, data, enc)
+
+    def subscribe(self, key: str, cls: type[M], callback: Callable[[str, M], None]):
+        def on_sample(s: RawSample) -> None:
+            try:
+                msg = decode(s.data, s.encoding, cls)
+            except CodecError as exc:
+                self.dropped += 1
+                log.warning("dropped a message on %s: %s", s.key, exc)
+                return
+            try:
+                callback(s.key, msg)
+            except Exception:  # a subscriber's bug must not take the session's thread down
+                log.exception("subscriber of %s failed on a %s", key, cls.SCHEMA)
+
+        return self.subscribe_raw(key, on_sample)
+
+    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message]):
+        """Answer queries on ``key``. The request and the reply are also published on the
+        trace keys so that a recording holds the whole exchange."""
+
+        def on_query(qkey: str, data: bytes, enc: str) -> tuple[bytes, str]:
+            req = decode(data, enc, req_cls)  # CodecError becomes an error reply
+            reply = handler(qkey, req)
+            out = encode(reply)
+            try:
+                self.publish(self.keys.trace(qkey, "request"), req)
+                self.publish_raw(self.keys.trace(qkey, "reply"), *out)
+            except Exception:  # tracing is best effort; the reply matters more
+                log.exception("could not trace a query on %s", qkey)
+            return out
+
+        return self._serve_raw(key, on_query)
+
+    def request(self, key: str, msg: Message, reply_cls: type[R], timeout_s: float = 5.0) -> list[tuple[str, R]]:
+        """Every reply to a query, decoded; raises NoReplier when nobody answered."""
+        data, enc = encode(msg)
+        raw = self._get_raw(key, data, enc, timeout_s)
+        if not raw:
+            raise NoReplier(f"no service answered on {key} within {timeout_s:g} s")
+        replies, errors = [], []
+        for rkey, rdata, renc, ok in raw:
+            if not ok:
+                errors.append(rdata.decode(errors="replace"))
+                continue
+            try:
+                replies.append((rkey, decode(rdata, renc, reply_cls)))
+            except CodecError as exc:
+                errors.append(f"{rkey}: {exc}")
+        if not replies:
+            raise BusError(errors[0] if errors else f"no usable reply on {key}")
+        return replies
+
+    def request_one(self, key: str, msg: Message, reply_cls: type[R], timeout_s: float = 5.0) -> R:
+        return self.request(key, msg, reply_cls, timeout_s)[0][1]
+
+
+# ---------------------------------------------------------------------------------------
+# Zenoh
+# ---------------------------------------------------------------------------------------
+
+
+def zenoh_config(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None):
+    import zenoh
+
+    if mode not in ("client", "peer", "router"):
+        raise ValueError(f"zenoh mode must be client, peer or router, not {mode!r}")
+    cfg = zenoh.Config()
+    cfg.insert_json5("mode", json.dumps(mode))
+    cfg.insert_json5("connect/endpoints", json.dumps(connect or []))
+    cfg.insert_json5("listen/endpoints", json.dumps(listen or []))
+    # Services find the router by its endpoint, never by multicast: two stacks on one host
+    # (tests, vessels sharing a LAN) must not join each other by accident.
+    cfg.insert_json5("scouting/multicast/enabled", "false")
+    return cfg
+
+
+class ZenohBus(Bus):
+    def __init__(self, vessel: str, session) -> None:
+        super().__init__(vessel)
+        self.session = session
+        self._entities: list = []
+        self._publishers: dict[str, object] = {}
+
+    @classmethod
+    def open(cls, vessel: str, connect: list[str], mode: str = "client", listen: list[str] | None = None) -> "ZenohBus":
+        import zenoh
+
+        return cls(vessel, zenoh.open(zenoh_config(mode, connect, listen)))
+
+    def _keep(self, entity):
+        with self._lock:
+            self._entities.append(entity)
+        return entity
+
+    def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
+        import zenoh
+
+        with self._lock:
+            pub = self._publishers.get(key)
+            if pub is None:
+                pub = self.session.declare_publisher(key)
+                self._publishers[key] = pub
+        pub.put(data, encoding=zenoh.Encoding(encoding))
+
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]):
+        def on_sample(sample) -> None:
+            ts = sample.timestamp
+            stamp = ts.get_time().timestamp() if ts is not None else time.time()
+            callback(RawSample(str(sample.key_expr), sample.payload.to_bytes(), str(sample.encoding), int(stamp * 1e9)))
+
+        return self._keep(self.session.declare_subscriber(key, on_sample))
+
+    def _serve_raw(self, key: str, handler):
+        import zenoh
+
+        # Replies carry the queryable's own key, so a caller asking "translate/*" learns who answered.
+        reply_key = key if "*" not in key else None
+
+        def on_query(query) -> None:
+            qkey = reply_key or str(query.key_expr)
+            data = query.payload.to_bytes() if query.payload is not None else b""
+            enc = str(query.encoding) if query.encoding is not None else ""
+            try:
+                out, out_enc = handler(qkey, data, enc)
+            except W2WError as exc:
+                query.reply_err(str(exc))
+                return
+            except Exception as exc:  # the service answers and lives on
+                log.exception("handler for %s failed", qkey)
+                query.reply_err(f"internal error in the service: {type(exc).__name__}")
+                return
+            query.reply(qkey, out, encoding=zenoh.Encoding(out_enc))
+
+        return self._keep(self.session.declare_queryable(key, on_query))
+
+    def _get_raw(self, key, data, encoding, timeout_s):
+        import zenoh
+
+        out = []
+        replies = self.session.get(key, payload=data, encoding=zenoh.Encoding(encoding), timeout=timeout_s,
+                                   target=zenoh.QueryTarget.ALL)
+        for reply in replies:
+            if reply.ok is not None:
+                s = reply.ok
+                out.append((str(s.key_expr), s.payload.to_bytes(), str(s.encoding), True))
+            else:
+                out.append(("", reply.err.payload.to_bytes(), str(reply.err.encoding), False))
+        return out
+
+    def declare_alive(self, key: str):
+        return self._keep(self.session.liveliness().declare_token(key))
+
+    def alive(self, pattern: str) -> list[str]:
+        return sorted(str(r.ok.key_expr) for r in self.session.liveliness().get(pattern, timeout=2.0) if r.ok is not None)
+
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]):
+        import zenoh
+
+        def on_sample(sample) -> None:
+            callback(str(sample.key_expr), sample.kind == zenoh.SampleKind.PUT)
+
+        return self._keep(self.session.liveliness().declare_subscriber(pattern, on_sample, history=True))
+
+    def close(self) -> None:
+        with self._lock:
+            entities = self._entities + list(self._publishers.values())
+            self._entities, self._publishers = [], {}
+        for e in reversed(entities):
+            try:
+                e.undeclare()
+            except Exception:  # already gone with a closing session: nothing left to release
+                log.debug("undeclare failed", exc_info=True)
+        if not self.session.is_closed():
+            self.session.close()
+
+
+# ---------------------------------------------------------------------------------------
+# In-memory transport for unit tests
+# ---------------------------------------------------------------------------------------
+
+
+def key_matches(pattern: str, key: str) -> bool:
+    """Zenoh's key-expression matching for the forms this project uses (``*`` and ``**``)."""
+    p, k = pattern.split("/"), key.split("/")
+
+    def go(i: int, j: int) -> bool:
+        if i == len(p):
+            return j == len(k)
+        if p[i] == "**":
+            return any(go(i + 1, jj) for jj in range(j, len(k) + 1))
+        return j < len(k) and fnmatch.fnmatchcase(k[j], p[i].replace("[", "[[]")) and go(i + 1, j + 1)
+
+    return go(0, 0)
+
+
+class _Handle:
+    def __init__(self, remove: Callable[[], None]) -> None:
+        self._remove = remove
+
+    def undeclare(self) -> None:
+        self._remove()
+
+
+class MemoryHub:
+    """What a router is to Zenoh sessions: MemoryBus instances on one hub see each other."""
+
+    def __init__(self) -> None:
+        self.subs: list[tuple[str, Callable]] = []
+        self.queryables: list[tuple[str, Callable]] = []
+        self.tokens: list[str] = []
+        self.watchers: list[tuple[str, Callable]] = []
+        self.lock = threading.RLock()
+
+
+class MemoryBus(Bus):
+    def __init__(self, vessel: str, hub: MemoryHub | None = None) -> None:
+        super().__init__(vessel)
+        self.hub = hub or MemoryHub()
+        self._mine: list[_Handle] = []
+
+    def _add(self, registry: list, item) -> _Handle:
+        with self.hub.lock:
+            registry.append(item)
+
+        def remove() -> None:
+            with self.hub.lock:
+                if item in registry:
+                    registry.remove(item)
+
+        h = _Handle(remove)
+        self._mine.append(h)
+        return h
+
+    def publish_raw(self, key, data, encoding):
+        with self.hub.lock:
+            targets = [cb for pat, cb in self.hub.subs if key_matches(pat, key)]
+        for cb in targets:
+            cb(RawSample(key, data, encoding, time.time_ns()))
+
+    def subscribe_raw(self, key, callback):
+        return self._add(self.hub.subs, (key, callback))
+
+    def _serve_raw(self, key, handler):
+        return self._add(self.hub.queryables, (key, handler))
+
+    def _get_raw(self, key, data, encoding, timeout_s):
+        with self.hub.lock:
+            targets = [(pat, h) for pat, h in self.hub.queryables if key_matches(key, pat) or key_matches(pat, key)]
+        out = []
+        for pat, h in targets:
+            qkey = key if "*" not in key else pat
+            try:
+                rdata, renc = h(qkey, data, encoding)
+                out.append((qkey, rdata, renc, True))
+            except W2WError as exc:
+                out.append(("", str(exc).encode(), "text/plain", False))
+        return out
+
+    def declare_alive(self, key):
+        with self.hub.lock:
+            watchers = [cb for pat, cb in self.hub.watchers if key_matches(pat, key)]
+        handle = self._add(self.hub.tokens, key)
+        for cb in watchers:
+            cb(key, True)
+        original = handle._remove
+
+        def remove() -> None:
+            original()
+            with self.hub.lock:
+                gone = [cb for pat, cb in self.hub.watchers if key_matches(pat, key)]
+            for cb in gone:
+                cb(key, False)
+
+        handle._remove = remove
+        return handle
+
+    def alive(self, pattern):
+        with self.hub.lock:
+            return sorted(k for k in self.hub.tokens if key_matches(pattern, k))
+
+    def watch_alive(self, pattern, callback):
+        for k in self.alive(pattern):
+            callback(k, True)
+        return self._add(self.hub.watchers, (pattern, callback))
+
+    def close(self) -> None:
+        for h in reversed(self._mine):
+            h.undeclare()
+        self._mine = []

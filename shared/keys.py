@@ -1,0 +1,79 @@
+"""Key expressions, namespaced by vessel so several vessels can share one router."""
+
+from __future__ import annotations
+
+import re
+
+ROOT = "w2w"
+_NAME = re.compile(r"^[A-Za-z0-9_.-]{1,64}$")
+
+
+class BadKeyName(ValueError):
+    """A vessel, service or stream name that cannot be part of a key expression."""
+
+
+def check_name(value: str, what: str = "name") -> str:
+    if not isinstance(value, str) or not _NAME.match(value):
+        raise BadKeyName(f"{what} {value!r} must be 1–64 letters, digits, '.', '_' or '-'")
+    return value
+
+
+class Keys:
+    """All keys of one vessel. Services build keys here and nowhere else."""
+
+    def __init__(self, vessel: str) -> None:
+        self.vessel = check_name(vessel, "vessel")
+        self.base = f"{ROOT}/{self.vessel}"
+
+    # publications
+    def audio(self, stream: str = "*") -> str:
+        return f"{self.base}/asr/audio/{stream}"
+
+    def transcript(self, stream: str = "*") -> str:
+        return f"{self.base}/asr/transcript/{stream}"
+
+    @property
+    def draft(self) -> str:
+        return f"{self.base}/planner/draft/current"
+
+    @property
+    def upload_status(self) -> str:
+        return f"{self.base}/vehicle/upload"
+
+    def status(self, service: str = "*", name: str = "*") -> str:
+        return f"{self.base}/status/{service}/{name}"
+
+    # queries
+    def translate(self, name: str = "*") -> str:
+        return f"{self.base}/translate/{name}"
+
+    @property
+    def plan(self) -> str:
+        return f"{self.base}/planner/plan"
+
+    @property
+    def approve(self) -> str:
+        return f"{self.base}/planner/approve"
+
+    @property
+    def draft_query(self) -> str:
+        return f"{self.base}/planner/draft/get"
+
+    def trace(self, query_key: str, part: str) -> str:
+        """Where a served query and its reply are published, so the recorder sees them."""
+        return f"{self.base}/trace/{query_key[len(self.base) + 1:]}/{part}"
+
+    # liveliness
+    def alive(self, service: str = "*", name: str = "*") -> str:
+        return f"{self.base}/alive/{service}/{name}"
+
+    @staticmethod
+    def parse_alive(key: str) -> tuple[str, str, str]:
+        """(vessel, service, name) of a liveliness key."""
+        parts = key.split("/")
+        if len(parts) != 5 or parts[0] != ROOT or parts[2] != "alive":
+            raise BadKeyName(f"not a liveliness key: {key}")
+        return parts[1], parts[3], parts[4]
+
+
+EVERYTHING = f"{ROOT}/**"

@@ -1,0 +1,136 @@
+"""Every message on the bus, defined once: a pydantic model with a versioned schema name.
+
+The bus codec, the MCAP recorder (JSON Schema per channel), the HTTP API and the UI all derive
+from these classes; no service defines its own wire format. Key expressions live in `keys.py`.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import ClassVar, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from shared.language.validate import Issue
+from shared.plan import Plan
+
+
+def now_s() -> float:
+    return time.time()
+
+
+class Message(BaseModel):
+    """Base of every bus message. ``SCHEMA`` names the type and its version on the wire."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    SCHEMA: ClassVar[str]
+
+
+class AudioChunk(Message):
+    SCHEMA: ClassVar[str] = "w2w/asr/v1/AudioChunk"
+    stream_id: str = Field(min_length=1, max_length=100)
+    seq: int = Field(ge=0)
+    sample_rate_hz: int = Field(gt=0, le=192_000)
+    channels: int = Field(default=1, ge=1, le=8)
+    pcm_b64: str = Field(description="signed 16-bit little-endian PCM, base64")
+    final: bool = Field(default=False, description="the operator stopped talking: flush a final transcript")
+
+
+class Transcript(Message):
+    SCHEMA: ClassVar[str] = "w2w/asr/v1/Transcript"
+    stream_id: str
+    text: str
+    final: bool
+    start_s: float = 0.0
+    end_s: float = 0.0
+    engine: str = ""
+
+
+class TranslateRequest(Message):
+    SCHEMA: ClassVar[str] = "w2w/translate/v1/TranslateRequest"
+    text: str = Field(max_length=4000)
+    request_id: str = ""
+
+
+class TranslateResult(Message):
+    SCHEMA: ClassVar[str] = "w2w/translate/v1/TranslateResult"
+    request_id: str = ""
+    translator: str
+    model: str
+    tokens: str | None = None
+    error: str | None = None
+    confidence: list[float] = Field(default_factory=list)
+    latency_ms: float = 0.0
+
+
+class PlanRequest(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/PlanRequest"
+    tokens: str = Field(max_length=20_000)
+    author: str = Field(default="operator", max_length=100)
+    text: str | None = Field(default=None, description="the operator's words, when the tokens came from a translation")
+
+
+class Draft(Message):
+    """The current mission draft of a vessel: what every operator's screen shows."""
+
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/Draft"
+    vessel: str
+    version: int = Field(ge=0)
+    tokens: str
+    text: str | None = None
+    author: str
+    changed_at_s: float = Field(default_factory=now_s)
+    plan: Plan | None = None
+    approved: bool = False
+    approved_by: str | None = None
+
+
+class PlanReply(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/PlanReply"
+    draft: Draft | None = None
+    error: str | None = None
+
+
+class ApproveRequest(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ApproveRequest"
+    version: int = Field(ge=0)
+    author: str = Field(default="operator", max_length=100)
+
+
+class ApproveReply(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ApproveReply"
+    approved: bool
+    version: int
+    error: str | None = None
+    blocking: list[Issue] = Field(default_factory=list)
+
+
+class DraftQuery(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/DraftQuery"
+    version: int | None = Field(default=None, description="a past version; the current one when absent")
+
+
+class UploadStatus(Message):
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/UploadStatus"
+    version: int
+    state: Literal["pending", "uploading", "verifying", "done", "failed"]
+    progress: float = Field(default=0.0, ge=0, le=1)
+    message: str = ""
+
+
+class ServiceStatus(Message):
+    SCHEMA: ClassVar[str] = "w2w/service/v1/ServiceStatus"
+    service: str
+    name: str
+    state: Literal["starting", "ready", "degraded", "no_model", "stopping"]
+    detail: str = ""
+    model: str | None = None
+    device: str | None = None
+    at_s: float = Field(default_factory=now_s)
+
+
+MESSAGE_TYPES: dict[str, type[Message]] = {
+    cls.SCHEMA: cls
+    for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, Draft, PlanReply,
+                ApproveRequest, ApproveReply, DraftQuery, UploadStatus, ServiceStatus)
+}

@@ -1,0 +1,56 @@
+"""Running a service: open the bus, wire it, announce it, wait for a stop signal, clean up."""
+
+from __future__ import annotations
+
+import logging
+import signal
+import threading
+import time
+from typing import Callable
+
+from shared.bus import Bus, ZenohBus
+from shared.messages import ServiceStatus
+from shared.settings import ServiceSettings
+
+log = logging.getLogger("w2w.service")
+
+
+def setup_logging(level: str = "INFO") -> None:
+    logging.basicConfig(level=level, format="%(asctime)s %(name)s %(levelname)s %(message)s")
+
+
+def stop_event() -> threading.Event:
+    """Set on SIGINT or SIGTERM, so every service stops the same way under a launcher or compose."""
+    ev = threading.Event()
+
+    def handler(signum, frame) -> None:
+        ev.set()
+
+    signal.signal(signal.SIGINT, handler)
+    signal.signal(signal.SIGTERM, handler)
+    return ev
+
+
+def announce(bus: Bus, service: str, name: str, status: ServiceStatus):
+    """Publish the status and hold the liveliness token that says the service is up."""
+    bus.publish(bus.keys.status(service, name), status)
+    return bus.declare_alive(bus.keys.alive(service, name))
+
+
+def run_service(service: str, settings: ServiceSettings,
+                wire: Callable[[Bus], ServiceStatus], stop: threading.Event | None = None,
+                bus: Bus | None = None) -> int:
+    """Wire the service onto a bus, then hold it until stopped. ``wire`` returns the status to
+    announce; it is called before the liveliness token exists, so nobody sees a half-wired service."""
+    stop = stop or stop_event()
+    bus = bus or ZenohBus.open(settings.vessel, settings.connect)
+    try:
+        status = wire(bus)
+        announce(bus, service, settings.name, status)
+        log.info("%s %s ready on vessel %s via %s", service, settings.name, settings.vessel, settings.connect)
+        stop.wait()
+        bus.publish(bus.keys.status(service, settings.name),
+                    status.model_copy(update={"state": "stopping", "at_s": time.time()}))
+    finally:
+        bus.close()
+    return 0

@@ -1,0 +1,56 @@
+"""Settings every service shares, from flags and ``W2W_*`` environment variables.
+
+Bad values are refused at start with the variable's name, never discovered later.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Annotated
+
+from pydantic import Field, field_validator
+from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
+
+from shared.keys import check_name
+
+DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
+_ENDPOINT = re.compile(r"^(tcp|udp|tls|quic|ws|unixsock-stream)/[^\s]+$")
+
+
+def check_endpoint(value: str) -> str:
+    if not _ENDPOINT.match(value):
+        raise ValueError(f"{value!r} is not a Zenoh endpoint such as tcp/127.0.0.1:7447")
+    if value.split("/", 1)[0] in ("tcp", "udp", "tls", "quic", "ws"):
+        host_port = value.split("/", 1)[1].split("#", 1)[0]
+        port = host_port.rsplit(":", 1)[-1] if ":" in host_port else ""
+        if not port.isdigit() or not 0 < int(port) < 65536:
+            raise ValueError(f"{value!r} has no valid port")
+    return value
+
+
+class ServiceSettings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="W2W_", extra="forbid")
+
+    vessel: str = Field(default="local", description="namespace of this vessel's keys")
+    connect: Annotated[list[str], NoDecode] = Field(default_factory=lambda: [DEFAULT_ENDPOINT],
+                                                    description="router endpoints, comma-separated")
+    name: str = Field(default="default", description="this instance's name among services of its kind")
+
+    @field_validator("vessel", "name")
+    @classmethod
+    def _names(cls, v: str) -> str:
+        return check_name(v)
+
+    @field_validator("connect", mode="before")
+    @classmethod
+    def _split(cls, v):
+        if isinstance(v, str):
+            v = [p.strip() for p in v.split(",") if p.strip()]
+        return v
+
+    @field_validator("connect")
+    @classmethod
+    def _endpoints(cls, v: list[str]) -> list[str]:
+        if not v:
+            raise ValueError("at least one router endpoint is needed")
+        return [check_endpoint(e) for e in v]

@@ -1,0 +1,115 @@
+"""The UI's HTTP/WebSocket API against the real planner wiring on the in-memory bus, with a
+scripted translator (the real one is exercised by the integration tests)."""
+
+import pytest
+from fastapi.testclient import TestClient
+
+from services.planner.node import PlannerSettings
+from services.planner.node import wire as wire_planner
+from services.translator.backends import Hypothesis
+from services.translator.service import handle_translate
+from services.translator.translate import Translator
+from services.ui.app import UISettings, create_app
+from shared.bus import MemoryBus, MemoryHub
+from shared.messages import TranslateRequest
+from shared.service import announce
+from tests.conftest import PAPER_1
+
+TEXT = "start at 38.7969 N, 75.1538 W move south 30 m end at 38.7968 N, 75.1535 W"
+
+
+class OneAnswer:
+    name, device = "scripted", "cpu"
+
+    def nbest(self, words, n, max_len):
+        return [Hypothesis("S <p0> Mv south <n0> E <p1>".split(), -0.01)]
+
+    def token_logprobs(self, words, target):
+        return [-0.01] * (len(target) + 1)
+
+
+@pytest.fixture
+def system():
+    hub = MemoryHub()
+    planner_bus, translator_bus, ui_bus = MemoryBus("v", hub), MemoryBus("v", hub), MemoryBus("v", hub)
+    announce(planner_bus, "planner", "default", wire_planner(planner_bus, PlannerSettings(vessel="v")))
+    translator = Translator(backend=OneAnswer())
+    translator_bus.serve(translator_bus.keys.translate("alpha"), TranslateRequest,
+                         lambda k, r: handle_translate(translator, "alpha", r))
+    token = translator_bus.declare_alive(translator_bus.keys.alive("translator", "alpha"))
+    app = create_app(UISettings(vessel="v"), bus=ui_bus)
+    with TestClient(app) as client:
+        yield client, token
+    for b in (planner_bus, translator_bus, ui_bus):
+        b.close()
+
+
+def test_translate_gives_tokens_and_plan(system):
+    client, _ = system
+    r = client.post("/api/translate", json={"text": TEXT, "author": "ana"})
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["tokens"] == "[S: 38.7969, -75.1538] [Mv: 180, 30, 1, n, n] [E: 38.7968, -75.1535]"
+    assert body["plan"]["stats"]["waypoint_count"] == 3 and body["translator"] == "alpha"
+    assert body["draft"]["version"] == 1 and body["draft"]["author"] == "ana" and body["draft"]["text"] == TEXT
+
+
+def test_translate_errors(system):
+    client, token = system
+    r = client.post("/api/translate", json={"text": "hello there"})
+    assert r.status_code == 422 and "no start position" in r.json()["detail"]
+    r = client.post("/api/translate", json={"text": TEXT, "translator": "beta"})
+    assert r.status_code == 503 and "'beta' is not running (running: alpha)" in r.json()["detail"]
+    r = client.post("/api/translate", json={"text": TEXT, "translator": "../x"})
+    assert r.status_code == 422
+    r = client.post("/api/translate", json={"txt": TEXT})
+    assert r.status_code == 422
+    token.undeclare()
+    r = client.post("/api/translate", json={"text": TEXT})
+    assert r.status_code == 503 and r.json()["detail"] == "no translator is running"
+
+
+def test_plan_draft_approve_and_websocket(system):
+    client, _ = system
+    with client.websocket_connect("/api/ws") as ws:
+        first = ws.receive_json()
+        assert first["type"] == "services"
+        assert {(s["service"], s["name"]) for s in first["data"]} >= {("planner", "default"), ("translator", "alpha")}
+        r = client.post("/api/plan", json={"tokens": PAPER_1, "author": "bo"})
+        assert r.status_code == 200 and r.json()["version"] == 1
+        event = ws.receive_json()
+        while event["type"] != "draft":
+            event = ws.receive_json()
+        assert event["data"]["tokens"] == PAPER_1 and event["data"]["author"] == "bo"
+    assert client.get("/api/draft").json()["version"] == 1
+    bad = client.post("/api/plan", json={"tokens": "[S: 38.8, -75.1] [Az: d, 400] [E: 38.8, -75.1]"})
+    assert bad.status_code == 200 and bad.json()["version"] == 2
+    r = client.post("/api/approve", json={"version": 2, "author": "cy"})
+    assert r.status_code == 409 and r.json()["blocking"][0]["code"] == "VEHICLE_MAX_DEPTH"
+    r = client.post("/api/approve", json={"version": 1})
+    assert r.status_code == 409 and "not the current draft" in r.json()["error"]
+    client.post("/api/plan", json={"tokens": PAPER_1, "author": "bo"})  # undo: back to the good mission
+    r = client.post("/api/approve", json={"version": 3, "author": "cy"})
+    assert r.status_code == 200 and r.json()["approved"] is True
+    d = client.get("/api/draft").json()
+    assert d["approved"] is True and d["approved_by"] == "cy"
+    assert client.get("/api/draft", params={"version": 2}).json()["tokens"].startswith("[S: 38.8")
+    assert client.get("/api/draft", params={"version": 9}).status_code == 404
+
+
+def test_bad_tokens_and_bodies(system):
+    client, _ = system
+    r = client.post("/api/plan", json={"tokens": "[S: 1"})
+    assert r.status_code == 422 and "do not parse" in r.json()["detail"]
+    assert client.post("/api/plan", content=b"not json", headers={"content-type": "application/json"}).status_code == 422
+    assert client.post("/api/approve", json={"version": 0}).status_code == 422
+    assert client.post("/api/translate", json={"text": "x" * 5000}).status_code == 422
+
+
+def test_health_and_openapi(system):
+    client, _ = system
+    h = client.get("/api/health").json()
+    assert h["status"] == "ok" and h["vessel"] == "v"
+    assert {"planner", "translator", "ui"} <= {s["service"] for s in h["services"]}
+    paths = client.get("/openapi.json").json()["paths"]
+    assert {"/api/translate", "/api/plan", "/api/draft", "/api/approve", "/api/health"} <= set(paths)
