@@ -181,6 +181,21 @@ def cmd_replay(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_alive(args: argparse.Namespace) -> int:
+    """Exit 0 when the service holds its liveliness token: the containers' health check."""
+    from shared.bus import ZenohBus
+    from shared.settings import ServiceSettings
+
+    settings = ServiceSettings(**({"connect": args.connect} if args.connect else {}))
+    bus = ZenohBus.open(settings.vessel, settings.connect)
+    try:
+        found = bus.alive(bus.keys.alive(args.service, args.name))
+    finally:
+        bus.close()
+    print("alive" if found else f"{args.service} {args.name} is not alive on vessel {settings.vessel}")
+    return 0 if found else 1
+
+
 def cmd_record_info(args: argparse.Namespace) -> int:
     from shared.recording import summarise
 
@@ -261,6 +276,12 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--connect", help="router endpoint(s), comma-separated (env W2W_CONNECT)")
     p.add_argument("--vessel", help="vessel namespace (env W2W_VESSEL)")
     p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("alive", help="is a service up? (exit 0 if so)")
+    p.add_argument("service")
+    p.add_argument("name", nargs="?", default="default")
+    p.add_argument("--connect", help="router endpoint(s) (env W2W_CONNECT)")
+    p.set_defaults(func=cmd_alive)
 
     p = sub.add_parser("record", help="recordings")
     rsub = p.add_subparsers(dest="record_command", required=True)

@@ -60,7 +60,7 @@ class Bus:
     def _serve_raw(self, key: str, handler: Callable[[str, bytes, str], tuple[bytes, str]]):
         raise NotImplementedError
 
-    def _get_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
+    def query_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
         raise NotImplementedError
 
     def declare_alive(self, key: str):
@@ -115,7 +115,7 @@ class Bus:
     def request(self, key: str, msg: Message, reply_cls: type[R], timeout_s: float = 5.0) -> list[tuple[str, R]]:
         """Every reply to a query, decoded; raises NoReplier when nobody answered."""
         data, enc = encode(msg)
-        raw = self._get_raw(key, data, enc, timeout_s)
+        raw = self.query_raw(key, data, enc, timeout_s)
         if not raw:
             raise NoReplier(f"no service answered on {key} within {timeout_s:g} s")
         replies, errors = [], []
@@ -214,7 +214,7 @@ class ZenohBus(Bus):
 
         return self._keep(self.session.declare_queryable(key, on_query))
 
-    def _get_raw(self, key, data, encoding, timeout_s):
+    def query_raw(self, key, data, encoding, timeout_s):
         import zenoh
 
         out = []
@@ -324,7 +324,7 @@ class MemoryBus(Bus):
     def _serve_raw(self, key, handler):
         return self._add(self.hub.queryables, (key, handler))
 
-    def _get_raw(self, key, data, encoding, timeout_s):
+    def query_raw(self, key, data, encoding, timeout_s):
         with self.hub.lock:
             targets = [(pat, h) for pat, h in self.hub.queryables if key_matches(key, pat) or key_matches(pat, key)]
         out = []
