@@ -1,5 +1,10 @@
 """docker-compose.yml: valid compose, one service per process, the launcher's commands."""
 
+import json
+import re
+import time
+import urllib.request
+import uuid
 from pathlib import Path
 
 import pytest
@@ -39,15 +44,47 @@ def test_dockerfile_entrypoint_is_w2w():
     assert 'ENTRYPOINT ["w2w"]' in text and "requirements-runtime.txt" in text
 
 
-def test_compose_stack_comes_up_where_an_engine_exists():
+def _expand(value: str) -> str:
+    """Compose's ${VAR:-default} with nothing set: the default."""
+    return re.sub(r"\$\{[A-Z0-9_]+:-([^}]*)\}", r"\1", str(value))
+
+
+def test_compose_stack_comes_up_where_an_engine_exists(compose):
     docker = pytest.importorskip("docker")
     try:
         client = docker.from_env()
         client.ping()
     except Exception as exc:  # the SDK raises DockerException subclasses and socket errors alike
         pytest.skip(f"no Docker engine reachable here ({type(exc).__name__}); compose validated by parsing only")
-    import subprocess
-
-    r = subprocess.run(["docker", "compose", "-f", str(ROOT / "docker-compose.yml"), "config", "-q"],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
+    tag = "word2wave:compose-test"
+    client.images.build(path=str(ROOT), tag=tag, rm=True)
+    net = client.networks.create(f"w2w-test-{uuid.uuid4().hex[:8]}")
+    containers = []
+    try:
+        for name in ["router", "recorder", "translator", "planner", "asr", "ui"]:
+            svc = compose["services"][name]
+            env = {k: _expand(v) for k, v in (svc.get("environment") or {}).items()}
+            c = client.containers.run(svc.get("image") if name == "router" else tag, command=svc["command"],
+                                      environment=env, network=net.name, name=f"{net.name}-{name}",
+                                      hostname=name, detach=True, ports={"8000/tcp": None} if name == "ui" else None)
+            net.reload()
+            containers.append(c)
+        ui = containers[-1]
+        ui.reload()
+        port = ui.attrs["NetworkSettings"]["Ports"]["8000/tcp"][0]["HostPort"]
+        deadline = time.monotonic() + 180
+        services = set()
+        while time.monotonic() < deadline:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/health", timeout=5) as r:
+                    services = {s["service"] for s in json.loads(r.read())["services"]}
+                if {"translator", "planner", "asr", "recorder", "ui"} <= services:
+                    break
+            except OSError:
+                pass
+            time.sleep(1)  # containers start on their own clock; nothing to subscribe to from here
+        assert {"translator", "planner", "asr", "recorder", "ui"} <= services
+    finally:
+        for c in reversed(containers):
+            c.remove(force=True)
+        net.remove()

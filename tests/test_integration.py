@@ -7,6 +7,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -93,8 +94,6 @@ def test_killed_translator_is_reported_gone_and_can_come_back(stack):
     service, name, argv, env = next(p for p in stack.stack.processes() if p[:2] == ("translator", "alpha"))
     stack.launcher._spawn(service, name, argv, env)
     bus = ZenohBus.open(stack.stack.vessel, [stack.stack.endpoint])
-    import threading
-
     back = threading.Event()
     bus.watch_alive(bus.keys.alive("translator", "alpha"), lambda key, up: up and back.set())
     try:
@@ -137,13 +136,18 @@ def test_session_is_in_the_recording_and_replays(tmp_path):
     router = zenoh.open(zenoh_config("router", listen=[ep]))
     listener, player = ZenohBus.open("rec", [ep]), ZenohBus.open("rec", [ep])
     got = []
-    listener.subscribe(listener.keys.draft, Draft, lambda k, d: got.append(d))
+    both = threading.Event()
+
+    def on_draft(_key, d):
+        got.append(d)
+        if len(got) == 2:
+            both.set()
+
+    listener.subscribe(listener.keys.draft, Draft, on_draft)
     try:
         done = replay(player, path, speed=0)
         assert done.complete
-        t0 = time.monotonic()
-        while len(got) < 2 and time.monotonic() - t0 < 5:
-            time.sleep(0.01)  # delivery over the router is asynchronous; bounded wait for it
+        assert both.wait(5), f"replay delivered {len(got)} of 2 drafts"
     finally:
         player.close()
         listener.close()
