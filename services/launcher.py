@@ -130,19 +130,24 @@ class Launcher:
         return 0
 
     def stop(self, grace_s: float = 10.0) -> None:
+        """Services first, all at once; the router last, so that each service can still say
+        goodbye on the bus (a client whose router vanished waits out its lease on close)."""
         if self.bus is not None:
             self.bus.close()
             self.bus = None
-        for key, proc in reversed(self.children):
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGTERM)
-        for key, proc in reversed(self.children):
-            try:
-                proc.wait(grace_s)
-            except subprocess.TimeoutExpired:
-                log.warning("%s did not stop in %g s: killed", key, grace_s)
-                proc.kill()
-                proc.wait()
+        services = [(k, p) for k, p in self.children if not k.startswith("router/")]
+        routers = [(k, p) for k, p in self.children if k.startswith("router/")]
+        for group in (services, routers):
+            for _, proc in group:
+                if proc.poll() is None:
+                    proc.send_signal(signal.SIGTERM)
+            for key, proc in group:
+                try:
+                    proc.wait(grace_s)
+                except subprocess.TimeoutExpired:
+                    log.warning("%s did not stop in %g s: killed", key, grace_s)
+                    proc.kill()
+                    proc.wait()
         self.children = []
 
 

@@ -20,6 +20,11 @@ def norm(text):
     ("lat 38.7969 lon -75.1538", (38.7969, -75.1538)),
     ("start at 38.7969, -75.1538", (38.7969, -75.1538)),
     ("start at (38.7969, -75.1538).", (38.7969, -75.1538)),
+    ("start at 38.7969 -75.1538", (38.7969, -75.1538)),
+    ("38.7969 N latitude, 75.1538 W longitude", (38.7969, -75.1538)),
+    ("lat: 38.7969, lon: -75.1538", (38.7969, -75.1538)),
+    ("N38.7969 W75.1538", (38.7969, -75.1538)),
+    ("latitude 38.7969 N, longitude 75.1538 W", (38.7969, -75.1538)),
     ("thirty eight point seven nine six nine north seventy five point one five three eight west", (38.7969, -75.1538)),
     ("latitude thirty eight point seven nine six nine longitude minus seventy five point one five three eight",
      (38.7969, -75.1538)),
@@ -68,6 +73,10 @@ def test_spoken_numbers(spoken, value):
 ])
 def test_words_are_canonical(text, words):
     assert normalize(text).text == words
+
+
+def test_two_plain_values_are_not_coordinates():
+    assert norm("circle at 10 20 m")[2] == [] and norm("go to 10, 20")[2] == []
 
 
 def test_radius_lists_are_not_coordinates():

@@ -7,18 +7,19 @@ from dataclasses import dataclass
 
 @dataclass
 class TrainConfig:
-    examples: int = 160_000
-    minutes: float = 60.0
+    examples: int = 300_000
+    minutes: float = 65.0
     seed: int = 0
     d_model: int = 256
     d_ff: int = 512
     layers: int = 3
     heads: int = 4
     batch_size: int = 64
-    lr: float = 1.5e-3
+    lr: float = 7e-4
     warmup_steps: int = 300
+    dropout: float = 0.0  # every example is new: nothing to overfit
     threads: int = 2
     eval_examples: int = 600
     bf16: bool = True
     log_every: int = 100
-    structured_placeholders: bool = True  # give <n0>, <n1>, … related starting embeddings (see train.py)
+    structured_placeholders: bool = False  # give <n0>, <n1>, … related starting embeddings (see train.py)

@@ -182,7 +182,12 @@ class _Generator:
         forms = [f"{num} times", f"for {num} turns", f"{num} turns", f"{num} loops", f"for {num} loops", f"{num} full turns"]
         if not say.spoken:
             forms.append(f"x{format_number(n)}")
-        return r.choice(forms).replace("one turns", "one turn").replace("1 turns", "1 turn")
+        text = r.choice(forms)
+        for plural, single in (("one turns", "one turn"), ("1 turns", "1 turn"), ("one times", "one time"),
+                               ("1 times", "1 time"), ("one loops", "one loop"), ("1 loops", "1 loop"),
+                               ("one full turns", "one full turn"), ("1 full turns", "1 full turn")):
+            text = text.replace(plural, single)
+        return text
 
     # ---- commands -----------------------------------------------------------------------
     def z_clause(self, say: _Say) -> tuple[dict, str]:

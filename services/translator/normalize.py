@@ -93,7 +93,9 @@ def _comp(prefix: str, hem: str) -> str:
 _NS = r"n|s|north|south"
 _EW = r"e|w|east|west"
 _SEP = r"\s*(?:,|;|/|\band\b|\s)\s*"
-_PAIR_HEM = re.compile(_comp("a", _NS) + _SEP + _comp("b", _EW))
+_LAT_WORD = r"(?:\s*\blat(?:itude)?\b)?"
+_LON_WORD = r"(?:\s*\b(?:lon|long|lng|longitude)\b)?"
+_PAIR_HEM = re.compile(_comp("a", _NS) + _LAT_WORD + _SEP + _comp("b", _EW) + _LON_WORD)
 _PAIR_KEYWORD = re.compile(
     r"\blat(?:itude)?\b\s*(?:of\s*|is\s*|:\s*)?" + _comp("a", _NS) + r"\s*(?:,|;|\band\b)?\s*"
     + r"\b(?:lon|long|lng|longitude)\b\s*(?:of\s*|is\s*|:\s*)?" + _comp("b", _EW)
@@ -102,7 +104,7 @@ _PAIR_KEYWORD = re.compile(
 # list of values goes on ("radii of 27.8, 55.6 and 83.4 m").
 _PAIR_BARE = re.compile(
     r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark)"
-    r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*,\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
+    r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
     r"(?!\.?\d)(?!\s*(?:,\s*-?\d|and\s+-?\d|m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )
 
@@ -188,6 +190,8 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
         a, b = m.group("ad"), m.group("bd")
         if "." not in a + b and "-" not in a + b:
             return m.group(0)  # "at 10, 20" is more likely two values than a position
+        if not m.group("comma") and not all(len(x.partition(".")[2]) >= 2 for x in (a, b)):
+            return m.group(0)  # without a comma only precise decimals ("38.7969 -75.1538") make a position
         return m.group("cue") + pair(round(float(a), 7), round(float(b), 7))
 
     return _PAIR_BARE.sub(bare, t)

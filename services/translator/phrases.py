@@ -88,12 +88,12 @@ SPEED_CLAUSE = [
 ]
 CIRCLE = [
     "circle {dir} {t} with a radius of {r}", "circle {t} {dir} at a radius of {r}",
-    "loiter {dir} for {t} at {r} radius", "orbit {t} {dir} with radius {r}",
+    "loiter {dir} {t} at {r} radius", "orbit {t} {dir} with radius {r}",
     "circle {dir} {t} at a radius of {r}", "make a circle {dir} {t} with a radius of {r}",
     "do a {dir} circle {t} of radius {r}", "circle {t} {dir} with a {r} radius",
     "loiter {t} {dir} with a radius of {r}", "orbit {dir} {t} at {r}", "circle {dir} {t} radius {r}",
     "circle {t} at a radius of {r} going {dir}", "circle with a radius of {r} {dir} {t}",
-    "turn in a circle {dir} {t} at a radius of {r}", "circle {dir} with a radius of {r} for {t}",
+    "turn in a circle {dir} {t} at a radius of {r}", "circle {dir} with a radius of {r} {t}",
     "do a {r} radius circle {dir} {t}", "circle around {dir} {t} at {r} radius",
 ]
 CIRCLE_NO_TURNS = [
@@ -102,12 +102,12 @@ CIRCLE_NO_TURNS = [
     "do one circle {dir} with a radius of {r}", "circle {dir} around this point at a radius of {r}",
 ]
 SPIRAL = [
-    "spiral {dir} for {t} out to a radius of {r}", "spiral out {dir} {t} to {r}",
+    "spiral {dir} {t} out to a radius of {r}", "spiral out {dir} {t} to {r}",
     "do an outward spiral {t} {dir} to a radius of {r}", "spiral {t} {dir} to a {r} radius",
     "spiral {dir} {t} to a radius of {r}", "spiral out to {r} {dir} in {t}",
-    "make a {dir} spiral of {t} out to {r}", "spiral outward {dir} for {t} to a radius of {r}",
+    "make a {dir} spiral of {t} out to {r}", "spiral outward {dir} {t} to a radius of {r}",
     "do a spiral {dir} {t} with a final radius of {r}", "spiral {dir} out to a {r} radius over {t}",
-    "spiral out {t} {dir} reaching a radius of {r}", "spiral {dir} for {t} with a maximum radius of {r}",
+    "spiral out {t} {dir} reaching a radius of {r}", "spiral {dir} {t} with a maximum radius of {r}",
 ]
 RIPPLE_DISTRIBUTIVE = [
     "circle {dir} {t} at radii of {rs}", "do {k} {dir} circles of {rs}",
