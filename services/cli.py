@@ -210,6 +210,35 @@ def cmd_run(args: argparse.Namespace) -> int:
                         recordings=Path(args.recordings), translators=args.translator or ["default"]))
 
 
+def cmd_upload(args: argparse.Namespace) -> int:
+    from services.planner.geofence import load_geofence
+    from services.planner.mission_items import home_item, mission_items
+    from services.planner.pipeline import plan_and_check
+    from services.planner.profile import load_profile
+    from services.planner.vehicle.mavlink import MAVLinkVehicle
+    from shared.language import parse_mission
+
+    mission = parse_mission(args.tokens)
+    plan = plan_and_check(mission, load_profile(args.vehicle), load_geofence(args.geofence) if args.geofence else None)
+    for c in plan.checks:
+        print(f"{c.level.value}: {c.code}: {c.message}", file=sys.stderr)
+    if plan.has_errors:
+        print("w2w upload: not uploaded: error checks stand", file=sys.stderr)
+        return 1
+    vehicle = MAVLinkVehicle(args.to)
+    status = vehicle.connect(args.timeout)
+    print(f"connected to system {status.system_id} on {args.to}")
+    try:
+        items = [home_item(plan), *mission_items(mission, plan)]
+        result = vehicle.upload(items, lambda p: print(f"{p.stage} {p.done}/{p.total}", file=sys.stderr))
+    finally:
+        vehicle.close()
+    print(f"{result.result}: {result.message}")
+    for m in result.mismatches:
+        print(f"  {m}")
+    return 0 if result.ok else 1
+
+
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="w2w", description="Word2Wave: plain English to AUV missions.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -276,6 +305,14 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--connect", help="router endpoint(s), comma-separated (env W2W_CONNECT)")
     p.add_argument("--vessel", help="vessel namespace (env W2W_VESSEL)")
     p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("upload", help="plan, check and upload a mission to a vehicle over MAVLink, verified")
+    p.add_argument("--tokens", required=True)
+    p.add_argument("--to", required=True, help="vehicle address: tcp:HOST:PORT, udp:HOST:PORT or serial:/dev/X:BAUD")
+    p.add_argument("--vehicle", help="vehicle profile TOML")
+    p.add_argument("--geofence", help="operating area GeoJSON")
+    p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the vehicle's heartbeat")
+    p.set_defaults(func=cmd_upload)
 
     p = sub.add_parser("alive", help="is a service up? (exit 0 if so)")
     p.add_argument("service")

@@ -38,7 +38,11 @@ class Keys:
 
     @property
     def upload_status(self) -> str:
-        return f"{self.base}/vehicle/upload"
+        return f"{self.base}/vehicle/upload/status"
+
+    @property
+    def vehicle_position(self) -> str:
+        return f"{self.base}/vehicle/position"
 
     def status(self, service: str = "*", name: str = "*") -> str:
         return f"{self.base}/status/{service}/{name}"
@@ -54,6 +58,10 @@ class Keys:
     @property
     def approve(self) -> str:
         return f"{self.base}/planner/approve"
+
+    @property
+    def upload(self) -> str:
+        return f"{self.base}/vehicle/upload/request"
 
     @property
     def draft_query(self) -> str:

@@ -110,12 +110,31 @@ class DraftQuery(Message):
     version: int | None = Field(default=None, description="a past version; the current one when absent")
 
 
+class UploadRequest(Message):
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/UploadRequest"
+    version: int = Field(ge=1)
+    author: str = Field(default="operator", max_length=100)
+    to: str | None = Field(default=None, max_length=200, description="vehicle address; the planner's default when absent")
+
+
 class UploadStatus(Message):
     SCHEMA: ClassVar[str] = "w2w/vehicle/v1/UploadStatus"
     version: int
     state: Literal["pending", "uploading", "verifying", "done", "failed"]
     progress: float = Field(default=0.0, ge=0, le=1)
     message: str = ""
+    result: str | None = Field(default=None, description="MAV_MISSION_RESULT name or the failure's code")
+    mismatches: list[str] = Field(default_factory=list)
+    author: str = ""
+    to: str = ""
+
+
+class VehiclePosition(Message):
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/VehiclePosition"
+    lat: float
+    lon: float
+    depth_m: float | None = None
+    at_s: float = Field(default_factory=now_s)
 
 
 class ServiceStatus(Message):
@@ -132,5 +151,6 @@ class ServiceStatus(Message):
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
     for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, Draft, PlanReply,
-                ApproveRequest, ApproveReply, DraftQuery, UploadStatus, ServiceStatus)
+                ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus, VehiclePosition,
+                ServiceStatus)
 }

@@ -4,9 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from pydantic import Field
+
 from shared.bus import Bus
 from shared.language import ParseError
-from shared.messages import ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus
+import threading
+
+from shared.messages import (ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus, UploadRequest,
+                             UploadStatus)
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
@@ -16,8 +21,9 @@ from .profile import load_profile
 
 
 class PlannerSettings(ServiceSettings):
-    vehicle: Path | None = None
-    geofence: Path | None = None
+    vehicle: Path | None = Field(default=None, description="vehicle profile TOML")
+    geofence: Path | None = Field(default=None, description="operating area GeoJSON")
+    vehicle_url: str | None = Field(default=None, description="MAVLink address of the vehicle, e.g. tcp:10.0.0.2:5760")
 
 
 def wire(bus: Bus, settings: PlannerSettings) -> ServiceStatus:
@@ -46,6 +52,40 @@ def wire(bus: Bus, settings: PlannerSettings) -> ServiceStatus:
             return PlanReply(error=what)
         return PlanReply(draft=draft)
 
+    uploading = threading.Lock()
+
+    def on_upload(_key, req: UploadRequest) -> UploadStatus:
+        from .upload import refuse_reason, upload_draft
+        from .vehicle.mavlink import MAVLinkVehicle, VehicleError
+
+        draft = store.get()
+        to = req.to or settings.vehicle_url
+        refusal = refuse_reason(draft, req.version) or (None if to else "no vehicle address: set W2W_VEHICLE_URL")
+        if refusal is None:
+            try:
+                vehicle = MAVLinkVehicle(to)
+            except VehicleError as exc:
+                refusal = str(exc)
+        if refusal is None and not uploading.acquire(blocking=False):
+            refusal = "an upload is already in progress"
+        if refusal is not None:
+            status = UploadStatus(version=req.version, state="failed", result="REFUSED", message=refusal,
+                                  author=req.author, to=to or "")
+            bus.publish(bus.keys.upload_status, status)
+            return status
+
+        def work() -> None:
+            try:
+                upload_draft(draft, vehicle, lambda s: bus.publish(bus.keys.upload_status, s), req.author, to,
+                             position=lambda p: bus.publish(bus.keys.vehicle_position, p))
+            finally:
+                uploading.release()
+
+        threading.Thread(target=work, daemon=True, name="upload").start()
+        return UploadStatus(version=req.version, state="pending", message=f"uploading to {to}", author=req.author,
+                            to=to)
+
+    bus.serve(bus.keys.upload, UploadRequest, on_upload)
     bus.serve(bus.keys.plan, PlanRequest, on_plan)
     bus.serve(bus.keys.approve, ApproveRequest, on_approve)
     bus.serve(bus.keys.draft_query, DraftQuery, on_draft)

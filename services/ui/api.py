@@ -29,6 +29,12 @@ class ApproveBody(_Body):
     author: str = Field(default="operator", min_length=1, max_length=100)
 
 
+class UploadBody(_Body):
+    version: int = Field(ge=1)
+    author: str = Field(default="operator", min_length=1, max_length=100)
+    to: str | None = Field(default=None, max_length=200, description="vehicle address; the planner's default when absent")
+
+
 class TranslateResponse(BaseModel):
     tokens: str
     plan: Plan

@@ -14,10 +14,10 @@ from pydantic import Field
 from shared.bus import Bus, BusError, NoReplier, ZenohBus
 from shared.keys import BadKeyName, check_name
 from shared.messages import (ApproveReply, ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus,
-                             TranslateRequest, TranslateResult)
+                             TranslateRequest, TranslateResult, UploadRequest, UploadStatus)
 from shared.settings import ServiceSettings
 
-from .api import ApproveBody, ErrorBody, Health, PlanBody, TranslateBody, TranslateResponse
+from .api import ApproveBody, ErrorBody, Health, PlanBody, TranslateBody, TranslateResponse, UploadBody
 from .state import LiveState, attach
 
 log = logging.getLogger("w2w.ui")
@@ -128,6 +128,17 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
 
             return JSONResponse(status_code=409, content=json.loads(reply.model_dump_json()))
         return reply
+
+    @app.post("/api/upload", response_model=UploadStatus, status_code=202, responses={409: {"model": UploadStatus}, **ERRORS})
+    def upload(body: UploadBody, b: BusDep):
+        """Start uploading the approved current draft; progress arrives on the WebSocket."""
+        status: UploadStatus = ask(b, b.keys.upload, UploadRequest(version=body.version, author=body.author, to=body.to),
+                                   UploadStatus, settings.plan_timeout_s, "planner")
+        if status.state == "failed":
+            from fastapi.responses import JSONResponse
+
+            return JSONResponse(status_code=409, content=json.loads(status.model_dump_json()))
+        return status
 
     @app.get("/api/health", response_model=Health)
     def health() -> Health:

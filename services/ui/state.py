@@ -10,7 +10,7 @@ import threading
 
 from shared.bus import Bus
 from shared.keys import BadKeyName, Keys
-from shared.messages import Draft, ServiceStatus, Transcript, UploadStatus
+from shared.messages import Draft, ServiceStatus, Transcript, UploadStatus, VehiclePosition
 
 log = logging.getLogger("w2w.ui")
 
@@ -53,6 +53,9 @@ class LiveState:
 
     def on_upload(self, _key: str, u: UploadStatus) -> None:
         self.broadcast({"type": "upload", "data": u.model_dump()})
+
+    def on_position(self, _key: str, p: VehiclePosition) -> None:
+        self.broadcast({"type": "position", "data": p.model_dump()})
 
     # --- read by handlers ---
     def services(self) -> list[dict]:
@@ -102,4 +105,5 @@ def attach(bus: Bus, state: LiveState) -> None:
     bus.subscribe(k.draft, Draft, state.on_draft)
     bus.subscribe(k.transcript(), Transcript, state.on_transcript)
     bus.subscribe(k.upload_status, UploadStatus, state.on_upload)
+    bus.subscribe(k.vehicle_position, VehiclePosition, state.on_position)
     bus.watch_alive(k.alive(), state.on_alive)

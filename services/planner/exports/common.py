@@ -26,9 +26,3 @@ def command_properties(mission: Mission, index: int) -> dict:
     c = mission.commands[index]
     return {"command": index, "kind": c.kind, "tokens": print_command(c), **c.model_dump(exclude={"kind"})}
 
-
-def z_of(w: Waypoint) -> float:
-    """Altitude in the MAVLink sense: depth as a negative number, altitude above seabed positive."""
-    if w.depth_m is not None:
-        return -w.depth_m
-    return w.altitude_m if w.altitude_m is not None else 0.0

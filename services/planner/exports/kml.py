@@ -7,7 +7,8 @@ import xml.etree.ElementTree as ET
 from shared.language import Mission
 from shared.plan import Plan
 
-from .common import command_paths, command_properties, z_of
+from ..mission_items import z_of
+from .common import command_paths, command_properties
 
 NS = "http://www.opengis.net/kml/2.2"
 
