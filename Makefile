@@ -1,11 +1,14 @@
 # The two set-up commands of the README: `make run` starts the system, `make test` runs the tests.
-# Both build the virtual environment on first use.
+# Both build what they need on first use: the virtual environment, the page's web libraries
+# (npm, served locally), and for the tests Debian's Chromium (never a browser download).
 PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-stamp
+WEB := services/ui/web
+JS := tests/js
 
-.PHONY: run test bench train clean-venv
+.PHONY: run test bench train web browser clean-venv
 
 $(STAMP): requirements.txt requirements-runtime.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -13,15 +16,32 @@ $(STAMP): requirements.txt requirements-runtime.txt pyproject.toml
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
-run: $(STAMP)
+$(WEB)/node_modules/.stamp: $(WEB)/package.json $(WEB)/package-lock.json
+	cd $(WEB) && npm ci --no-audit --no-fund
+	touch $@
+
+$(JS)/node_modules/.stamp: $(JS)/package.json $(JS)/package-lock.json
+	cd $(JS) && npm ci --no-audit --no-fund
+	touch $@
+
+web: $(WEB)/node_modules/.stamp
+
+# Browser tests drive Debian's Chromium; where it cannot be installed they skip and say so.
+browser:
+	@command -v chromium >/dev/null 2>&1 || { command -v apt-get >/dev/null 2>&1 && \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium fonts-dejavu-core) \
+	  || echo "note: chromium not installed; browser tests will skip"; }
+
+run: $(STAMP) web
 	$(VENV)/bin/w2w run
 
-test: $(STAMP)
+test: $(STAMP) web browser $(JS)/node_modules/.stamp
 	$(PY) -m pytest -q
 
 bench: $(STAMP)
 	$(PY) benchmarks/plan_bench.py
 	$(PY) benchmarks/translate_bench.py
+	$(PY) benchmarks/bus_bench.py
 
 train: $(STAMP)
 	$(VENV)/bin/w2w train

@@ -148,9 +148,15 @@ class ServiceStatus(Message):
     at_s: float = Field(default_factory=now_s)
 
 
+class StatusQuery(Message):
+    """Asks services for their current status (a late joiner's view of who is up and how)."""
+
+    SCHEMA: ClassVar[str] = "w2w/service/v1/StatusQuery"
+
+
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
     for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, Draft, PlanReply,
                 ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus, VehiclePosition,
-                ServiceStatus)
+                ServiceStatus, StatusQuery)
 }

@@ -9,7 +9,7 @@ import time
 from typing import Callable
 
 from shared.bus import Bus, ZenohBus
-from shared.messages import ServiceStatus
+from shared.messages import ServiceStatus, StatusQuery
 from shared.settings import ServiceSettings
 
 log = logging.getLogger("w2w.service")
@@ -32,8 +32,11 @@ def stop_event() -> threading.Event:
 
 
 def announce(bus: Bus, service: str, name: str, status: ServiceStatus):
-    """Publish the status and hold the liveliness token that says the service is up."""
-    bus.publish(bus.keys.status(service, name), status)
+    """Publish the status, answer status queries from late joiners, and hold the liveliness
+    token that says the service is up."""
+    key = bus.keys.status(service, name)
+    bus.publish(key, status)
+    bus.serve(key, StatusQuery, lambda _k, _q: status)
     return bus.declare_alive(bus.keys.alive(service, name))
 
 

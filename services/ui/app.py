@@ -6,14 +6,15 @@ import asyncio
 import json
 import logging
 from contextlib import asynccontextmanager
+from pathlib import Path
 from typing import Annotated
 
 from fastapi import Depends, FastAPI, HTTPException, Request, WebSocket, WebSocketDisconnect
-from pydantic import Field
+from pydantic import Field, ValidationError
 
 from shared.bus import Bus, BusError, NoReplier, ZenohBus
 from shared.keys import BadKeyName, check_name
-from shared.messages import (ApproveReply, ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus,
+from shared.messages import (ApproveReply, AudioChunk, ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus,
                              TranslateRequest, TranslateResult, UploadRequest, UploadStatus)
 from shared.settings import ServiceSettings
 
@@ -29,6 +30,23 @@ class UISettings(ServiceSettings):
     port: int = Field(default=8000, ge=1, le=65535)
     translate_timeout_s: float = Field(default=10.0, gt=0, le=120)
     plan_timeout_s: float = Field(default=10.0, gt=0, le=120)
+    tiles_url: str | None = Field(default=None, description="optional tile layer, e.g. http://127.0.0.1:8080/{z}/{x}/{y}.png")
+
+
+def audio_event(text: str) -> AudioChunk | str:
+    """A browser's audio message, or the reason it is refused."""
+    try:
+        obj = json.loads(text)
+    except json.JSONDecodeError as exc:
+        return f"not JSON: {exc.msg}"
+    if not isinstance(obj, dict) or obj.get("type") != "audio":
+        return "only {\"type\": \"audio\", …} messages are accepted here"
+    obj.pop("type")
+    try:
+        return AudioChunk.model_validate(obj)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        return f"bad audio chunk: {'.'.join(str(p) for p in first['loc'])}: {first['msg']}"
 
 
 def get_bus(request: Request) -> Bus:
@@ -37,6 +55,30 @@ def get_bus(request: Request) -> Bus:
 
 BusDep = Annotated[Bus, Depends(get_bus)]
 ERRORS = {422: {"model": ErrorBody}, 503: {"model": ErrorBody}, 504: {"model": ErrorBody}}
+
+
+WEB = Path(__file__).with_name("web")
+# Only these parts of the npm packages are served: the page's libraries and the coastline.
+VENDOR = {"leaflet": "leaflet/dist", "topojson": "topojson-client/dist", "world-atlas": "world-atlas"}
+
+
+def mount_web(app: FastAPI) -> None:
+    from fastapi.responses import FileResponse, HTMLResponse
+    from fastapi.staticfiles import StaticFiles
+
+    app.mount("/static", StaticFiles(directory=WEB / "static"), name="static")
+    missing = [pkg for pkg, sub in VENDOR.items() if not (WEB / "node_modules" / sub).is_dir()]
+    for name, sub in VENDOR.items():
+        if name not in missing:
+            app.mount(f"/vendor/{name}", StaticFiles(directory=WEB / "node_modules" / sub), name=f"vendor-{name}")
+
+    @app.get("/", include_in_schema=False)
+    def index():
+        if missing:
+            return HTMLResponse(f"<h1>Word2Wave</h1><p>The map page needs its web libraries: run <code>npm ci</code> in "
+                                f"<code>{WEB}</code> (or <code>make run</code>). Missing: {', '.join(missing)}.</p>",
+                                status_code=503)
+        return FileResponse(WEB / "static" / "index.html")
 
 
 def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> FastAPI:
@@ -62,6 +104,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
                   description="Plain English to AUV missions: translate, plan, check, approve.")
     app.state.live = live
     app.state.settings = settings
+    mount_web(app)
 
     def ask(b: Bus, key: str, msg, reply_cls, timeout_s: float, who: str):
         try:
@@ -146,24 +189,59 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
         ok = any(s["service"] == "planner" for s in services) and any(s["service"] == "translator" for s in services)
         return Health(status="ok" if ok else "degraded", vessel=settings.vessel, services=services)
 
+    @app.get("/api/config")
+    def config() -> dict:
+        return {"vessel": settings.vessel, "tiles_url": settings.tiles_url}
+
     @app.get("/api/translators")
     def translators() -> list[str]:
         return live.alive_names("translator")
 
+    @app.get("/api/export/{fmt}", responses={404: {"model": ErrorBody}, **ERRORS})
+    def export(fmt: str, b: BusDep, version: int | None = None):
+        from fastapi.responses import Response
+
+        from services.planner.exports import EXPORTERS, FILE_SUFFIX
+        from shared.language import parse_mission
+
+        if fmt not in EXPORTERS:
+            raise HTTPException(404, f"no export format {fmt!r}: choose one of {', '.join(EXPORTERS)}")
+        d = draft(b, version)
+        text = EXPORTERS[fmt](parse_mission(d.tokens), d.plan)
+        media = {"geojson": "application/geo+json", "qgc": "application/json", "kml": "application/vnd.google-earth.kml+xml",
+                 "csv": "text/csv"}[fmt]
+        name = f"mission-v{d.version}{FILE_SUFFIX[fmt]}"
+        return Response(text, media_type=media, headers={"content-disposition": f'attachment; filename="{name}"'})
+
     @app.websocket("/api/ws")
     async def events(ws: WebSocket) -> None:
+        """Server → browser: every change (draft, services, transcripts, upload, position).
+        Browser → server: audio chunks for the ASR service."""
         await ws.accept()
         loop = asyncio.get_running_loop()
         q = live.add_client(loop)
-        try:
+
+        async def outgoing() -> None:
             await ws.send_json({"type": "services", "data": live.services()})
             if live.draft is not None:
                 await ws.send_json({"type": "draft", "data": json.loads(live.draft.model_dump_json())})
             while True:
                 await ws.send_json(await q.get())
-        except (WebSocketDisconnect, RuntimeError):
-            pass
+
+        async def incoming() -> None:
+            while True:
+                event = audio_event(await ws.receive_text())
+                if isinstance(event, str):
+                    await ws.send_json({"type": "error", "detail": event})
+                else:
+                    await asyncio.to_thread(ws.app.state.bus.publish, ws.app.state.bus.keys.audio(event.stream_id), event)
+
+        tasks = [asyncio.create_task(outgoing()), asyncio.create_task(incoming())]
+        try:
+            await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
         finally:
+            for t in tasks:
+                t.cancel()
             live.remove_client(loop, q)
 
     return app

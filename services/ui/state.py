@@ -10,7 +10,8 @@ import threading
 
 from shared.bus import Bus
 from shared.keys import BadKeyName, Keys
-from shared.messages import Draft, ServiceStatus, Transcript, UploadStatus, VehiclePosition
+from shared.bus import BusError
+from shared.messages import Draft, ServiceStatus, StatusQuery, Transcript, UploadStatus, VehiclePosition
 
 log = logging.getLogger("w2w.ui")
 
@@ -99,11 +100,36 @@ def _offer(q: asyncio.Queue, event: dict) -> None:
     q.put_nowait(event)
 
 
+def fetch_statuses(bus: Bus, state: LiveState, pattern: str) -> None:
+    """Ask for statuses published before we listened. Runs on its own thread: a query from
+    inside a bus callback would hold up the callback's thread."""
+
+    def run() -> None:
+        try:
+            for key, status in bus.request(pattern, StatusQuery(), ServiceStatus, timeout_s=3.0):
+                state.on_status(key, status)
+        except BusError as exc:
+            log.info("no status for %s: %s", pattern, exc)
+
+    threading.Thread(target=run, daemon=True, name="status-fetch").start()
+
+
 def attach(bus: Bus, state: LiveState) -> None:
     k = bus.keys
+
+    def on_alive(key: str, alive: bool) -> None:
+        state.on_alive(key, alive)
+        if alive:
+            try:
+                _, service, name = Keys.parse_alive(key)
+            except BadKeyName:
+                return
+            if (service, name) not in state.statuses:
+                fetch_statuses(bus, state, k.status(service, name))
+
     bus.subscribe(k.status(), ServiceStatus, state.on_status)
     bus.subscribe(k.draft, Draft, state.on_draft)
     bus.subscribe(k.transcript(), Transcript, state.on_transcript)
     bus.subscribe(k.upload_status, UploadStatus, state.on_upload)
     bus.subscribe(k.vehicle_position, VehiclePosition, state.on_position)
-    bus.watch_alive(k.alive(), state.on_alive)
+    bus.watch_alive(k.alive(), on_alive)

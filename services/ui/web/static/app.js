@@ -1,0 +1,463 @@
+// Word2Wave operator page: one shared draft, drawn on an offline map, edited by several people.
+"use strict";
+
+const KINDS = {
+  S: { name: "start", color: "#2e7d32", icon: "S" }, E: { name: "end", color: "#c62828", icon: "E" },
+  Mv: { name: "move", color: "#1e88e5", icon: "→" }, Tr: { name: "track", color: "#8e24aa", icon: "≋" },
+  Az: { name: "adjust", color: "#00897b", icon: "↕" }, Cr: { name: "circle", color: "#f9a825", icon: "○" },
+  Sp: { name: "spiral", color: "#ef6c00", icon: "@" },
+};
+const $ = (id) => document.getElementById(id);
+const state = { draft: null, history: new Map(), services: [], layers: [], layerControl: null, path: null,
+                decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false };
+
+// ---------------------------------------------------------------- messages -------------
+function showError(text) { const b = $("banner"); b.className = ""; b.textContent = text; b.hidden = false; }
+function showInfo(text) { const b = $("banner"); b.className = "info"; b.textContent = text; b.hidden = false; }
+$("banner").addEventListener("click", () => { $("banner").hidden = true; });
+window.addEventListener("error", (e) => showError(`page error: ${e.message}`));
+
+async function api(method, path, body) {
+  let r;
+  try {
+    r = await fetch(path, { method, headers: { "content-type": "application/json" },
+                            body: body === undefined ? undefined : JSON.stringify(body) });
+  } catch (e) { throw new Error(`the UI service cannot be reached (${e.message})`); }
+  const text = await r.text();
+  let data = null;
+  try { data = text ? JSON.parse(text) : null; } catch (e) { data = { detail: text }; }
+  if (!r.ok) {
+    let detail = data && (data.detail ?? data.error ?? data.message);
+    if (Array.isArray(detail)) detail = detail.map((d) => `${(d.loc || []).slice(1).join(".")}: ${d.msg}`).join("; ");
+    const err = new Error(detail || `${method} ${path} failed (${r.status})`);
+    err.status = r.status; err.data = data; throw err;
+  }
+  return data;
+}
+
+function author() { return state.operator || "operator"; }
+
+// ---------------------------------------------------------------- map ------------------
+const map = L.map("map", { zoomControl: true, attributionControl: false, worldCopyJump: true }).setView([38.8, -75.15], 12);
+L.control.scale({ metric: true, imperial: false }).addTo(map);
+const Readout = L.Control.extend({ onAdd() { const d = L.DomUtil.create("div", "readout"); d.id = "readout"; d.textContent = "—"; return d; } });
+new Readout({ position: "bottomright" }).addTo(map);
+map.on("mousemove", (e) => { $("readout").textContent = `${e.latlng.lat.toFixed(5)}, ${e.latlng.lng.toFixed(5)}`; });
+const base = L.layerGroup().addTo(map);
+const grid = L.layerGroup().addTo(map);
+
+async function loadCoast() {
+  try {
+    const topo = await (await fetch("/vendor/world-atlas/land-50m.json")).json();
+    L.geoJSON(topojson.feature(topo, topo.objects.land), {
+      style: { className: "coast", weight: 1, fillOpacity: 1 }, interactive: false,
+    }).addTo(base);
+  } catch (e) { showError(`coastline not loaded: ${e.message}`); }
+}
+function drawGraticule() {
+  grid.clearLayers();
+  const b = map.getBounds(), span = Math.max(b.getNorth() - b.getSouth(), 1e-6);
+  const step = [30, 10, 5, 2, 1, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001, 0.0005].find((s) => span / s >= 4) || 0.0005;
+  const style = { className: "graticule", weight: 0.6, interactive: false };
+  for (let lat = Math.ceil(b.getSouth() / step) * step; lat <= b.getNorth(); lat += step)
+    L.polyline([[lat, b.getWest()], [lat, b.getEast()]], style).addTo(grid);
+  for (let lon = Math.ceil(b.getWest() / step) * step; lon <= b.getEast(); lon += step)
+    L.polyline([[b.getSouth(), lon], [b.getNorth(), lon]], style).addTo(grid);
+}
+map.on("moveend", drawGraticule);
+
+function bearing(a, b) {
+  const r = Math.PI / 180, y = Math.sin((b[1] - a[1]) * r) * Math.cos(b[0] * r);
+  const x = Math.cos(a[0] * r) * Math.sin(b[0] * r) - Math.sin(a[0] * r) * Math.cos(b[0] * r) * Math.cos((b[1] - a[1]) * r);
+  return (Math.atan2(y, x) / r + 360) % 360;
+}
+function metres(a, b) {
+  const r = Math.PI / 180, dlat = (b[0] - a[0]) * r, dlon = (b[1] - a[1]) * r;
+  const h = Math.sin(dlat / 2) ** 2 + Math.cos(a[0] * r) * Math.cos(b[0] * r) * Math.sin(dlon / 2) ** 2;
+  return 2 * 6371008.8 * Math.asin(Math.sqrt(h));
+}
+
+function clearMission() {
+  for (const l of state.layers) { map.removeLayer(l.group); }
+  if (state.layerControl) { map.removeControl(state.layerControl); state.layerControl = null; }
+  if (state.path) { map.removeLayer(state.path); state.path = null; }
+  if (state.decor) { map.removeLayer(state.decor); state.decor = null; }
+  state.layers = [];
+}
+
+function drawMission(draft) {
+  clearMission();
+  const plan = draft.plan, wps = plan ? plan.waypoints : [];
+  const commands = parseTokens(draft.tokens);
+  const own = commands.map(() => []);
+  wps.forEach((w) => own[w.command] && own[w.command].push(w));
+  const all = wps.map((w) => [w.lat, w.lon]);
+  state.path = L.polyline(all, { color: "#ffffff", weight: 1, opacity: 0.5, dashArray: "4 4", interactive: false }).addTo(map);
+  state.decor = L.layerGroup().addTo(map);
+  const overlays = {};
+  let prev = null;
+  commands.forEach((cmd, i) => {
+    const k = KINDS[cmd.kind] || KINDS.Mv, pts = own[i].map((w) => [w.lat, w.lon]);
+    const group = L.layerGroup();
+    const line = pts.length ? (prev ? [prev, ...pts] : pts) : [];
+    let poly = null;
+    if (line.length > 1) { poly = L.polyline(line, { color: k.color, weight: 3, opacity: 0.9 }).addTo(group); }
+    const anchor = pts.length ? pts[pts.length - 1] : prev;
+    let marker = null;
+    if (anchor) {
+      marker = L.marker(anchor, { icon: L.divIcon({ className: "", html: `<div class="w2w-icon" style="background:${k.color};width:22px;height:22px">${k.icon}</div>`, iconSize: [22, 22] }),
+                                  title: `${i + 1} ${cmd.text}`, keyboard: false }).addTo(group);
+      marker.bindTooltip(`${i + 1}. ${cmd.text}`);
+    }
+    const entry = { index: i, group, poly, marker, kind: cmd.kind, points: line };
+    for (const l of [poly, marker]) {
+      if (!l) continue;
+      l.on("mouseover", () => highlight(i, true));
+      l.on("mouseout", () => highlight(i, false));
+    }
+    group.addTo(map);
+    state.layers.push(entry);
+    overlays[`<span class="layer-name" data-index="${i}">${i + 1} ${k.name}</span>`] = group;
+    if (pts.length) prev = pts[pts.length - 1];
+  });
+  // numbered waypoints (arcs only at their ends) and direction arrows on the legs
+  wps.forEach((w, n) => {
+    const c = commands[w.command];
+    const arc = c && (c.kind === "Cr" || c.kind === "Sp");
+    const ends = n === 0 || n === wps.length - 1 || wps[n - 1].command !== w.command || wps[n + 1].command !== w.command;
+    if (!arc || ends) {
+      L.marker([w.lat, w.lon], { icon: L.divIcon({ className: "w2w-wp", html: String(n + 1), iconSize: [16, 12], iconAnchor: [-4, 14] }),
+                                 interactive: false, keyboard: false }).addTo(state.decor);
+    }
+    if (n > 0 && !arc) {
+      const a = [wps[n - 1].lat, wps[n - 1].lon], b = [w.lat, w.lon];
+      if (metres(a, b) > 1) {
+        const mid = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2], deg = bearing(a, b) - 90;
+        L.marker(mid, { icon: L.divIcon({ className: "w2w-arrow", html: `<div style="transform:rotate(${deg}deg)">➤</div>`, iconSize: [14, 14] }),
+                        interactive: false, keyboard: false }).addTo(state.decor);
+      }
+    }
+  });
+  state.layerControl = L.control.layers(null, overlays, { collapsed: false }).addTo(map);
+  $("map").dataset.pathVertices = String(all.length);
+  $("map").dataset.commandLayers = String(state.layers.length);
+}
+
+function fitMission() {
+  if (state.path && state.path.getLatLngs().length) map.fitBounds(state.path.getBounds().pad(0.15), { maxZoom: 18 });
+}
+
+function highlight(i, on) {
+  const l = state.layers[i];
+  if (l && l.poly) l.poly.setStyle({ weight: on ? 7 : 3 });
+  if (l && l.marker && l.marker._icon) l.marker._icon.firstChild.classList.toggle("hl", on);
+  const chip = document.querySelector(`.chip[data-index="${i}"]`);
+  if (chip) chip.classList.toggle("hl", on);
+}
+
+// ---------------------------------------------------------------- tokens ---------------
+function parseTokens(tokens) {
+  const out = [];
+  for (const m of (tokens || "").matchAll(/\[\s*([A-Za-z]+)\s*:[^\]]*\]/g)) out.push({ kind: m[1] === "SP" ? "Sp" : m[1], text: m[0] });
+  return out;
+}
+
+function renderChips(draft, confidence) {
+  const box = $("chips");
+  box.replaceChildren();
+  parseTokens(draft.tokens).forEach((c, i) => {
+    const s = document.createElement("span");
+    s.className = "chip"; s.dataset.index = String(i); s.textContent = c.text;
+    s.style.setProperty("--c", (KINDS[c.kind] || KINDS.Mv).color);
+    if (confidence && confidence[i] !== undefined && confidence[i] < 0.8) {
+      s.classList.add("weak"); s.title = `translator confidence ${(confidence[i] * 100).toFixed(0)} %`;
+    }
+    s.addEventListener("mouseenter", () => highlight(i, true));
+    s.addEventListener("mouseleave", () => highlight(i, false));
+    s.addEventListener("click", () => focusCommand(i));
+    box.appendChild(s);
+  });
+}
+
+function focusCommand(i) {
+  const l = state.layers[i];
+  if (!l || !l.points.length) { fitMission(); return; }
+  map.fitBounds(L.latLngBounds(l.points).pad(0.5), { maxZoom: 19 });
+  highlight(i, true); setTimeout(() => highlight(i, false), 1500);
+}
+
+// ---------------------------------------------------------------- panels ---------------
+function renderChecks(plan) {
+  const ul = $("checks");
+  ul.replaceChildren();
+  const checks = (plan && plan.checks) || [];
+  const errors = checks.filter((c) => c.level === "error").length;
+  $("check-count").textContent = checks.length ? `${errors} error(s), ${checks.length - errors} warning(s)` : "";
+  if (!checks.length) {
+    const li = document.createElement("li"); li.className = "none"; li.textContent = "all checks pass"; ul.appendChild(li); return;
+  }
+  for (const c of checks) {
+    const li = document.createElement("li");
+    li.className = c.level; li.dataset.code = c.code;
+    li.textContent = `${c.level === "error" ? "⛔" : "⚠"} ${c.code}: ${c.message}`;
+    li.tabIndex = 0;
+    li.addEventListener("click", () => (c.command === null ? fitMission() : focusCommand(c.command)));
+    ul.appendChild(li);
+  }
+}
+
+function fmtDuration(s) { const h = Math.floor(s / 3600), m = Math.round((s % 3600) / 60); return h ? `${h} h ${m} min` : `${m} min`; }
+
+function renderStats(plan) {
+  const dl = $("stats"); dl.replaceChildren();
+  if (!plan) return;
+  const s = plan.stats;
+  const rows = [["length", `${(s.path_length_m / 1000).toFixed(2)} km`], ["duration", fmtDuration(s.duration_s)],
+    ["waypoints", String(s.waypoint_count)],
+    ["depth", s.depth_range_m ? `${s.depth_range_m[0]}–${s.depth_range_m[1]} m` : "—"],
+    ["altitude", s.altitude_range_m ? `${s.altitude_range_m[0]}–${s.altitude_range_m[1]} m` : "—"]];
+  for (const [k, v] of rows) {
+    const dt = document.createElement("dt"); dt.textContent = k; const dd = document.createElement("dd"); dd.textContent = v;
+    dd.dataset.stat = k; dl.append(dt, dd);
+  }
+}
+
+function renderProfile(plan) {
+  const svg = $("profile"); svg.replaceChildren();
+  if (!plan || plan.waypoints.length < 2) return;
+  const w = plan.waypoints; let d = 0; const pts = [];
+  w.forEach((p, i) => { if (i) d += metres([w[i - 1].lat, w[i - 1].lon], [p.lat, p.lon]); pts.push([d, p.depth_m, p.altitude_m]); });
+  const maxD = Math.max(d, 1), maxZ = Math.max(1, ...pts.map((p) => p[1] ?? p[2] ?? 0));
+  const ns = "http://www.w3.org/2000/svg";
+  const line = (sel, color) => {
+    let dstr = "", on = false;
+    for (const p of pts) {
+      const v = sel(p);
+      if (v === null || v === undefined) { on = false; continue; }
+      dstr += `${on ? "L" : "M"}${(p[0] / maxD * 296 + 2).toFixed(1)},${(v / maxZ * 80 + 5).toFixed(1)} `; on = true;
+    }
+    if (!dstr) return;
+    const el = document.createElementNS(ns, "path");
+    el.setAttribute("d", dstr); el.setAttribute("fill", "none"); el.setAttribute("stroke", color); el.setAttribute("stroke-width", "1.5");
+    el.setAttribute("vector-effect", "non-scaling-stroke"); svg.appendChild(el);
+  };
+  line((p) => p[1], "#4aa3ff"); line((p) => p[2], "#ffb347");
+  const t = document.createElementNS(ns, "title"); t.textContent = `depth (blue, down) and altitude above seabed (orange), 0–${maxZ} m over ${(maxD / 1000).toFixed(2)} km`;
+  svg.appendChild(t);
+}
+
+function renderHistory() {
+  const ol = $("history"); ol.replaceChildren();
+  const versions = [...state.history.values()].sort((a, b) => b.version - a.version);
+  for (const v of versions) {
+    const li = document.createElement("li");
+    li.value = v.version;
+    if (state.draft && v.version === state.draft.version) li.className = "current";
+    const when = new Date(v.changed_at_s * 1000).toLocaleTimeString();
+    const what = v.approved ? `approved by ${v.approved_by}` : v.text ? `translated “${v.text.slice(0, 60)}${v.text.length > 60 ? "…" : ""}”` : "edited the tokens";
+    li.innerHTML = `<b></b> · ${when} · <span></span><div class="tok"></div>`;
+    li.querySelector("b").textContent = v.author; li.querySelector("span").textContent = what;
+    li.querySelector(".tok").textContent = v.tokens;
+    ol.appendChild(li);
+  }
+  $("undo").disabled = !(state.draft && state.history.has(state.draft.version - 1));
+}
+
+function updateButtons() {
+  const d = state.draft, plan = d && d.plan;
+  const errors = plan ? plan.checks.filter((c) => c.level === "error").length : 1;
+  $("approve").disabled = !d || errors > 0 || d.approved;
+  $("approve").title = !d ? "no mission yet" : errors ? `${errors} error check(s) must be fixed first` : d.approved ? `approved by ${d.approved_by}` : "approve this version";
+  $("upload").disabled = !d || !d.approved;
+  document.querySelectorAll(".exports a").forEach((a) => {
+    if (d) { a.href = `/api/export/${a.dataset.format}?version=${d.version}`; a.removeAttribute("aria-disabled"); }
+    else { a.removeAttribute("href"); a.setAttribute("aria-disabled", "true"); }
+  });
+}
+
+function applyDraft(d, confidence) {
+  const fresh = !state.draft || state.draft.tokens !== d.tokens;
+  state.history.set(d.version, d);
+  if (state.draft && d.version < state.draft.version) { renderHistory(); return; }
+  state.draft = d;
+  try {
+    if (document.activeElement !== $("tokens")) $("tokens").value = d.tokens;
+    renderChips(d, confidence);
+    drawMission(d);
+    renderChecks(d.plan); renderStats(d.plan); renderProfile(d.plan); renderHistory(); updateButtons();
+    if (fresh) fitMission();
+  } catch (e) { showError(`could not draw version ${d.version}: ${e.message}`); }
+}
+
+// ---------------------------------------------------------------- actions --------------
+async function translate() {
+  const text = $("text").value.trim();
+  if (!text) { showError("type a mission first, e.g. “Start at 38.7969 N, 75.1538 W … end at …”"); return; }
+  $("translate").disabled = true; $("banner").hidden = true;
+  try {
+    const r = await api("POST", "/api/translate", { text, author: author(), translator: $("translator").value || null });
+    applyDraft(r.draft, r.confidence);
+    showInfo(`translated by ${r.translator} into version ${r.draft.version}`);
+  } catch (e) { showError(`translation failed: ${e.message}`); }
+  finally { $("translate").disabled = false; }
+}
+
+async function replan() {
+  const tokens = $("tokens").value.trim();
+  $("token-error").hidden = true;
+  if (state.draft && tokens === state.draft.tokens) return;
+  try {
+    const d = await api("POST", "/api/plan", { tokens, author: author() });
+    applyDraft(d);
+  } catch (e) { $("token-error").textContent = e.message; $("token-error").hidden = false; }
+}
+
+function confirmAction(text) {
+  return new Promise((resolve) => {
+    const dlg = $("confirm");
+    $("confirm-text").textContent = text;
+    dlg.onclose = () => resolve(dlg.returnValue === "ok");
+    dlg.showModal();
+  });
+}
+
+async function approve() {
+  const d = state.draft;
+  if (!d || $("approve").disabled) return;
+  if (!(await confirmAction(`Approve version ${d.version} (${d.plan.stats.waypoint_count} waypoints, ${fmtDuration(d.plan.stats.duration_s)}) as ${author()}?`))) return;
+  try { await api("POST", "/api/approve", { version: d.version, author: author() }); showInfo(`version ${d.version} approved`); }
+  catch (e) { showError(`not approved: ${e.data && e.data.error ? e.data.error : e.message}`); }
+}
+
+async function upload() {
+  const d = state.draft;
+  if (!d || $("upload").disabled) return;
+  const to = $("vehicle-url").value.trim() || null;
+  if (!(await confirmAction(`Upload approved version ${d.version} to ${to || "the planner's vehicle"}?`))) return;
+  try { const s = await api("POST", "/api/upload", { version: d.version, author: author(), to }); showUpload(s); }
+  catch (e) { showError(`upload refused: ${e.data && e.data.message ? e.data.message : e.message}`); }
+}
+
+function showUpload(s) {
+  const bar = $("upload-progress"); bar.hidden = false; bar.value = s.progress;
+  $("upload-status").textContent = `v${s.version}: ${s.state}${s.result ? ` (${s.result})` : ""} — ${s.message}`;
+  if (s.state === "failed") showError(`upload failed: ${s.message}`);
+}
+
+async function undo() {
+  const d = state.draft;
+  const prev = d && state.history.get(d.version - 1);
+  if (!prev) return;
+  try { applyDraft(await api("POST", "/api/plan", { tokens: prev.tokens, author: author(), text: `undo to version ${prev.version}` })); }
+  catch (e) { showError(`undo failed: ${e.message}`); }
+}
+
+// ---------------------------------------------------------------- speech ---------------
+let capture = null;
+async function toggleMic() {
+  if (capture) { stopCapture(); return; }
+  const asr = state.services.find((s) => s.service === "asr");
+  if (!asr) { showError("no speech service is running"); return; }
+  if (asr.state === "no_model" || asr.state === "degraded") { showError(`speech input unavailable: ${asr.detail}`); return; }
+  try {
+    const stream = await navigator.mediaDevices.getUserMedia({ audio: true });
+    const ctx = new AudioContext(); const src = ctx.createMediaStreamSource(stream);
+    const node = ctx.createScriptProcessor(4096, 1, 1); const id = `mic-${Date.now()}`; let seq = 0;
+    node.onaudioprocess = (e) => sendAudio(id, seq++, e.inputBuffer.getChannelData(0), ctx.sampleRate, false);
+    src.connect(node); node.connect(ctx.destination);
+    capture = { stream, ctx, node, id, seq: () => seq };
+    $("mic").textContent = "■ Stop"; $("speech").textContent = "listening…";
+  } catch (e) { showError(`microphone: ${e.message}`); }
+}
+function stopCapture() {
+  sendAudio(capture.id, capture.seq(), new Float32Array(0), capture.ctx.sampleRate, true);
+  capture.stream.getTracks().forEach((t) => t.stop()); capture.node.disconnect(); capture.ctx.close(); capture = null;
+  $("mic").textContent = "● Speak"; $("speech").textContent = "";
+}
+function sendAudio(id, seq, f32, rate, final) {
+  if (!state.ws || state.ws.readyState !== 1) return;
+  const pcm = new Int16Array(f32.length);
+  for (let i = 0; i < f32.length; i++) pcm[i] = Math.max(-32768, Math.min(32767, f32[i] * 32768));
+  let bin = ""; const bytes = new Uint8Array(pcm.buffer);
+  for (let i = 0; i < bytes.length; i++) bin += String.fromCharCode(bytes[i]);
+  state.ws.send(JSON.stringify({ type: "audio", stream_id: id, seq, sample_rate_hz: Math.round(rate), pcm_b64: btoa(bin), final }));
+}
+
+// ---------------------------------------------------------------- live link ------------
+function renderServices(list) {
+  state.services = list;
+  const box = $("services"); box.replaceChildren();
+  for (const s of list) {
+    if (s.service === "ui") continue;
+    const p = document.createElement("span");
+    p.className = `pill ${s.state}`; p.textContent = `${s.service}:${s.name}`; p.title = `${s.state}${s.detail ? ` — ${s.detail}` : ""}`;
+    box.appendChild(p);
+  }
+  const sel = $("translator"), current = sel.value;
+  const names = list.filter((s) => s.service === "translator").map((s) => s.name);
+  sel.replaceChildren(new Option("any", ""), ...names.map((n) => new Option(n, n)));
+  sel.value = names.includes(current) ? current : "";
+}
+
+function connect() {
+  const ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/api/ws`);
+  state.ws = ws;
+  ws.onopen = () => { $("link").textContent = "live"; $("link").className = "pill ok"; };
+  ws.onclose = () => { $("link").textContent = "offline"; $("link").className = "pill bad"; setTimeout(connect, 1000); };
+  ws.onmessage = (e) => {
+    let ev; try { ev = JSON.parse(e.data); } catch (err) { return; }
+    if (ev.type === "draft") applyDraft(ev.data);
+    else if (ev.type === "services") renderServices(ev.data);
+    else if (ev.type === "upload") showUpload(ev.data);
+    else if (ev.type === "transcript") { $("speech").textContent = ev.data.text; if (ev.data.final) $("text").value = ev.data.text; }
+    else if (ev.type === "position") { L.circleMarker([ev.data.lat, ev.data.lon], { radius: 6, color: "#ff4081" }).addTo(state.decor || map).bindTooltip("vehicle"); }
+    else if (ev.type === "error") showError(ev.detail);
+  };
+}
+
+async function loadHistory() {
+  try {
+    const cur = await api("GET", "/api/draft");
+    for (let v = Math.max(1, cur.version - 30); v < cur.version; v++) {
+      try { state.history.set(v, await api("GET", `/api/draft?version=${v}`)); } catch (e) { /* a gap is fine */ }
+    }
+    applyDraft(cur);
+  } catch (e) { if (e.status !== 404) showError(`no draft loaded: ${e.message}`); }
+}
+
+// ---------------------------------------------------------------- wiring ---------------
+$("operator").value = state.operator;
+$("operator").addEventListener("change", () => { state.operator = $("operator").value.trim(); localStorage.setItem("w2w.operator", state.operator); });
+$("translate").addEventListener("click", translate);
+$("text").addEventListener("keydown", (e) => { if (e.key === "Enter" && !e.shiftKey) { e.preventDefault(); translate(); } });
+$("tokens").addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); replan(); } });
+$("tokens").addEventListener("change", replan);
+$("approve").addEventListener("click", approve);
+$("upload").addEventListener("click", upload);
+$("undo").addEventListener("click", undo);
+$("mic").addEventListener("click", toggleMic);
+$("theme").addEventListener("click", () => document.body.classList.toggle("dark"));
+$("help").addEventListener("click", () => $("shortcuts").showModal());
+document.addEventListener("keydown", (e) => {
+  const typing = ["INPUT", "TEXTAREA", "SELECT"].includes(document.activeElement.tagName);
+  if (e.key === "z" && (e.ctrlKey || e.metaKey) && !typing) { e.preventDefault(); undo(); return; }
+  if (typing || e.ctrlKey || e.metaKey || e.altKey) return;
+  const keys = { "/": () => $("text").focus(), t: () => $("tokens").focus(), a: approve, u: upload, f: fitMission,
+                 d: () => document.body.classList.toggle("dark"), "?": () => $("shortcuts").showModal() };
+  if (keys[e.key]) { e.preventDefault(); keys[e.key](); }
+});
+
+(async function start() {
+  try {
+    const h = await api("GET", "/api/health");
+    $("vessel").textContent = `vessel ${h.vessel}`;
+    renderServices(h.services);
+    const cfg = await api("GET", "/api/config");
+    if (cfg.tiles_url) L.tileLayer(cfg.tiles_url, { maxZoom: 20 }).addTo(base);
+  } catch (e) { showError(e.message); }
+  drawGraticule();
+  loadCoast();
+  connect();
+  loadHistory();
+  if (!state.operator) { $("operator").focus(); showInfo("Give your name (top left) so others see who changed what."); }
+})();

@@ -1,0 +1,188 @@
+"""The operator's page in headless Chromium (Debian's), against the real services, with every
+request that is not to this machine refused (the page must work with the network cut off)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+from urllib.parse import urlparse
+
+import pytest
+
+from services.translator.translate import DEFAULT_CHECKPOINT
+from services.ui.app import VENDOR, WEB
+from tests.conftest import PAPER_1
+from tests.stack import RunningStack
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+playwright_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
+pytestmark = [
+    pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (make browser installs it)"),
+    pytest.mark.skipif(not all((WEB / "node_modules" / sub).is_dir() for sub in VENDOR.values()),
+                       reason="the page's npm packages are not installed (make web)"),
+    pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "ct2-int8" / "model.bin").exists(), reason="no translator checkpoint"),
+]
+ARTIFACTS = Path(__file__).parent / "artifacts"
+ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+PAPER_1_TEXT = ("Start at 38.7969 N, 75.1538 W. Circle once clockwise with a radius of 10 m at an altitude of 1 m. "
+                "Move south 30 m, then move south 10 m, then move south 100 m and track left for 100 m with a "
+                "spacing of 14 m. End at 38.7968 N, 75.1535 W.")
+
+
+@pytest.fixture(scope="module")
+def stack(tmp_path_factory):
+    with RunningStack(tmp_path_factory.mktemp("ui"), vessel="uitest") as s:
+        yield s
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with playwright_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        yield b
+        b.close()
+
+
+class Operator:
+    """One browser context: an operator's screen, offline except for this machine."""
+
+    def __init__(self, browser, stack, name: str) -> None:
+        self.ctx = browser.new_context(viewport={"width": 1280, "height": 800})
+        self.blocked: list[str] = []
+        self.errors: list[str] = []
+        self.ctx.route("**/*", self._only_local)
+        self.page = self.ctx.new_page()
+        self.page.on("pageerror", lambda e: self.errors.append(str(e)))
+        self.page.goto(stack.base + "/")
+        self.page.fill("#operator", name)
+        self.page.press("#operator", "Tab")
+        self.page.wait_for_selector("#link.ok")
+
+    def _only_local(self, route) -> None:
+        host = urlparse(route.request.url).hostname
+        if host in ("127.0.0.1", "localhost") or route.request.url.startswith("data:"):
+            route.continue_()
+        else:
+            self.blocked.append(route.request.url)
+            route.abort("internetdisconnected")
+
+    def layers(self) -> int:
+        return int(self.page.get_attribute("#map", "data-command-layers"))
+
+    def vertices(self) -> int:
+        return int(self.page.get_attribute("#map", "data-path-vertices"))
+
+    def wait_version(self, version: int) -> None:
+        self.page.wait_for_function(f"state.draft && state.draft.version >= {version}", timeout=5000)
+
+    def close(self) -> None:
+        assert not self.blocked, f"the page tried to reach the network: {self.blocked}"
+        assert not self.errors, self.errors
+        self.ctx.close()
+
+
+@pytest.fixture
+def ana(browser, stack):
+    op = Operator(browser, stack, "ana")
+    yield op
+    op.close()
+
+
+def current(stack):
+    return stack.call("GET", "/api/draft")[1]
+
+
+def test_typed_mission_is_drawn_with_its_layers(ana, stack):
+    p = ana.page
+    p.fill("#text", PAPER_1_TEXT)
+    p.press("#text", "Enter")
+    p.wait_for_function("document.getElementById('map').dataset.commandLayers === '7'", timeout=20000)
+    draft = current(stack)
+    assert draft["tokens"] == PAPER_1 and draft["author"] == "ana"
+    assert ana.vertices() == len(draft["plan"]["waypoints"])
+    assert p.locator(".leaflet-control-layers-overlays label").count() == 7
+    assert p.locator(".chip").count() == 7
+    assert "all checks pass" in p.inner_text("#checks")
+    assert p.locator("#approve").is_enabled()
+    ARTIFACTS.mkdir(exist_ok=True)
+    p.screenshot(path=str(ARTIFACTS / "map-paper-mission-1.png"))
+    # toggle the circle's layer off and on
+    box = p.locator(".leaflet-control-layers-overlays label").nth(1).locator("input")
+    box.uncheck()
+    assert p.evaluate("map.hasLayer(state.layers[1].group)") is False
+    box.check()
+    assert p.evaluate("map.hasLayer(state.layers[1].group)") is True
+    # the command under the cursor is highlighted in the token line
+    p.hover(".chip[data-index='5']")
+    assert "hl" in p.get_attribute(".chip[data-index='5']", "class")
+
+
+def test_editing_a_token_replans_and_an_error_disables_approve(ana, stack):
+    stack.call("POST", "/api/plan", {"tokens": PAPER_1, "author": "bo"})
+    v = current(stack)["version"]
+    p = ana.page
+    ana.wait_version(v)
+    before = ana.vertices()
+    p.fill("#tokens", PAPER_1.replace("[Tr: left, 14, 100, n, n]", "[Tr: left, 25, 100, n, n]"))
+    p.press("#tokens", "Enter")
+    ana.wait_version(v + 1)
+    assert ana.vertices() != before  # 4 track lines instead of 7
+    assert current(stack)["author"] == "ana"
+    p.fill("#tokens", PAPER_1.replace("[Cr: 1, 10, cw, a, 1]", "[Cr: 1, 10, cw, d, 400]"))
+    p.press("#tokens", "Enter")
+    ana.wait_version(v + 2)
+    assert p.locator("#approve").is_disabled()
+    assert "VEHICLE_MAX_DEPTH" in p.inner_text("#checks")
+    p.click("#checks li.error")  # a check is clickable to its place
+    # undo steps back to the version before
+    p.click("#undo")
+    ana.wait_version(v + 3)
+    assert current(stack)["tokens"].startswith("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1]")
+    assert p.locator("#approve").is_enabled()
+
+
+def test_bad_input_gets_a_specific_message(ana):
+    p = ana.page
+    p.fill("#text", "hello, can you hear me?")
+    p.click("#translate")
+    p.wait_for_selector("#banner:not([hidden])")
+    assert "no start position" in p.inner_text("#banner")
+    p.fill("#tokens", "[S: 38.8 -75.1]")
+    p.press("#tokens", "Enter")
+    p.wait_for_selector("#token-error:not([hidden])")
+    assert "column" in p.inner_text("#token-error")
+    p.click("#mic")
+    p.wait_for_function("document.getElementById('banner').textContent.includes('W2W_VOSK_MODEL')")
+    assert p.locator("#map").is_visible()
+
+
+def test_two_operators_share_the_draft(browser, stack):
+    a, b = Operator(browser, stack, "ana"), Operator(browser, stack, "bo")
+    try:
+        v = (current(stack) or {}).get("version", 0)
+        a.page.fill("#tokens", PAPER_1.replace("[Mv: 180, 30, 1, n, n]", "[Mv: 180, 35, 1, n, n]"))
+        a.page.press("#tokens", "Enter")
+        b.page.wait_for_function(f"state.draft && state.draft.version > {v}", timeout=1000)
+        assert "[Mv: 180, 35, 1, n, n]" in b.page.input_value("#tokens")
+        assert "ana" in b.page.inner_text("#history li.current")
+        # approval: asked first, then shown to everyone
+        a.page.click("#approve")
+        a.page.click("#confirm-ok")
+        b.page.wait_for_function("state.draft && state.draft.approved", timeout=2000)
+        assert b.page.locator("#upload").is_enabled()
+    finally:
+        a.close()
+        b.close()
+
+
+def test_exports_download(ana, stack):
+    stack.call("POST", "/api/plan", {"tokens": PAPER_1, "author": "bo"})
+    ana.wait_version(current(stack)["version"])
+    for fmt, check in (("geojson", lambda t: json.loads(t)["type"] == "FeatureCollection"),
+                       ("qgc", lambda t: json.loads(t)["mission"]["vehicleType"] == 12),
+                       ("kml", lambda t: "<kml" in t), ("csv", lambda t: t.startswith("seq,"))):
+        with ana.page.expect_download() as info:
+            ana.page.click(f".exports a[data-format='{fmt}']")
+        assert check(Path(info.value.path()).read_text())
