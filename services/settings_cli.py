@@ -11,7 +11,7 @@ import argparse
 from pydantic import ValidationError
 from pydantic_settings import BaseSettings
 
-from shared.language import W2WError
+from shared.language import W2WError, first_problem
 
 
 class SettingsError(W2WError):
@@ -33,8 +33,7 @@ def build(cls: type[BaseSettings], args: argparse.Namespace) -> BaseSettings:
     try:
         return cls(**given)
     except ValidationError as exc:
-        first = exc.errors()[0]
-        where = ".".join(str(p) for p in first["loc"])
+        where, what = first_problem(exc)
         prefix = cls.model_config.get("env_prefix", "")
         raise SettingsError(f"bad setting {where} (flag --{where.replace('_', '-')} or env "
-                            f"{prefix}{where.upper()}): {first['msg']}") from None
+                            f"{prefix}{where.upper()}): {what}") from None

@@ -7,7 +7,7 @@ from typing import TypeVar
 
 from pydantic import ValidationError
 
-from shared.language import W2WError
+from shared.language import W2WError, first_problem
 from shared.messages import MESSAGE_TYPES, Message
 
 M = TypeVar("M", bound=Message)
@@ -41,9 +41,8 @@ def decode(data: bytes, encoding: str, expected: type[M]) -> M:
     try:
         return expected.model_validate_json(data)
     except ValidationError as exc:
-        first = exc.errors()[0]
-        where = ".".join(str(p) for p in first["loc"]) or "message"
-        raise CodecError(f"invalid {expected.SCHEMA}: {where}: {first['msg']}") from None
+        where, what = first_problem(exc)
+        raise CodecError(f"invalid {expected.SCHEMA}: {where or 'message'}: {what}") from None
 
 
 def decode_any(data: bytes, encoding: str) -> Message:

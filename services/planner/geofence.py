@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from .profile import ProfileError
+from .profile import ProfileError, read_text
 
 Ring = list[tuple[float, float]]  # (lon, lat), as GeoJSON writes them
 Polygon = list[Ring]  # outer ring first, then holes
@@ -65,10 +65,8 @@ def _polygons(obj, source: str) -> list[Polygon]:
 def load_geofence(path: str | Path) -> Geofence:
     path = Path(path)
     try:
-        obj = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ProfileError(f"cannot read geofence {path}: {exc.strerror}") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        obj = json.loads(read_text(path, "geofence"))
+    except json.JSONDecodeError as exc:
         raise ProfileError(f"geofence {path} is not valid JSON: {exc}") from None
     polygons = [p for p in _polygons(obj, str(path)) if p]
     return Geofence(polygons, str(path))

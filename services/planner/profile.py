@@ -7,7 +7,7 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from shared.language import W2WError
+from shared.language import W2WError, first_problem
 
 DEFAULT_PROFILE_PATH = Path(__file__).with_name("default_vehicle.toml")
 
@@ -37,18 +37,25 @@ class VehicleProfile(BaseModel):
         return self
 
 
+def read_text(path: Path, what: str) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ProfileError(f"cannot read {what} {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise ProfileError(f"{what} {path} is not UTF-8 text") from None
+
+
 def load_profile(path: str | Path | None = None) -> VehicleProfile:
     """The profile in ``path``; the shipped NemoSens-class defaults when None."""
     path = Path(path) if path is not None else DEFAULT_PROFILE_PATH
+    text = read_text(path, "vehicle profile")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ProfileError(f"cannot read vehicle profile {path}: {exc.strerror}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
         raise ProfileError(f"vehicle profile {path} is not valid TOML: {exc}") from None
     try:
         return VehicleProfile.model_validate(data)
     except ValidationError as exc:
-        first = exc.errors()[0]
-        where = ".".join(str(p) for p in first["loc"]) or "profile"
-        raise ProfileError(f"vehicle profile {path}: {where}: {first['msg']}") from None
+        where, what = first_problem(exc)
+        raise ProfileError(f"vehicle profile {path}: {where or 'profile'}: {what}") from None

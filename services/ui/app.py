@@ -14,6 +14,7 @@ from pydantic import Field, ValidationError
 
 from shared.bus import Bus, BusError, NoReplier, ZenohBus
 from shared.keys import BadKeyName, check_name
+from shared.language import first_problem
 from shared.messages import (ApproveReply, AudioChunk, ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus,
                              TranslateRequest, TranslateResult, UploadRequest, UploadStatus)
 from shared.settings import ServiceSettings
@@ -45,8 +46,8 @@ def audio_event(text: str) -> AudioChunk | str:
     try:
         return AudioChunk.model_validate(obj)
     except ValidationError as exc:
-        first = exc.errors()[0]
-        return f"bad audio chunk: {'.'.join(str(p) for p in first['loc'])}: {first['msg']}"
+        where, what = first_problem(exc)
+        return f"bad audio chunk: {where}: {what}"
 
 
 def get_bus(request: Request) -> Bus:

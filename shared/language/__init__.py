@@ -12,7 +12,7 @@ from .commands import (
     Start,
     Track,
 )
-from .errors import NumberFormatError, ParseError, W2WError
+from .errors import NumberFormatError, ParseError, W2WError, first_problem
 from .numbers import format_number, round_converted
 from .tokens import parse_mission, print_command, print_mission
 from .validate import Issue, Level, validate_mission
@@ -20,6 +20,6 @@ from .validate import Issue, Level, validate_mission
 __all__ = [
     "DEFAULT_SPEED_MPS", "Adjust", "Circle", "Command", "End", "Issue", "Level", "Mission",
     "Move", "NumberFormatError", "ParseError", "Spiral", "Start", "Track", "W2WError",
-    "format_number", "parse_mission", "print_command", "print_mission", "round_converted",
+    "first_problem", "format_number", "parse_mission", "print_command", "print_mission", "round_converted",
     "validate_mission",
 ]

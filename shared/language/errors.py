@@ -19,3 +19,9 @@ class ParseError(W2WError):
 
 class NumberFormatError(W2WError):
     """A value cannot be written as a canonical W2W number (NaN, infinity)."""
+
+
+def first_problem(exc) -> tuple[str, str]:
+    """(where, what) of a pydantic ValidationError's first error, for one-line messages."""
+    first = exc.errors()[0]
+    return ".".join(str(p) for p in first["loc"]), first["msg"]
