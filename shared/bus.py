@@ -179,7 +179,9 @@ class ZenohBus(Bus):
         with self._lock:
             pub = self._publishers.get(key)
             if pub is None:
-                pub = self.session.declare_publisher(key)
+                # BLOCK, not Zenoh's default DROP: a draft or an upload status must not vanish
+                # because a queue was momentarily full.
+                pub = self.session.declare_publisher(key, congestion_control=zenoh.CongestionControl.BLOCK)
                 self._publishers[key] = pub
         pub.put(data, encoding=zenoh.Encoding(encoding))
 
