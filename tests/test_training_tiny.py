@@ -37,3 +37,12 @@ def test_checkpoint_files_and_both_backends_load(tiny):
             assert result.tokens.startswith("[S: ")
         except TranslationError as exc:
             assert str(exc).startswith("no valid mission")
+
+
+def test_training_continues_from_a_checkpoint(tiny, tmp_path):
+    out, first = tiny
+    cfg = TrainConfig(examples=300, minutes=0.1, seed=2, batch_size=16, lr=1e-3, warmup_steps=5, threads=1,
+                      eval_examples=0, init_from=str(out))
+    info = train(cfg, tmp_path / "more", log=lambda *_: None)
+    assert info["initial_loss"] < first["initial_loss"]  # it starts from what was learnt
+    assert info["history"][-1]["steps"] == first["steps"]

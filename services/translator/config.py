@@ -22,4 +22,5 @@ class TrainConfig:
     eval_examples: int = 600
     bf16: bool = True
     log_every: int = 100
+    init_from: str | None = None  # continue from this checkpoint (its tokenizer and weights)
     structured_placeholders: bool = False  # give <n0>, <n1>, … related starting embeddings (see train.py)

@@ -134,14 +134,26 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
     raw = make_pairs(cfg.examples + cfg.eval_examples, cfg.seed, workers=max(1, cfg.threads))
     log(f"corpus: {len(raw)} pairs in {time.time() - t0:.0f} s")
     eval_raw, train_raw = raw[:cfg.eval_examples], raw[cfg.eval_examples:]
-    tok = build_tokenizer(src for src, _ in train_raw)
+    history = []
+    if cfg.init_from:
+        from .vocab import load_tokenizer
+
+        init = Path(cfg.init_from)
+        tok = load_tokenizer(init / "tokenizer.json")
+        model = T5ForConditionalGeneration.from_pretrained(str(init), dtype=torch.float32)
+        if (init / "training.json").exists():
+            previous = json.loads((init / "training.json").read_text())
+            history = previous.pop("history", []) + [previous]
+        log(f"continuing from {init}")
+    else:
+        tok = build_tokenizer(src for src, _ in train_raw)
+        model = T5ForConditionalGeneration(model_config(tok.get_vocab_size(), cfg))
+        if cfg.structured_placeholders:
+            structure_placeholder_embeddings(model, tok, cfg.seed)
     log(f"vocabulary: {tok.get_vocab_size()} tokens")
     enc = lambda words: encode_words(tok, words)
     data = [(enc(s), enc(t)) for s, t in train_raw]
 
-    model = T5ForConditionalGeneration(model_config(tok.get_vocab_size(), cfg))
-    if cfg.structured_placeholders:
-        structure_placeholder_embeddings(model, tok, cfg.seed)
     n_params = sum(p.numel() for p in model.parameters())
     log(f"model: {n_params / 1e6:.2f} M parameters")
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=0.01)
@@ -181,7 +193,7 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
             "initial_loss": sum(losses[:20]) / max(1, len(losses[:20])),
             "final_loss": sum(losses[-100:]) / max(1, len(losses[-100:])),
             "train_minutes": (time.time() - start) / 60, "vocab_size": tok.get_vocab_size(),
-            "max_numbers": MAX_NUMBERS}
+            "max_numbers": MAX_NUMBERS, "history": history}
     (out_dir / "training.json").write_text(json.dumps(info, indent=1))
     log(json.dumps(info))
     return info
