@@ -12,13 +12,17 @@ GOOD = "S <p0> Mv south <n0> Cr <n1> <n2> cw E <p1>"
 
 class ScriptedBackend:
     name, device = "scripted", "cpu"
+    vocabulary = ["<pad>", "</s>", "<unk>", "S", "Mv", "E", "<n0>", "<n1>", "<n2>", "<n3>", "<n9>", "<p0>", "<p1>",
+                  "<p2>", "move", "south"]
 
     def __init__(self, *hyps: tuple[str, float]) -> None:
         self.hyps = [Hypothesis(t.split(), s) for t, s in hyps]
         self.calls = 0
+        self.banned = None
 
-    def nbest(self, words, n, max_len):
+    def nbest(self, words, n, max_len, banned=()):
         self.calls += 1
+        self.banned = set(banned)
         return self.hyps[:n]
 
     def token_logprobs(self, words, target):
@@ -78,3 +82,10 @@ def test_refused_before_the_model(text, message):
 def test_confidence_takes_the_weakest_token_of_each_command():
     conf = command_confidence("S <p0> Mv south <n0> E <p1>".split(), [-0.1, -0.2, -0.0, -2.0, -0.1, -0.0, -0.05, -0.3])
     assert conf == pytest.approx([0.8187, 0.1353, 0.7408], abs=1e-4)
+
+
+def test_impossible_outputs_are_banned_from_the_search():
+    backend = ScriptedBackend((GOOD, -0.01))
+    Translator(backend=backend).translate(TEXT)
+    # the text holds 3 numbers and 2 positions: <n3>, <n9>, <p2> cannot be right, nor input words
+    assert backend.banned == {"<n3>", "<n9>", "<p2>", "move"}

@@ -20,8 +20,9 @@ TEXT = "start at 38.7969 N, 75.1538 W move south 30 m end at 38.7968 N, 75.1535 
 
 class OneAnswer:
     name, device = "scripted", "cpu"
+    vocabulary: list[str] = []
 
-    def nbest(self, words, n, max_len):
+    def nbest(self, words, n, max_len, banned=()):
         return [Hypothesis("S <p0> Mv south <n0> E <p1>".split(), -0.01)]
 
     def token_logprobs(self, words, target):

@@ -6,13 +6,14 @@ given target token by token, which is where per-command confidence comes from.
 
 from __future__ import annotations
 
+import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
 from .errors import ModelMissingError
-from .vocab import EOS
+from .vocab import EOS, UNK
 
 CT2_DIR = "ct2-int8"
 
@@ -26,8 +27,9 @@ class Hypothesis:
 class Backend(Protocol):
     name: str
     device: str
+    vocabulary: list[str]
 
-    def nbest(self, words: list[str], n: int, max_len: int) -> list[Hypothesis]: ...
+    def nbest(self, words: list[str], n: int, max_len: int, banned: list[str] = ()) -> list[Hypothesis]: ...
 
     def token_logprobs(self, words: list[str], target: list[str]) -> list[float]: ...
 
@@ -54,10 +56,12 @@ class CT2Backend:
         compute = "int8_float16" if self.device == "cuda" else "int8"
         self._tr = ctranslate2.Translator(str(path), device=self.device, compute_type=compute,
                                           inter_threads=1, intra_threads=threads)
+        self.vocabulary = json.loads((path / "shared_vocabulary.json").read_text(encoding="utf-8"))
 
-    def nbest(self, words: list[str], n: int, max_len: int) -> list[Hypothesis]:
+    def nbest(self, words: list[str], n: int, max_len: int, banned: list[str] = ()) -> list[Hypothesis]:
         (res,) = self._tr.translate_batch([words + [EOS]], beam_size=n, num_hypotheses=n,
-                                          max_decoding_length=max_len, return_scores=True)
+                                          max_decoding_length=max_len, return_scores=True, disable_unk=True,
+                                          suppress_sequences=[[t] for t in banned] or None)
         return [Hypothesis(list(h), float(s)) for h, s in zip(res.hypotheses, res.scores)]
 
     def token_logprobs(self, words: list[str], target: list[str]) -> list[float]:
@@ -81,16 +85,19 @@ class HFBackend:
         self.device = ("cuda" if torch.cuda.is_available() else "cpu") if device == "auto" else device
         self._model = T5ForConditionalGeneration.from_pretrained(str(checkpoint), dtype=torch.float32).to(self.device).eval()
         self._tok = load_tokenizer(checkpoint / "tokenizer.json")
+        vocab = self._tok.get_vocab()
+        self.vocabulary = sorted(vocab, key=vocab.get)
 
     def _ids(self, words: list[str]):
         ids = self._tok.encode(words + [EOS], is_pretokenized=True).ids
         return self._torch.tensor([ids], device=self.device)
 
-    def nbest(self, words: list[str], n: int, max_len: int) -> list[Hypothesis]:
+    def nbest(self, words: list[str], n: int, max_len: int, banned: list[str] = ()) -> list[Hypothesis]:
+        bad = [[self._tok.token_to_id(t)] for t in [*banned, UNK] if self._tok.token_to_id(t) is not None]
         with self._torch.inference_mode():
             out = self._model.generate(self._ids(words), num_beams=n, num_return_sequences=n, max_new_tokens=max_len,
                                        output_scores=True, return_dict_in_generate=True, do_sample=False,
-                                       length_penalty=1.0, early_stopping=True)
+                                       length_penalty=1.0, early_stopping=True, bad_words_ids=bad or None)
         hyps = []
         for seq, score in zip(out.sequences, out.sequences_scores):
             ids = [i for i in seq.tolist()[1:] if i not in (0, 1)]

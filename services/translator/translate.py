@@ -16,10 +16,10 @@ from pathlib import Path
 from shared.language import Mission, print_command, print_mission, validate_mission
 
 from .backends import Backend, load_backend
-from .compact import SYMBOLS, CompactError, decode
+from .compact import SYMBOLS, CompactError, decode, target_vocabulary
 from .errors import TranslationError
 from .normalize import CoordinateError, Normalized, normalize
-from .vocab import MAX_NUMBERS, MAX_PAIRS
+from .vocab import EOS, MAX_NUMBERS, MAX_PAIRS, PAD, UNK
 
 DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
 MAX_TEXT_CHARS = 4000
@@ -84,10 +84,16 @@ class Translator:
         self.backend = load_backend(backend, checkpoint, device) if isinstance(backend, str) else backend
         self.nbest = nbest
 
+    def _banned(self, norm: Normalized) -> list[str]:
+        """Output tokens that cannot be right for this text: input-only words, and placeholders
+        beyond the numbers and positions the text holds."""
+        allowed = set(target_vocabulary(len(norm.numbers), len(norm.coords))) | {EOS}
+        return [t for t in self.backend.vocabulary if t not in allowed and t not in (PAD, UNK)]
+
     def translate(self, text: object) -> Translation:
         norm = prepare(text)
         max_len = min(512, 8 + 3 * len(norm.words))
-        hyps = self.backend.nbest(norm.words, self.nbest, max_len)
+        hyps = self.backend.nbest(norm.words, self.nbest, max_len, self._banned(norm))
         rejected: list[str] = []
         best = hyps[0].score if hyps else -math.inf
         for rank, hyp in enumerate(hyps):
