@@ -98,3 +98,13 @@ def test_garbage_is_harmless():
     n = normalize("@@@@ [[[ Tr: Sp: ]]] 42")
     assert n.coords == [] and n.numbers == [42]
     assert normalize("").words == []
+
+
+def test_positions_are_numbered_in_reading_order_whatever_their_format():
+    n = normalize("start at 38.79 N, 75.15 W then go east 5 m and end at latitude 38.8, longitude -75.1")
+    assert n.text == "start at <p0> then go east <n0> m and end at <p1>"
+    assert n.coords == [(38.79, -75.15), (38.8, -75.1)]
+
+
+def test_contractions_do_not_leave_stray_letters():
+    assert normalize("let's go, that's all, I'd like it").words == ["lets", "go", "thats", "all", "id", "like", "it"]

@@ -200,7 +200,9 @@ class _Generator:
         if self.rng.random() >= p_z:
             return {}, text
         z, clause = self.z_clause(say)
-        return z, (f"{text} {clause}" if self.rng.random() < 0.85 else f"{clause} {text}")
+        # After the command, never before it: in speech without punctuation a clause in front
+        # could belong to the command before just as well.
+        return z, f"{text} {clause}"
 
     def move(self, say: _Say, bearing_word: str | None = None, p_z: float = 0.2) -> tuple[Move, dict, str]:
         r = self.rng
@@ -272,7 +274,9 @@ class _Generator:
         rtext = say.unit(LENGTH_UNITS["m"][1:], radius)
         turns = 0.0 if bad_turns else float(r.choices([1, 2, 3, 4, 5, 6], weights=[40, 25, 15, 10, 6, 4])[0])
         meta: dict = {}
-        if spiral:
+        if not spiral and direction == "cw" and r.random() < 0.12:  # unsaid direction: clockwise
+            text = r.choice(P.CIRCLE_NO_DIRECTION).format(t=self.turns(say, turns), r=rtext)
+        elif spiral:
             text = r.choice(P.SPIRAL).format(dir=self.direction(say, direction), t=self.turns(say, turns), r=rtext)
         elif turns == 1 and r.random() < 0.2:
             text = r.choice(P.CIRCLE_NO_TURNS).format(dir=self.direction(say, direction), r=rtext)

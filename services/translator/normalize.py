@@ -148,6 +148,7 @@ def _prepare(text: str) -> str:
     t = t.translate(str.maketrans({"’": "'", "‘": "'", "′": "'", "″": '"', "“": '"', "”": '"',
                                    "º": "°", "˚": "°", "–": "-", "—": "-", "−": "-"}))
     t = t.lower()
+    t = re.sub(r"(?<=[a-z])'(?=[a-z])", "", t)  # "let's" -> "lets": a lone "s" would read as south
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)
     t = re.sub(r"(?<=\d)-(?=[a-z])", " ", t)
     t = re.sub(r"\b(\d{1,3}(?:,\d{3})+)(?![\d.])", lambda m: m.group(1).replace(",", ""), t)
@@ -172,9 +173,13 @@ def _prepare(text: str) -> str:
 
 
 def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
+    """Replace each position by a placeholder numbered in reading order (the passes below find
+    them format by format, so they are renumbered at the end)."""
+    found: list[tuple[float, float]] = []
+
     def pair(a: float, b: float) -> str:
-        coords.append((a, b))
-        return f" <p{len(coords) - 1}> "
+        found.append((a, b))
+        return f" \x00{len(found) - 1}\x00 "
 
     def keyed(m: re.Match) -> str:
         return pair(_component_value(m, "a"), _component_value(m, "b"))
@@ -184,8 +189,6 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
             return m.group(0)
         return keyed(m)
 
-    t = _PAIR_KEYWORD.sub(keyed, t)
-    t = _PAIR_HEM.sub(hemispheric, t)
     def bare(m: re.Match) -> str:
         a, b = m.group("ad"), m.group("bd")
         if "." not in a + b and "-" not in a + b:
@@ -194,7 +197,15 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
             return m.group(0)  # without a comma only precise decimals ("38.7969 -75.1538") make a position
         return m.group("cue") + pair(round(float(a), 7), round(float(b), 7))
 
-    return _PAIR_BARE.sub(bare, t)
+    t = _PAIR_KEYWORD.sub(keyed, t)
+    t = _PAIR_HEM.sub(hemispheric, t)
+    t = _PAIR_BARE.sub(bare, t)
+
+    def renumber(m: re.Match) -> str:
+        coords.append(found[int(m.group(1))])
+        return f"<p{len(coords) - 1}>"
+
+    return re.sub(r"\x00(\d+)\x00", renumber, t)
 
 
 def _take_numbers(t: str, numbers: list[float]) -> str:

@@ -101,6 +101,10 @@ CIRCLE_NO_TURNS = [
     "make a {dir} circle with radius {r}", "do a {r} radius circle {dir}", "circle {dir} at {r}",
     "do one circle {dir} with a radius of {r}", "circle {dir} around this point at a radius of {r}",
 ]
+CIRCLE_NO_DIRECTION = [  # no direction said: clockwise
+    "circle {t} with a radius of {r}", "circle {t} at a radius of {r}", "orbit {t} at {r} radius",
+    "loiter {t} with a radius of {r}", "circle {t} at {r}",
+]
 SPIRAL = [
     "spiral {dir} {t} out to a radius of {r}", "spiral out {dir} {t} to {r}",
     "do an outward spiral {t} {dir} to a radius of {r}", "spiral {t} {dir} to a {r} radius",
