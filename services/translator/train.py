@@ -85,6 +85,19 @@ def save_checkpoint(model, tok, out_dir: Path) -> None:
     export_ct2(out_dir)
 
 
+def snapshot(model, tok, folder: Path) -> None:
+    """The weights as they are now (fp32, no CTranslate2 export): cheap enough to do often."""
+    import copy
+
+    from transformers import PreTrainedTokenizerFast
+
+    from .vocab import EOS, PAD, UNK
+
+    folder.mkdir(parents=True, exist_ok=True)
+    copy.deepcopy(model).save_pretrained(folder, safe_serialization=True)
+    PreTrainedTokenizerFast(tokenizer_object=tok, pad_token=PAD, eos_token=EOS, unk_token=UNK).save_pretrained(folder)
+
+
 def export_ct2(checkpoint: Path) -> Path:
     from ctranslate2.converters import TransformersConverter
 
@@ -163,6 +176,7 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
     step, seen, losses = 0, 0, []
     model.train()
     start = time.time()
+    last_save = start
     done = False
     epoch = 0
     while not done:
@@ -184,6 +198,9 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
             if step % cfg.log_every == 0:
                 el = time.time() - start
                 log(f"step {step} epoch {epoch} loss {sum(losses[-cfg.log_every:]) / cfg.log_every:.4f} {seen / el:.0f} ex/s {el / 60:.1f} min")
+            if time.time() - last_save >= cfg.save_every_minutes * 60:
+                snapshot(model, tok, out_dir.with_name(out_dir.name + "-snapshot"))
+                last_save = time.time()
             if time.time() >= deadline or step >= est_total:
                 done = True
                 break
