@@ -24,4 +24,3 @@ class TrainConfig:
     log_every: int = 100
     save_every_minutes: float = 10.0  # a snapshot to inspect or continue from while training runs
     init_from: str | None = None  # continue from this checkpoint (its tokenizer and weights)
-    structured_placeholders: bool = False  # give <n0>, <n1>, … related starting embeddings (see train.py)

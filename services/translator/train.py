@@ -108,31 +108,22 @@ def export_ct2(checkpoint: Path) -> Path:
     return target
 
 
-def structure_placeholder_embeddings(model, tok, seed: int) -> None:
-    """Start <nK> (and <pK>) as one shared "a number" vector plus a sinusoid of K.
-
-    The model mostly copies placeholders in order: after <n4> comes <n5>. With unrelated random
-    starting embeddings it must learn that successor relation separately for each K, which kept
-    the loss on a plateau for thousands of steps; with sinusoids the successor is one fixed
-    rotation of the embedding, learnt once for all K.
-    """
+def held_out_accuracy(model, data, batch_size: int = 64) -> dict:
+    """Teacher-forced accuracy on pairs the training never saw: per token, and whole targets."""
     import torch
 
-    emb = model.get_input_embeddings().weight
-    d = emb.shape[1]
-    g = torch.Generator().manual_seed(seed)
-    freqs = torch.exp(-torch.arange(0, d, 2, dtype=torch.float32) * (torch.log(torch.tensor(200.0)) / d))
-    with torch.no_grad():
-        for prefix, count in (("<n", MAX_NUMBERS), ("<p", 8)):
-            base = torch.randn(d, generator=g)
-            for k in range(count):
-                tid = tok.token_to_id(f"{prefix}{k}>")
-                if tid is None:
-                    continue
-                pe = torch.zeros(d)
-                pe[0::2] = torch.sin(k * freqs)
-                pe[1::2] = torch.cos(k * freqs)
-                emb[tid] = base + 1.5 * pe
+    tokens = right = exact = 0
+    model.eval()
+    with torch.inference_mode():
+        for x, m, y in _batches(data, batch_size, random.Random(0)):
+            pred = model(input_ids=x, attention_mask=m, labels=y).logits.argmax(-1)
+            mask = y != -100
+            hits = (pred == y) & mask
+            tokens += int(mask.sum())
+            right += int(hits.sum())
+            exact += int((hits | ~mask).all(dim=1).sum())
+    model.train()
+    return {"token_accuracy": right / max(1, tokens), "exact": exact / max(1, len(data))}
 
 
 def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> dict:
@@ -161,8 +152,6 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
     else:
         tok = build_tokenizer(src for src, _ in train_raw)
         model = T5ForConditionalGeneration(model_config(tok.get_vocab_size(), cfg))
-        if cfg.structured_placeholders:
-            structure_placeholder_embeddings(model, tok, cfg.seed)
     log(f"vocabulary: {tok.get_vocab_size()} tokens")
     enc = lambda words: encode_words(tok, words)
     data = [(enc(s), enc(t)) for s, t in train_raw]
@@ -204,12 +193,14 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
             if time.time() >= deadline or step >= est_total:
                 done = True
                 break
+    held_out = held_out_accuracy(model, [(enc(a), enc(b)) for a, b in eval_raw]) if eval_raw else {}
+    log(f"held-out (teacher-forced): {held_out}")
     model.eval()
     save_checkpoint(model, tok, out_dir)
     info = {"config": asdict(cfg), "parameters": n_params, "steps": step, "examples_seen": seen,
             "initial_loss": sum(losses[:20]) / max(1, len(losses[:20])),
             "final_loss": sum(losses[-100:]) / max(1, len(losses[-100:])),
-            "train_minutes": (time.time() - start) / 60, "vocab_size": tok.get_vocab_size(),
+            "train_minutes": (time.time() - start) / 60, "held_out": held_out, "vocab_size": tok.get_vocab_size(),
             "max_numbers": MAX_NUMBERS, "history": history}
     (out_dir / "training.json").write_text(json.dumps(info, indent=1))
     log(json.dumps(info))
