@@ -24,6 +24,7 @@ def norm(text):
     ("38.7969 N latitude, 75.1538 W longitude", (38.7969, -75.1538)),
     ("lat: 38.7969, lon: -75.1538", (38.7969, -75.1538)),
     ("N38.7969 W75.1538", (38.7969, -75.1538)),
+    ("38 47.814 N 75 09.228 W", (38.7969, -75.1538)),
     ("latitude 38.7969 N, longitude 75.1538 W", (38.7969, -75.1538)),
     ("thirty eight point seven nine six nine north seventy five point one five three eight west", (38.7969, -75.1538)),
     ("latitude thirty eight point seven nine six nine longitude minus seventy five point one five three eight",
@@ -58,7 +59,7 @@ def test_units_to_si(phrase, value, unit):
 @pytest.mark.parametrize("spoken, value", [
     ("one hundred and twenty", 120), ("one hundred twenty", 120), ("two hundred fifty", 250),
     ("zero point five", 0.5), ("thirty five", 35), ("one thousand two hundred", 1200),
-    ("heading zero four five", 45), ("heading one eight zero", 180), ("minus ten", -10), ("at point five", 0.5),
+    ("heading zero four five", 45), ("two and a half knots", 2.5 * 0.514444), ("half a knot", 0.257222), ("heading one eight zero", 180), ("minus ten", -10), ("at point five", 0.5),
 ])
 def test_spoken_numbers(spoken, value):
     _, numbers, _ = norm(spoken)

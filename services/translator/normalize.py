@@ -84,7 +84,7 @@ def _comp(prefix: str, hem: str) -> str:
     return (
         rf"(?:(?<![a-z])(?P<{p}h1>{hem})(?![a-z])\.?\s*)?"
         rf"(?P<{p}neg>-\s?)?(?P<{p}d>\d+(?:\.\d+)?)\s*(?:°|\bdeg(?:rees?|s)?\b)?"
-        rf"(?:\s*(?P<{p}m>\d+(?:\.\d+)?)\s*(?:'|\bmin(?:utes?|s)?\b)"
+        rf"(?:\s*(?P<{p}m>\d+(?:\.\d+)?)\s*(?:'|\bmin(?:utes?|s)?\b|(?=\s*(?:{hem})(?![a-z])))"
         rf"(?:\s*(?P<{p}s>\d+(?:\.\d+)?)\s*(?:\"|''|\bsec(?:onds?|s)?\b))?)?"
         rf"(?:\s*(?P<{p}h2>{hem})(?![a-z]))?"
     )
@@ -117,6 +117,8 @@ def _component_value(m: re.Match, p: str) -> float:
     d = float(m.group(f"{p}d"))
     minutes = m.groupdict().get(f"{p}m")
     seconds = m.groupdict().get(f"{p}s")
+    if minutes is not None and "." in m.group(f"{p}d"):
+        raise CoordinateError(f"degrees with decimals and minutes too in {m.group(0).strip()!r}")
     if minutes is not None:
         if float(minutes) >= 60 or (seconds is not None and float(seconds) >= 60):
             raise CoordinateError(f"minutes or seconds of 60 or more in {m.group(0).strip()!r}")
@@ -169,6 +171,8 @@ def _prepare(text: str) -> str:
     # "at point five meters per second": a decimal with its zero left out
     t = re.sub(r"\b(at|of|to|is|by|and|for|about|only) point (\d+)\b(?![.\d])", r"\1 0.\2", t)
     t = re.sub(r"\b(?:minus|negative)\s+(?=\d)", "-", t)
+    t = re.sub(r"\b(\d+) and a half\b", r"\1.5", t)
+    t = re.sub(r"\b(?:a |one )?half an? (?=[a-z])", "0.5 ", t)
     return t
 
 
