@@ -16,7 +16,7 @@ def test_generated_corpus_round_trips_through_placeholders():
     for words, target in got:
         if target != [REJECT]:  # garbage such as "y75" keeps its digits, as <unk>
             assert not any(ch.isdigit() for w in words if not w.startswith("<") for ch in w)
-        assert all(not t[0].isdigit() or t == "1" for t in target)
+        assert all(not t[0].isdigit() for t in target)
 
 
 def test_generator_is_seeded():
@@ -38,7 +38,7 @@ def test_generator_covers_its_categories():
 def test_decode_resolves_placeholders():
     norm = normalize("start at 38.7969 N, 75.1538 W circle once cw radius 10 m at 1 m altitude move south 30 m "
                      "end at 38.7968 N, 75.1535 W")
-    tokens = "S <p0> Cr <n0> <n1> cw a <n2> Mv south <n3> E <p1>".split()
+    tokens = "S <p0> Cr <n0> turns <n1> radius <n2> alt cw Mv <n3> dist south E <p1>".split()
     m = decode(tokens, norm)
     assert str(m) == ("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1] [Mv: 180, 30, 1, n, n] "
                       "[E: 38.7968, -75.1535]")
@@ -49,11 +49,18 @@ def test_decode_resolves_placeholders():
 @pytest.mark.parametrize("tokens, message", [
     ([], "empty output"),
     ([REJECT], "describes no mission"),
-    (["S", "<p5>"], "coordinate from the text"),
-    (["S", "<p0>", "Mv", "south", "<n9>"], "refers to no number"),
-    (["S", "<p0>", "Mv", "south"], "output ends"),
-    (["S", "<p0>", "Cr", "1", "<n0>", "left"], "cw or ccw"),
-    (["Q"], "a command"),
+    (["S", "<p5>"], "no position in the text"),
+    (["S"], "one position"),
+    (["S", "<p0>", "Mv", "<n9>", "dist", "south"], "refers to no number"),
+    (["S", "<p0>", "Mv", "south"], "lacks its dist"),
+    (["S", "<p0>", "Mv", "<n0>", "dist"], "lacks its bear"),
+    (["S", "<p0>", "Mv", "<n0>", "dist", "south", "north"], "more than one compass point"),
+    (["S", "<p0>", "Mv", "<n0>"], "no role after it"),
+    (["S", "<p0>", "Mv", "<n0>", "radius", "south"], "Mv has no radius"),
+    (["S", "<p0>", "Cr", "single", "<n0>", "radius", "left"], "lacks its direction"),
+    (["S", "<p0>", "Cr", "<n0>", "radius", "<n0>", "radius", "cw", "single"], "two values for radius"),
+    (["S", "<p0>", "Az", "<n0>", "depth", "<n0>", "alt"], "both a depth and an altitude"),
+    (["south"], "not a command"),
 ])
 def test_decode_errors(tokens, message):
     norm = normalize("start at 38.7969 N, 75.1538 W and go 30 m")
@@ -63,7 +70,7 @@ def test_decode_errors(tokens, message):
 
 def test_unspoken_single_turn_and_return_to_start():
     norm = normalize("start at 1.5 N, 2.5 E and circle cw with a radius of 20 m then return to the start")
-    m = decode("S <p0> Cr 1 <n0> cw E <p0>".split(), norm)
+    m = decode("S <p0> Cr single <n0> radius cw E <p0>".split(), norm)
     assert m == parse_mission("[S: 1.5, 2.5] [Cr: 1, 20, cw, n, n] [E: 1.5, 2.5]")
 
 

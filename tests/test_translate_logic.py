@@ -7,13 +7,13 @@ from services.translator.errors import TranslationError
 from services.translator.translate import Translator, command_confidence
 
 TEXT = "start at 38.7969 N, 75.1538 W move south 30 m then circle cw 2 times at 10 m end at 38.7968 N, 75.1535 W"
-GOOD = "S <p0> Mv south <n0> Cr <n1> <n2> cw E <p1>"
+GOOD = "S <p0> Mv <n0> dist south Cr <n1> turns <n2> radius cw E <p1>"
 
 
 class ScriptedBackend:
     name, device = "scripted", "cpu"
-    vocabulary = ["<pad>", "</s>", "<unk>", "S", "Mv", "E", "<n0>", "<n1>", "<n2>", "<n3>", "<n9>", "<p0>", "<p1>",
-                  "<p2>", "move", "south"]
+    vocabulary = ["<pad>", "</s>", "<unk>", "S", "Mv", "E", "dist", "<n0>", "<n1>", "<n2>", "<n3>", "<n9>", "<p0>",
+                  "<p1>", "<p2>", "move", "south"]
 
     def __init__(self, *hyps: tuple[str, float]) -> None:
         self.hyps = [Hypothesis(t.split(), s) for t, s in hyps]
@@ -41,20 +41,20 @@ def test_best_valid_hypothesis():
 
 
 def test_falls_back_past_malformed_and_structurally_invalid_hypotheses():
-    t = translate(("S <p0> Mv south", -0.05), ("S <p0> Tr left <n2> <n0> E <p1>", -0.06), (GOOD, -0.07))
+    t = translate(("S <p0> Mv south", -0.05), ("S <p0> Tr <n2> spacing <n0> extent left E <p1>", -0.06), (GOOD, -0.07))
     assert t.rank == 2 and t.tokens.startswith("[S: 38.7969")
-    assert "output ends" in t.rejected[0] and "preceding move" in t.rejected[1]
+    assert "lacks its dist" in t.rejected[0] and "preceding move" in t.rejected[1]
 
 
 def test_range_errors_are_final_no_other_reading_is_guessed():
     # hypothesis 1 says 0 turns (what the operator might have said); hypothesis 2 would "fix" it
     text = TEXT.replace("2 times", "0 times")
     with pytest.raises(TranslationError, match="turns 0 must be greater than 0"):
-        translate((GOOD, -0.01), ("S <p0> Mv south <n0> Cr 1 <n2> cw E <p1>", -0.02), text=text)
+        translate((GOOD, -0.01), ("S <p0> Mv <n0> dist south Cr single <n2> radius cw E <p1>", -0.02), text=text)
 
 
 def test_unlikely_alternatives_are_not_taken():
-    with pytest.raises(TranslationError, match="output ends"):
+    with pytest.raises(TranslationError, match="lacks its dist"):
         translate(("S <p0> Mv south", -0.05), (GOOD, -1.5))
 
 
@@ -80,7 +80,8 @@ def test_refused_before_the_model(text, message):
 
 
 def test_confidence_takes_the_weakest_token_of_each_command():
-    conf = command_confidence("S <p0> Mv south <n0> E <p1>".split(), [-0.1, -0.2, -0.0, -2.0, -0.1, -0.0, -0.05, -0.3])
+    conf = command_confidence("S <p0> Mv <n0> dist south E <p1>".split(),
+                              [-0.1, -0.2, -0.0, -2.0, -0.1, -0.1, -0.0, -0.05, -0.3])
     assert conf == pytest.approx([0.8187, 0.1353, 0.7408], abs=1e-4)
 
 

@@ -23,7 +23,7 @@ class OneAnswer:
     vocabulary: list[str] = []
 
     def nbest(self, words, n, max_len, banned=()):
-        return [Hypothesis("S <p0> Mv south <n0> E <p1>".split(), -0.01)]
+        return [Hypothesis("S <p0> Mv <n0> dist south E <p1>".split(), -0.01)]
 
     def token_logprobs(self, words, target):
         return [-0.01] * (len(target) + 1)

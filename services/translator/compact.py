@@ -1,10 +1,15 @@
 """The model-side target: a compact form of a mission built from placeholders.
 
-    S <p0> Cr 1 <n1> cw a <n2> Mv south <n3> Tr left <n7> <n6> E <p1>
+    S <p0> Cr <n0> turns <n1> radius <n2> alt cw Mv <n3> dist south Tr <n6> extent <n7> spacing left E <p1>
 
-Every value is a placeholder the normaliser filled (or a compass word, or the literal 1 for
-an unspoken single turn), so decoding cannot invent a digit. ``decode`` turns the model's
-tokens back into a typed `Mission`; anything malformed is a `CompactError`.
+Each command is its symbol, then its numbers in the order the text says them, each followed
+by its role, then its words (compass point, side, direction). Putting each number first and
+its role after it keeps every decision local: the model finds the next number by its
+placeholder, then reads the role and the words from the text around it.
+
+Every value is a placeholder the normaliser filled, so decoding cannot invent a digit.
+``decode`` turns the model's tokens into a typed `Mission`; anything malformed is a
+`CompactError`.
 """
 
 from __future__ import annotations
@@ -17,9 +22,13 @@ from .normalize import COMPASS_DEG, Normalized
 
 REJECT = "REJECT"
 SYMBOLS = ("S", "E", "Mv", "Tr", "Az", "Cr", "Sp")
-WORD_TOKENS = ("left", "right", "cw", "ccw", "d", "a", "1")
+ROLES = ("dist", "bear", "speed", "depth", "alt", "spacing", "extent", "turns", "radius")
+WORD_TOKENS = ("left", "right", "cw", "ccw", "single")
 _NUM = re.compile(r"<n(\d+)>$")
 _PAIR = re.compile(r"<p(\d+)>$")
+# which roles and words each command takes
+_ROLES_OF = {"Mv": {"dist", "bear", "speed", "depth", "alt"}, "Tr": {"spacing", "extent", "depth", "alt"},
+             "Az": {"depth", "alt"}, "Cr": {"turns", "radius", "depth", "alt"}, "Sp": {"turns", "radius", "depth", "alt"}}
 
 
 class CompactError(W2WError):
@@ -27,114 +36,115 @@ class CompactError(W2WError):
 
 
 def target_vocabulary(max_numbers: int, max_pairs: int) -> list[str]:
-    return ([REJECT, *SYMBOLS, *WORD_TOKENS, *COMPASS_DEG]
+    return ([REJECT, *SYMBOLS, *ROLES, *WORD_TOKENS, *COMPASS_DEG]
             + [f"<n{i}>" for i in range(max_numbers)] + [f"<p{i}>" for i in range(max_pairs)])
 
 
-class _Reader:
-    def __init__(self, tokens: list[str], norm: Normalized) -> None:
-        self.tokens, self.norm, self.i = tokens, norm, 0
+def _split(tokens: list[str]) -> list[tuple[str, list[str]]]:
+    commands: list[tuple[str, list[str]]] = []
+    for tok in tokens:
+        if tok in SYMBOLS:
+            commands.append((tok, []))
+        elif not commands:
+            raise CompactError(f"output starts with {tok!r}, not a command")
+        else:
+            commands[-1][1].append(tok)
+    return commands
 
-    def peek(self) -> str | None:
-        return self.tokens[self.i] if self.i < len(self.tokens) else None
 
-    def next(self, what: str) -> str:
-        tok = self.peek()
-        if tok is None:
-            raise CompactError(f"output ends where {what} was expected")
-        self.i += 1
-        return tok
+def _number(tok: str, norm: Normalized) -> float:
+    k = int(_NUM.match(tok).group(1))
+    if k >= len(norm.numbers):
+        raise CompactError(f"{tok} refers to no number in the text")
+    return norm.numbers[k]
 
-    def number(self, what: str) -> float:
-        tok = self.next(what)
-        m = _NUM.match(tok)
-        if not m:
-            raise CompactError(f"expected a number for {what}, got {tok!r}")
-        k = int(m.group(1))
-        if k >= len(self.norm.numbers):
-            raise CompactError(f"{tok} for {what} refers to no number in the text")
-        return self.norm.numbers[k]
 
-    def pair(self, what: str) -> tuple[float, float]:
-        tok = self.next(what)
-        m = _PAIR.match(tok)
-        if not m or int(m.group(1)) >= len(self.norm.coords):
-            raise CompactError(f"expected a coordinate from the text for {what}, got {tok!r}")
-        return self.norm.coords[int(m.group(1))]
+def _command(sym: str, body: list[str], norm: Normalized):
+    if sym in ("S", "E"):
+        if len(body) != 1 or not _PAIR.match(body[0]):
+            raise CompactError(f"{sym} takes one position, got {' '.join(body) or 'nothing'}")
+        k = int(_PAIR.match(body[0]).group(1))
+        if k >= len(norm.coords):
+            raise CompactError(f"{body[0]} refers to no position in the text")
+        lat, lon = norm.coords[k]
+        return (Start if sym == "S" else End)(lat_deg=lat, lon_deg=lon)
+    roles: dict[str, float] = {}
+    words: list[str] = []
+    i = 0
+    while i < len(body):
+        tok = body[i]
+        if _NUM.match(tok):
+            if i + 1 >= len(body) or body[i + 1] not in ROLES:
+                raise CompactError(f"{tok} in {sym} has no role after it")
+            role = body[i + 1]
+            if role not in _ROLES_OF[sym]:
+                raise CompactError(f"{sym} has no {role}")
+            if role in roles:
+                raise CompactError(f"{sym} has two values for {role}")
+            roles[role] = _number(tok, norm)
+            i += 2
+        else:
+            words.append(tok)
+            i += 1
+    if "depth" in roles and "alt" in roles:
+        raise CompactError(f"{sym} has both a depth and an altitude")
+    z = ({"z_mode": "d", "z_m": roles["depth"]} if "depth" in roles else
+         {"z_mode": "a", "z_m": roles["alt"]} if "alt" in roles else {})
 
-    def word(self, allowed: tuple[str, ...], what: str) -> str:
-        tok = self.next(what)
-        if tok not in allowed:
-            raise CompactError(f"expected {' or '.join(allowed)} for {what}, got {tok!r}")
-        return tok
+    def word(allowed, what: str, default=None):
+        found = [w for w in words if w in allowed]
+        if len(found) > 1:
+            raise CompactError(f"{sym} has more than one {what}: {' '.join(found)}")
+        if not found and default is None:
+            raise CompactError(f"{sym} lacks its {what}")
+        return found[0] if found else default
 
-    def bearing(self) -> float:
-        tok = self.peek()
-        if tok in COMPASS_DEG:
-            self.i += 1
-            return float(COMPASS_DEG[tok])
-        value = self.number("bearing")
-        return 0.0 if value == 360 else value
+    def need(role: str) -> float:
+        if role not in roles:
+            raise CompactError(f"{sym} lacks its {role}")
+        return roles[role]
 
-    def turns(self) -> float:
-        if self.peek() == "1":
-            self.i += 1
-            return 1.0
-        return self.number("turns")
-
-    def z(self) -> dict:
-        if self.peek() in ("d", "a"):
-            mode = self.next("z-mode")
-            return {"z_mode": mode, "z_m": self.number("depth/altitude")}
-        return {}
-
-    def optional_number(self) -> float | None:
-        tok = self.peek()
-        return self.number("speed") if tok is not None and _NUM.match(tok) else None
+    stray = [w for w in words if w not in (*WORD_TOKENS, *COMPASS_DEG)]
+    if stray:
+        raise CompactError(f"unexpected {' '.join(stray)} in {sym}")
+    if sym == "Mv":
+        compass = word(COMPASS_DEG, "compass point", default="")
+        if compass and "bear" in roles:
+            raise CompactError("Mv has both a compass point and a bearing")
+        bearing = float(COMPASS_DEG[compass]) if compass else need("bear")
+        extra = {"speed_mps": roles["speed"]} if "speed" in roles else {}
+        return Move(bearing_deg=0.0 if bearing == 360 else bearing, distance_m=need("dist"), **extra, **z)
+    if sym == "Tr":
+        return Track(side=word(("left", "right"), "side"), spacing_m=need("spacing"), extent_m=need("extent"), **z)
+    if sym == "Az":
+        if not z:
+            raise CompactError("Az lacks its depth or altitude")
+        return Adjust(**z)
+    single = "single" in words
+    if single and "turns" in roles:
+        raise CompactError(f"{sym} has both a single turn and a number of turns")
+    turns = 1.0 if single else need("turns")
+    cls = Circle if sym == "Cr" else Spiral
+    return cls(turns=turns, radius_m=need("radius"), direction=word(("cw", "ccw"), "direction"), **z)
 
 
 def decode(tokens: list[str], norm: Normalized) -> Mission:
     """Compact tokens (placeholders resolved against ``norm``) to a typed mission."""
     if not tokens:
         raise CompactError("empty output")
-    if tokens == [REJECT]:
+    if REJECT in tokens:
         raise CompactError("the text describes no mission")
-    r = _Reader(tokens, norm)
-    commands = []
-    while r.peek() is not None:
-        sym = r.word(SYMBOLS, "a command")
-        if sym in ("S", "E"):
-            lat, lon = r.pair(sym)
-            commands.append((Start if sym == "S" else End)(lat_deg=lat, lon_deg=lon))
-        elif sym == "Mv":
-            bearing = r.bearing()
-            dist = r.number("distance")
-            speed = r.optional_number()
-            extra = {"speed_mps": speed} if speed is not None else {}
-            commands.append(Move(bearing_deg=bearing, distance_m=dist, **extra, **r.z()))
-        elif sym == "Tr":
-            side = r.word(("left", "right"), "track side")
-            commands.append(Track(side=side, spacing_m=r.number("spacing"), extent_m=r.number("extent"), **r.z()))
-        elif sym == "Az":
-            mode = r.word(("d", "a"), "z-mode")
-            commands.append(Adjust(z_mode=mode, z_m=r.number("depth/altitude")))
-        else:
-            turns = r.turns()
-            radius = r.number("radius")
-            direction = r.word(("cw", "ccw"), "direction")
-            cls = Circle if sym == "Cr" else Spiral
-            commands.append(cls(turns=turns, radius_m=radius, direction=direction, **r.z()))
-    return Mission(commands=tuple(commands))
+    return Mission(commands=tuple(_command(sym, body, norm) for sym, body in _split(tokens)))
 
 
-def _placeholder(value: float, pool: list[float], used: set[int], prefix: str) -> str | None:
+def _placeholder(value, pool: list, used: set[int]) -> int | None:
     """The first unused placeholder holding ``value``; else the first used one; else None."""
     matches = [i for i, v in enumerate(pool) if _same(v, value)]
     for i in matches:
         if i not in used:
             used.add(i)
-            return f"<{prefix}{i}>"
-    return f"<{prefix}{matches[0]}>" if matches else None
+            return i
+    return matches[0] if matches else None
 
 
 def _same(a, b) -> bool:
@@ -154,33 +164,43 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
     used_p: set[int] = set()
     out: list[str] = []
 
-    def num(value: float, what: str) -> str:
-        ph = _placeholder(value, norm.numbers, used_n, "n")
-        if ph is None:
-            raise CompactError(f"{what} {value} is not among the text's numbers {norm.numbers}")
-        return ph
-
     for c, m in zip(mission.commands, meta):
         out.append(c.kind)
         if c.kind in ("S", "E"):
-            ph = _placeholder((c.lat_deg, c.lon_deg), norm.coords, used_p, "p")
-            if ph is None:
+            k = _placeholder((c.lat_deg, c.lon_deg), norm.coords, used_p)
+            if k is None:
                 raise CompactError(f"coordinate {c.lat_deg}, {c.lon_deg} not among {norm.coords}")
-            out.append(ph)
+            out.append(f"<p{k}>")
             continue
+        fields: list[tuple[str, float]] = []
+        words: list[str] = []
         if c.kind == "Mv":
-            out.append(m["bearing_word"] if m.get("bearing_word") else num(c.bearing_deg, "bearing"))
-            out.append(num(c.distance_m, "distance"))
+            if m.get("bearing_word"):
+                words.append(m["bearing_word"])
+            else:
+                fields.append(("bear", c.bearing_deg))
+            fields.append(("dist", c.distance_m))
             if m.get("speed_given"):
-                out.append(num(c.speed_mps, "speed"))
+                fields.append(("speed", c.speed_mps))
         elif c.kind == "Tr":
-            out += [c.side, num(c.spacing_m, "spacing"), num(c.extent_m, "extent")]
-        elif c.kind == "Az":
-            out += [c.z_mode, num(c.z_m, "z")]
-            continue
+            fields += [("spacing", c.spacing_m), ("extent", c.extent_m)]
+            words.append(c.side)
         elif c.kind in ("Cr", "Sp"):
-            out.append("1" if m.get("turns_implicit") else num(c.turns, "turns"))
-            out += [num(c.radius_m, "radius"), c.direction]
+            if m.get("turns_implicit"):
+                words.append("single")
+            else:
+                fields.append(("turns", c.turns))
+            fields.append(("radius", c.radius_m))
+            words.append(c.direction)
         if c.z_mode != "n":
-            out += [c.z_mode, num(c.z_m, "z")]
+            fields.append(("depth" if c.z_mode == "d" else "alt", c.z_m))
+        placed = []
+        for role, value in fields:
+            k = _placeholder(value, norm.numbers, used_n)
+            if k is None:
+                raise CompactError(f"{role} {value} is not among the text's numbers {norm.numbers}")
+            placed.append((k, role))
+        for k, role in sorted(placed):
+            out += [f"<n{k}>", role]
+        out += words
     return out
