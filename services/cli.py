@@ -48,7 +48,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def _translator(args: argparse.Namespace):
     from services.translator.translate import Translator
 
-    return Translator(backend=args.backend, device=args.device)
+    from services.translator.translate import DEFAULT_CHECKPOINT
+
+    return Translator(backend=args.backend, device=args.device,
+                      checkpoint=Path(args.checkpoint) if args.checkpoint else DEFAULT_CHECKPOINT)
 
 
 def _read_jsonl(path: str) -> list[dict]:
@@ -254,6 +257,7 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     def model_flags(p: argparse.ArgumentParser) -> None:
         p.add_argument("--backend", choices=["ctranslate2", "transformers"], default="ctranslate2")
         p.add_argument("--device", default="auto", help="auto (CUDA when present), cpu or cuda")
+        p.add_argument("--checkpoint", help="checkpoint folder (default: the shipped one)")
 
     p = sub.add_parser("translate", help="plain English to W2W tokens")
     p.add_argument("text", nargs="?", help="the mission in words (standard input when absent)")
