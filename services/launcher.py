@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -116,9 +117,26 @@ class Launcher:
                 dead = [k for k, p in self.children if p.poll() is not None]
                 raise LaunchError(f"{key} did not come up within {self.timeout:g} s"
                                   + (f"; exited: {', '.join(dead)}" if dead else ""))
+        self._wait_http(f"http://{self.stack.ui_host}:{self.stack.ui_port}/api/health")
         print(f"Word2Wave is up: UI on http://{self.stack.ui_host}:{self.stack.ui_port}, "
               f"recordings in {self.stack.recordings}/, router {self.stack.endpoint}. Ctrl-C stops everything.",
               flush=True)
+
+    def _wait_http(self, url: str) -> None:
+        """The UI announces itself on the bus during start-up, a moment before its port accepts
+        connections: wait for its health answer too."""
+        import urllib.error
+        import urllib.request
+
+        deadline = time.monotonic() + self.timeout
+        while True:
+            try:
+                with urllib.request.urlopen(url, timeout=2):
+                    return
+            except (urllib.error.URLError, OSError):
+                if time.monotonic() > deadline:
+                    raise LaunchError(f"the UI did not answer on {url}") from None
+                threading.Event().wait(0.05)
 
     def wait(self, stop: threading.Event) -> int:
         """Until Ctrl-C, or until a service dies (then everything stops: a half system misleads)."""

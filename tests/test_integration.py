@@ -23,9 +23,9 @@ from tests.stack import RunningStack
 pytestmark = pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "ct2-int8" / "model.bin").exists(),
                                 reason="no shipped translator checkpoint")
 
-TEXT = ("Start at 38.7969 N, 75.1538 W. Move south 100 m at a depth of 5 m, then circle clockwise twice "
-        "with a radius of 20 m. End at 38.7960 N, 75.1540 W.")
-EXPECTED = ("[S: 38.7969, -75.1538] [Mv: 180, 100, 1, d, 5] [Cr: 2, 20, cw, n, n] [E: 38.796, -75.154]")
+# A short mission: these tests are about the services, not the model's accuracy (tested apart).
+TEXT = "Start at 38.7969 N, 75.1538 W. Move south 100 m at a depth of 5 m. End at 38.7960 N, 75.1540 W."
+EXPECTED = "[S: 38.7969, -75.1538] [Mv: 180, 100, 1, d, 5] [E: 38.796, -75.154]"
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +38,7 @@ def test_text_in_plan_out(stack):
     code, body = stack.call("POST", "/api/translate", {"text": TEXT, "author": "ana"})
     assert code == 200, body
     assert body["tokens"] == EXPECTED
-    assert body["plan"]["stats"]["waypoint_count"] > 10 and body["plan"]["checks"] == []
+    assert body["plan"]["stats"]["waypoint_count"] == 3 and body["plan"]["checks"] == []
     code, draft = stack.call("GET", "/api/draft")
     assert code == 200 and draft["tokens"] == EXPECTED and draft["author"] == "ana"
     code, health = stack.call("GET", "/api/health")

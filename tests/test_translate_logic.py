@@ -41,7 +41,7 @@ def test_best_valid_hypothesis():
 
 
 def test_falls_back_past_malformed_and_structurally_invalid_hypotheses():
-    t = translate(("S <p0> Mv south", -0.05), ("S <p0> Tr <n2> spacing <n0> extent left E <p1>", -0.06), (GOOD, -0.07))
+    t = translate(("S <p0> Mv south", -0.05), ("S <p0> Tr <n2> spacing <n0> extent left Cr <n1> turns <n2> radius cw E <p1>", -0.06), (GOOD, -0.07))
     assert t.rank == 2 and t.tokens.startswith("[S: 38.7969")
     assert "lacks its dist" in t.rejected[0] and "preceding move" in t.rejected[1]
 
@@ -90,3 +90,18 @@ def test_impossible_outputs_are_banned_from_the_search():
     Translator(backend=backend).translate(TEXT)
     # the text holds 3 numbers and 2 positions: <n3>, <n9>, <p2> cannot be right, nor input words
     assert backend.banned == {"<n3>", "<n9>", "<p2>", "move"}
+
+
+def test_a_reading_that_drops_a_value_is_not_taken():
+    # 3 numbers said; the best reading uses only two of them
+    with pytest.raises(TranslationError, match="the text says 30 but no command uses it"):
+        translate(("S <p0> Cr <n1> turns <n2> radius cw E <p1>", -0.01))
+
+
+def test_an_invented_return_to_start_is_not_taken():
+    text = "start at 38.7969 N, 75.1538 W move south 30 m then circle cw 2 times at 10 m"
+    with pytest.raises(TranslationError, match="does not say to return there"):
+        translate(("S <p0> Mv <n0> dist south Cr <n1> turns <n2> radius cw E <p0>", -0.01), text=text)
+    ok = translate(("S <p0> Mv <n0> dist south Cr <n1> turns <n2> radius cw E <p0>", -0.01),
+                   text=text + " and return to the start")
+    assert ok.tokens.endswith("[E: 38.7969, -75.1538]")

@@ -46,14 +46,14 @@ def cuda_available() -> bool:
 class CT2Backend:
     name = "ctranslate2"
 
-    def __init__(self, checkpoint: Path, device: str = "auto", threads: int = 1) -> None:
+    def __init__(self, checkpoint: Path, device: str = "auto", threads: int = 1, compute_type: str | None = None) -> None:
         import ctranslate2
 
         path = checkpoint / CT2_DIR
         if not (path / "model.bin").exists():
             raise ModelMissingError(f"no CTranslate2 model in {path}: run `w2w train` (it converts at the end)")
         self.device = ("cuda" if cuda_available() else "cpu") if device == "auto" else device
-        compute = "int8_float16" if self.device == "cuda" else "int8"
+        compute = compute_type or ("int8_float16" if self.device == "cuda" else "int8")
         self._tr = ctranslate2.Translator(str(path), device=self.device, compute_type=compute,
                                           inter_threads=1, intra_threads=threads)
         self.vocabulary = json.loads((path / "shared_vocabulary.json").read_text(encoding="utf-8"))

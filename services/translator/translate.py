@@ -66,6 +66,34 @@ def prepare(text: object) -> Normalized:
     return norm
 
 
+_RETURN_WORDS = {"return", "returning", "back", "started", "home"}
+
+
+def unaccounted(compact: list[str], mission: Mission, norm: Normalized) -> str | None:
+    """Why a reading does not account for what the operator said, or None.
+
+    Every number said must be used, except a count ("three circles of 10, 20 and 30 m": 3
+    commands of one kind) or a one ("do one circle"); and the end may reuse the start's position
+    only when the text says so ("return to the start"). A reading that drops a value or invents
+    an end is a guess, whatever its score."""
+    used = {int(t[2:-1]) for t in compact if t.startswith("<n")}
+    kinds = [c.kind for c in mission.commands]
+    for k, v in enumerate(norm.numbers):
+        if k in used:
+            continue
+        if v == 1 or (v == int(v) and 2 <= v <= 14 and max(kinds.count(x) for x in set(kinds)) >= v):
+            continue
+        return f"the text says {v:g} but no command uses it"
+    pairs = [t for t in compact if t.startswith("<p")]
+    if len(pairs) >= 2 and pairs[-1] == pairs[0]:
+        words = set(norm.words)
+        said = words & _RETURN_WORDS or any(a == "the" and b.startswith("start")
+                                            for a, b in zip(norm.words, norm.words[1:]))
+        if not said:
+            return "the end reuses the start position, but the text does not say to return there"
+    return None
+
+
 def command_confidence(compact: list[str], logprobs: list[float]) -> list[float]:
     """Per command, the probability of its least likely token (EOS counts towards the last)."""
     spans: list[list[float]] = []
@@ -103,6 +131,10 @@ class Translator:
                 mission = decode(hyp.tokens, norm)
             except CompactError as exc:
                 rejected.append(f"hypothesis {rank + 1}: {exc}")
+                continue
+            gap = unaccounted(hyp.tokens, mission, norm)
+            if gap is not None:
+                rejected.append(f"hypothesis {rank + 1}: {gap}")
                 continue
             errors = [i for i in validate_mission(mission) if i.level == "error"]
             if errors:
