@@ -13,7 +13,7 @@ import pytest
 from services.recorder.node import make_sink
 from shared.bus import RawSample
 from shared.codec import decode_any, encode
-from shared.messages import Draft, ServiceStatus, TranslateRequest
+from shared.messages import ServiceStatus, TranslateRequest
 from shared.recording import Recorder, RecordingError, iter_recording, read_recording, ReadResult, summarise
 
 JS = Path(__file__).parent / "js"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import threading
 import time
 
-from shared.language import ParseError, parse_mission
+from shared.language import parse_mission
 from shared.messages import ApproveReply, Draft
 
 from .geofence import Geofence
@@ -61,6 +61,3 @@ class DraftStore:
             approved = cur.model_copy(update={"approved": True, "approved_by": author, "changed_at_s": time.time()})
             self.versions[-1] = approved
         return ApproveReply(approved=True, version=version), approved
-
-
-__all__ = ["DraftStore", "ParseError"]
