@@ -120,7 +120,8 @@ def cmd_train(args: argparse.Namespace) -> int:
 
     cfg = TrainConfig(examples=args.examples, minutes=args.minutes, seed=args.seed, d_model=args.d_model,
                       d_ff=args.d_ff, layers=args.layers, heads=args.heads, batch_size=args.batch_size,
-                      threads=args.threads, lr=args.lr, warmup_steps=args.warmup_steps, init_from=args.init)
+                      threads=args.threads, lr=args.lr, warmup_steps=args.warmup_steps, init_from=args.init,
+                      tie_embeddings=not args.untied)
     train(cfg, Path(args.out) if args.out else DEFAULT_CHECKPOINT)
     return 0
 
@@ -288,6 +289,7 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--lr", type=float, default=d.lr, help="peak learning rate")
     p.add_argument("--warmup-steps", type=int, default=d.warmup_steps)
     p.add_argument("--init", help="continue training from this checkpoint folder")
+    p.add_argument("--untied", action="store_true", help="separate input and output embeddings")
     p.add_argument("--out", help="checkpoint folder (default: the shipped one)")
     p.set_defaults(func=cmd_train)
 

@@ -38,7 +38,7 @@ def test_generator_covers_its_categories():
 def test_decode_resolves_placeholders():
     norm = normalize("start at 38.7969 N, 75.1538 W circle once cw radius 10 m at 1 m altitude move south 30 m "
                      "end at 38.7968 N, 75.1535 W")
-    tokens = "S <p0> Cr <n0> turns <n1> radius <n2> alt cw Mv <n3> dist south E <p1>".split()
+    tokens = "S <p0> Cr <n0> turns <n1> radius <n2> alt <w0> Mv <n3> dist <w1> E <p1>".split()
     m = decode(tokens, norm)
     assert str(m) == ("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1] [Mv: 180, 30, 1, n, n] "
                       "[E: 38.7968, -75.1535]")
@@ -46,31 +46,42 @@ def test_decode_resolves_placeholders():
     assert encode(m, meta, norm) == tokens
 
 
+def test_an_unsaid_circle_direction_is_the_literal_default():
+    norm = normalize("start at 1.5 N, 2.5 E, circle once with a radius of 20 m, end at 1.6 N, 2.5 E")
+    m = decode("S <p0> Cr <n0> turns <n1> radius cw E <p1>".split(), norm)
+    assert m.commands[1].direction == "cw"
+    assert encode(m, [{}, {"direction_implicit": True}, {}], norm)[7] == "cw"
+
+
 @pytest.mark.parametrize("tokens, message", [
     ([], "empty output"),
     ([REJECT], "describes no mission"),
     (["S", "<p5>"], "no position in the text"),
     (["S"], "one position"),
-    (["S", "<p0>", "Mv", "<n9>", "dist", "south"], "refers to no number"),
-    (["S", "<p0>", "Mv", "south"], "lacks its dist"),
+    (["S", "<p0>", "Mv", "<n9>", "dist", "<w0>"], "refers to no number"),
+    (["S", "<p0>", "Mv", "<n0>", "dist", "<w7>"], "refers to no word"),
+    (["S", "<p0>", "Mv", "<w0>"], "lacks its dist"),
     (["S", "<p0>", "Mv", "<n0>", "dist"], "lacks its bear"),
-    (["S", "<p0>", "Mv", "<n0>", "dist", "south", "north"], "more than one compass point"),
+    (["S", "<p0>", "Mv", "<n0>", "dist", "<w0>", "<w1>"], "more than one compass point"),
     (["S", "<p0>", "Mv", "<n0>"], "no role after it"),
-    (["S", "<p0>", "Mv", "<n0>", "radius", "south"], "Mv has no radius"),
-    (["S", "<p0>", "Cr", "single", "<n0>", "radius", "left"], "lacks its direction"),
+    (["S", "<p0>", "Mv", "<n0>", "radius", "<w0>"], "Mv has no radius"),
+    (["S", "<p0>", "Mv", "<n0>", "dist", "south"], "Mv does not take south"),  # only a slot says a direction
+    (["S", "<p0>", "Mv", "<n0>", "dist", "<w2>"], "Mv does not take left"),
+    (["S", "<p0>", "Cr", "single", "<n0>", "radius", "<w2>"], "Cr does not take left"),
+    (["S", "<p0>", "Cr", "single", "<n0>", "radius"], "lacks its direction"),
     (["S", "<p0>", "Cr", "<n0>", "radius", "<n0>", "radius", "cw", "single"], "two values for radius"),
     (["S", "<p0>", "Az", "<n0>", "depth", "<n0>", "alt"], "both a depth and an altitude"),
     (["south"], "not a command"),
 ])
 def test_decode_errors(tokens, message):
-    norm = normalize("start at 38.7969 N, 75.1538 W and go 30 m")
+    norm = normalize("start at 38.7969 N, 75.1538 W and go 30 m south then north and track left")
     with pytest.raises(CompactError, match=message):
         decode(tokens, norm)
 
 
 def test_unspoken_single_turn_and_return_to_start():
     norm = normalize("start at 1.5 N, 2.5 E and circle cw with a radius of 20 m then return to the start")
-    m = decode("S <p0> Cr single <n0> radius cw E <p0>".split(), norm)
+    m = decode("S <p0> Cr single <n0> radius <w0> E <p0>".split(), norm)
     assert m == parse_mission("[S: 1.5, 2.5] [Cr: 1, 20, cw, n, n] [E: 1.5, 2.5]")
 
 

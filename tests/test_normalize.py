@@ -8,6 +8,11 @@ def norm(text):
     return n.text, n.numbers, n.coords
 
 
+def resolved(n) -> str:
+    """The normalised text with each word slot put back."""
+    return " ".join(n.slots[int(w[2:-1])] if w.startswith("<w") else w for w in n.words)
+
+
 @pytest.mark.parametrize("text, coord", [
     ("38.7969 N, 75.1538 W", (38.7969, -75.1538)),
     ("38.7969° N, 75.1538° W", (38.7969, -75.1538)),
@@ -40,7 +45,7 @@ def test_coordinate_formats(text, coord):
 
 def test_coordinates_become_placeholders_and_numbers_too():
     text, numbers, coords = norm("Start at 38.7969 N, 75.1538 W. Move south 30 m. End at 38.7968 N, 75.1535 W.")
-    assert text == "start at <p0> move south <n0> m end at <p1>"
+    assert text == "start at <p0> move <w0> <n0> m end at <p1>"
     assert numbers == [30.0] and coords == [(38.7969, -75.1538), (38.7968, -75.1535)]
 
 
@@ -73,7 +78,27 @@ def test_spoken_numbers(spoken, value):
     ("head northward", "head north"), ("east south east", "ese"),
 ])
 def test_words_are_canonical(text, words):
-    assert normalize(text).text == words
+    assert resolved(normalize(text)) == words
+
+
+def test_direction_words_become_slots_in_reading_order():
+    n = normalize("track left 100 m, move south 30 m, circle counter clockwise and go NE 5 m")
+    assert n.text == "track <w0> <n0> m move <w1> <n1> m circle <w2> and go <w3> <n2> m"
+    assert n.slots == ["left", "south", "ccw", "northeast"]
+
+
+@pytest.mark.parametrize("text, slots", [
+    ("move north east south and west 50 m each", ["north", "east", "south", "west"]),
+    ("move north east, south west and north 50 m each", ["north", "east", "south", "west", "north"]),
+    ("go north east 50 m then south west 20 m", ["northeast", "southwest"]),
+])
+def test_a_list_of_compass_points_is_not_read_as_intercardinals(text, slots):
+    assert normalize(text).slots == slots
+
+
+def test_m_then_s_is_a_distance_south_not_a_speed():
+    n = normalize("then go 1340 m S at 80 m depth")
+    assert (n.text, n.numbers, n.slots) == ("then go <n0> m <w0> at <n1> m depth", [1340, 80], ["south"])
 
 
 def test_two_plain_values_are_not_coordinates():
@@ -103,7 +128,7 @@ def test_garbage_is_harmless():
 
 def test_positions_are_numbered_in_reading_order_whatever_their_format():
     n = normalize("start at 38.79 N, 75.15 W then go east 5 m and end at latitude 38.8, longitude -75.1")
-    assert n.text == "start at <p0> then go east <n0> m and end at <p1>"
+    assert n.text == "start at <p0> then go <w0> <n0> m and end at <p1>"
     assert n.coords == [(38.79, -75.15), (38.8, -75.1)]
 
 

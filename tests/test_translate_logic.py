@@ -7,13 +7,13 @@ from services.translator.errors import TranslationError
 from services.translator.translate import Translator, command_confidence
 
 TEXT = "start at 38.7969 N, 75.1538 W move south 30 m then circle cw 2 times at 10 m end at 38.7968 N, 75.1535 W"
-GOOD = "S <p0> Mv <n0> dist south Cr <n1> turns <n2> radius cw E <p1>"
+GOOD = "S <p0> Mv <n0> dist <w0> Cr <n1> turns <n2> radius <w1> E <p1>"
 
 
 class ScriptedBackend:
     name, device = "scripted", "cpu"
     vocabulary = ["<pad>", "</s>", "<unk>", "S", "Mv", "E", "dist", "<n0>", "<n1>", "<n2>", "<n3>", "<n9>", "<p0>",
-                  "<p1>", "<p2>", "move", "south"]
+                  "<p1>", "<p2>", "<w0>", "<w1>", "<w2>", "move", "south"]
 
     def __init__(self, *hyps: tuple[str, float]) -> None:
         self.hyps = [Hypothesis(t.split(), s) for t, s in hyps]
@@ -41,21 +41,21 @@ def test_best_valid_hypothesis():
 
 
 def test_falls_back_past_malformed_and_structurally_invalid_hypotheses():
-    t = translate(("S <p0> Mv south", -0.05), ("S <p0> Tr <n2> spacing <n0> extent left Cr <n1> turns <n2> radius cw E <p1>", -0.06), (GOOD, -0.07))
+    t = translate(("S <p0> Mv <w0>", -0.05), ("S <p0> S <p1> Mv <n0> dist <w0> Cr <n1> turns <n2> radius <w1> E <p1>", -0.06), (GOOD, -0.07))
     assert t.rank == 2 and t.tokens.startswith("[S: 38.7969")
-    assert "lacks its dist" in t.rejected[0] and "preceding move" in t.rejected[1]
+    assert "lacks its dist" in t.rejected[0] and "exactly one start" in t.rejected[1]
 
 
 def test_range_errors_are_final_no_other_reading_is_guessed():
     # hypothesis 1 says 0 turns (what the operator might have said); hypothesis 2 would "fix" it
     text = TEXT.replace("2 times", "0 times")
     with pytest.raises(TranslationError, match="turns 0 must be greater than 0"):
-        translate((GOOD, -0.01), ("S <p0> Mv <n0> dist south Cr single <n2> radius cw E <p1>", -0.02), text=text)
+        translate((GOOD, -0.01), ("S <p0> Mv <n0> dist <w0> Cr single <n2> radius <w1> E <p1>", -0.02), text=text)
 
 
 def test_unlikely_alternatives_are_not_taken():
     with pytest.raises(TranslationError, match="lacks its dist"):
-        translate(("S <p0> Mv south", -0.05), (GOOD, -1.5))
+        translate(("S <p0> Mv <w0>", -0.05), (GOOD, -1.5))
 
 
 def test_reject_token_is_a_refusal():
@@ -88,20 +88,21 @@ def test_confidence_takes_the_weakest_token_of_each_command():
 def test_impossible_outputs_are_banned_from_the_search():
     backend = ScriptedBackend((GOOD, -0.01))
     Translator(backend=backend).translate(TEXT)
-    # the text holds 3 numbers and 2 positions: <n3>, <n9>, <p2> cannot be right, nor input words
-    assert backend.banned == {"<n3>", "<n9>", "<p2>", "move"}
+    # the text holds 3 numbers, 2 positions and 2 direction words: <n3>, <n9>, <p2>, <w2> cannot
+    # be right, nor input words, nor a direction the text did not say
+    assert backend.banned == {"<n3>", "<n9>", "<p2>", "<w2>", "move", "south"}
 
 
 def test_a_reading_that_drops_a_value_is_not_taken():
     # 3 numbers said; the best reading uses only two of them
     with pytest.raises(TranslationError, match="the text says 30 but no command uses it"):
-        translate(("S <p0> Cr <n1> turns <n2> radius cw E <p1>", -0.01))
+        translate(("S <p0> Cr <n1> turns <n2> radius <w1> E <p1>", -0.01))
 
 
 def test_an_invented_return_to_start_is_not_taken():
     text = "start at 38.7969 N, 75.1538 W move south 30 m then circle cw 2 times at 10 m"
     with pytest.raises(TranslationError, match="does not say to return there"):
-        translate(("S <p0> Mv <n0> dist south Cr <n1> turns <n2> radius cw E <p0>", -0.01), text=text)
-    ok = translate(("S <p0> Mv <n0> dist south Cr <n1> turns <n2> radius cw E <p0>", -0.01),
+        translate(("S <p0> Mv <n0> dist <w0> Cr <n1> turns <n2> radius <w1> E <p0>", -0.01), text=text)
+    ok = translate(("S <p0> Mv <n0> dist <w0> Cr <n1> turns <n2> radius <w1> E <p0>", -0.01),
                    text=text + " and return to the start")
     assert ok.tokens.endswith("[E: 38.7969, -75.1538]")

@@ -1,9 +1,11 @@
 """The model-side target: a compact form of a mission built from placeholders.
 
-    S <p0> Cr <n0> turns <n1> radius <n2> alt cw Mv <n3> dist south Tr <n6> extent <n7> spacing left E <p1>
+    S <p0> Cr <n0> turns <n1> radius <n2> alt <w0> Mv <n3> dist <w1> Tr <n6> extent <n7> spacing <w2> E <p1>
 
 Each command is its symbol, then its numbers in the order the text says them, each followed
-by its role, then its words (compass point, side, direction). Putting each number first and
+by its role, then its word slots (compass point, side, direction), which the normaliser
+filled from the text. Two literal words stand for what the operator left unsaid: ``single``
+(one turn) and ``cw`` (a circle with no direction is clockwise). Putting each number first and
 its role after it keeps every decision local: the model finds the next number by its
 placeholder, then reads the role and the words from the text around it.
 
@@ -23,21 +25,24 @@ from .normalize import COMPASS_DEG, Normalized
 REJECT = "REJECT"
 SYMBOLS = ("S", "E", "Mv", "Tr", "Az", "Cr", "Sp")
 ROLES = ("dist", "bear", "speed", "depth", "alt", "spacing", "extent", "turns", "radius")
-WORD_TOKENS = ("left", "right", "cw", "ccw", "single")
+LITERALS = ("single", "cw")
 _NUM = re.compile(r"<n(\d+)>$")
 _PAIR = re.compile(r"<p(\d+)>$")
+_SLOT = re.compile(r"<w(\d+)>$")
 # which roles and words each command takes
 _ROLES_OF = {"Mv": {"dist", "bear", "speed", "depth", "alt"}, "Tr": {"spacing", "extent", "depth", "alt"},
              "Az": {"depth", "alt"}, "Cr": {"turns", "radius", "depth", "alt"}, "Sp": {"turns", "radius", "depth", "alt"}}
+_WORDS_OF = {"Mv": frozenset(COMPASS_DEG), "Tr": frozenset({"left", "right"}), "Az": frozenset(),
+             "Cr": frozenset({"cw", "ccw", "single"}), "Sp": frozenset({"cw", "ccw", "single"})}
 
 
 class CompactError(W2WError):
     """The model's output is not a well-formed compact mission."""
 
 
-def target_vocabulary(max_numbers: int, max_pairs: int) -> list[str]:
-    return ([REJECT, *SYMBOLS, *ROLES, *WORD_TOKENS, *COMPASS_DEG]
-            + [f"<n{i}>" for i in range(max_numbers)] + [f"<p{i}>" for i in range(max_pairs)])
+def target_vocabulary(max_numbers: int, max_pairs: int, max_slots: int) -> list[str]:
+    return ([REJECT, *SYMBOLS, *ROLES, *LITERALS] + [f"<n{i}>" for i in range(max_numbers)]
+            + [f"<p{i}>" for i in range(max_pairs)] + [f"<w{i}>" for i in range(max_slots)])
 
 
 def _split(tokens: list[str]) -> list[tuple[str, list[str]]]:
@@ -83,9 +88,17 @@ def _command(sym: str, body: list[str], norm: Normalized):
                 raise CompactError(f"{sym} has two values for {role}")
             roles[role] = _number(tok, norm)
             i += 2
-        else:
+        elif _SLOT.match(tok):
+            k = int(_SLOT.match(tok).group(1))
+            if k >= len(norm.slots):
+                raise CompactError(f"{tok} refers to no word in the text")
+            words.append(norm.slots[k])
+            i += 1
+        elif tok in LITERALS:
             words.append(tok)
             i += 1
+        else:  # a direction said only by the model, not the text
+            raise CompactError(f"{sym} does not take {tok}")
     if "depth" in roles and "alt" in roles:
         raise CompactError(f"{sym} has both a depth and an altitude")
     z = ({"z_mode": "d", "z_m": roles["depth"]} if "depth" in roles else
@@ -104,9 +117,9 @@ def _command(sym: str, body: list[str], norm: Normalized):
             raise CompactError(f"{sym} lacks its {role}")
         return roles[role]
 
-    stray = [w for w in words if w not in (*WORD_TOKENS, *COMPASS_DEG)]
+    stray = [w for w in words if w not in _WORDS_OF[sym]]
     if stray:
-        raise CompactError(f"unexpected {' '.join(stray)} in {sym}")
+        raise CompactError(f"{sym} does not take {' '.join(stray)}")
     if sym == "Mv":
         compass = word(COMPASS_DEG, "compass point", default="")
         if compass and "bear" in roles:
@@ -148,6 +161,8 @@ def _placeholder(value, pool: list, used: set[int]) -> int | None:
 
 
 def _same(a, b) -> bool:
+    if isinstance(a, str):
+        return a == b
     if isinstance(a, tuple):
         return all(abs(x - y) <= 1e-7 for x, y in zip(a, b))
     return abs(a - b) <= 1e-9 * max(1.0, abs(b))
@@ -162,7 +177,14 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
     """
     used_n: set[int] = set()
     used_p: set[int] = set()
+    used_w: set[int] = set()
     out: list[str] = []
+
+    def slot(word: str) -> str:
+        k = _placeholder(word, norm.slots, used_w)
+        if k is None:
+            raise CompactError(f"the word {word!r} is not among the text's {norm.slots}")
+        return f"<w{k}>"
 
     for c, m in zip(mission.commands, meta):
         out.append(c.kind)
@@ -176,7 +198,7 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
         words: list[str] = []
         if c.kind == "Mv":
             if m.get("bearing_word"):
-                words.append(m["bearing_word"])
+                words.append(slot(m["bearing_word"]))
             else:
                 fields.append(("bear", c.bearing_deg))
             fields.append(("dist", c.distance_m))
@@ -184,14 +206,14 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
                 fields.append(("speed", c.speed_mps))
         elif c.kind == "Tr":
             fields += [("spacing", c.spacing_m), ("extent", c.extent_m)]
-            words.append(c.side)
+            words.append(slot(c.side))
         elif c.kind in ("Cr", "Sp"):
             if m.get("turns_implicit"):
                 words.append("single")
             else:
                 fields.append(("turns", c.turns))
             fields.append(("radius", c.radius_m))
-            words.append(c.direction)
+            words.append("cw" if m.get("direction_implicit") else slot(c.direction))
         if c.z_mode != "n":
             fields.append(("depth" if c.z_mode == "d" else "alt", c.z_m))
         placed = []

@@ -276,6 +276,7 @@ class _Generator:
         meta: dict = {}
         if not spiral and direction == "cw" and r.random() < 0.12:  # unsaid direction: clockwise
             text = r.choice(P.CIRCLE_NO_DIRECTION).format(t=self.turns(say, turns), r=rtext)
+            meta["direction_implicit"] = True
         elif spiral:
             text = r.choice(P.SPIRAL).format(dir=self.direction(say, direction), t=self.turns(say, turns), r=rtext)
         elif turns == 1 and r.random() < 0.2:
@@ -283,7 +284,7 @@ class _Generator:
             meta["turns_implicit"] = True
         else:
             text = r.choice(P.CIRCLE).format(dir=self.direction(say, direction), t=self.turns(say, turns), r=rtext)
-        if turns == 1 and re.search(r"\b(one|1|a) (full )?(turn|time|loop)\b|\bonce\b", text) is None and not meta:
+        if turns == 1 and re.search(r"\b(one|1|a) (full )?(turn|time|loop)\b|\bonce\b", text) is None and "turns_implicit" not in meta:
             meta["turns_implicit"] = "once" not in text and not re.search(r"\b1\b", text)
         cls = Spiral if spiral else Circle
         z, text = self._with_z(say, text, 0.3)

@@ -4,6 +4,12 @@ Spoken numbers become digits (text2num), coordinates in every common format beco
 decimal pairs, measured values become SI, and then every number and coordinate pair is
 replaced by a placeholder (``<n0>``, ``<p0>``) that the model copies. The model therefore
 never sees or writes a digit: it cannot alter one.
+
+The words that are values too — compass points, track sides, turn directions — become slots
+(``<w0>`` …) the same way. A placeholder is copied by its number, in reading order, which a
+small model learns early; telling "north" from "south" by looking back at the text is what it
+learned last and worst. With slots it only decides that a command takes the next word, and the
+word itself comes from the text.
 """
 
 from __future__ import annotations
@@ -24,10 +30,12 @@ COMPASS_DEG: dict[str, float] = {
 _ABBREV = {"n": "north", "s": "south", "e": "east", "w": "west", "ne": "northeast",
            "nw": "northwest", "se": "southeast", "sw": "southwest"}
 _POINT_WORDS = {"north": "n", "south": "s", "east": "e", "west": "w"}
+SLOT_WORDS = frozenset([*COMPASS_DEG, "left", "right", "cw", "ccw"])
 
 # (regex of the unit as written, canonical unit word the model sees, factor to SI)
 _UNITS: tuple[tuple[str, str, float], ...] = (
-    (r"(?:meters?|metres?|m) (?:per|a) (?:second|sec|s)|m/s|m/sec|mps|m s", "mps", 1.0),
+    # not "m s": "go 1340 m s" is a distance south
+    (r"(?:meters?|metres?|m) (?:per|a) (?:second|sec|s)|m/s|m/sec|mps", "mps", 1.0),
     (r"(?:kilometers?|kilometres?|km) (?:per|an|a) hour|km/h|kmh|kph", "mps", 1 / 3.6),
     (r"knots?|kn|kts?", "mps", 0.514444),
     (r"nautical miles?|nmi|nm", "m", 1852.0),
@@ -139,6 +147,7 @@ class Normalized:
     words: list[str]
     numbers: list[float] = field(default_factory=list)
     coords: list[tuple[float, float]] = field(default_factory=list)
+    slots: list[str] = field(default_factory=list)  # the word behind each <wK>
 
     @property
     def text(self) -> str:
@@ -229,7 +238,9 @@ def _take_numbers(t: str, numbers: list[float]) -> str:
 
 
 def _canonical_words(t: str) -> list[str]:
-    t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b", r"\1\2", t)
+    # "north east" is northeast, but "north east south and west" is a list of four
+    t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b(?!,? (?:and )?(?:north|south|east|west)\b)",
+               r"\1\2", t)
     t = re.sub(r"\b(north|south|east|west)(?:erly|ward|wards|bound)\b", r"\1", t)
     words = re.findall(r"<[np]\d+>|[a-z]+|\d+", t)
     out: list[str] = []
@@ -256,4 +267,11 @@ def normalize(text: str) -> Normalized:
     t = _prepare(text)
     t = _take_coordinates(t, coords)
     t = _take_numbers(t, numbers)
-    return Normalized(words=_canonical_words(t), numbers=numbers, coords=coords)
+    slots: list[str] = []
+    words = []
+    for w in _canonical_words(t):
+        if w in SLOT_WORDS:
+            slots.append(w)
+            w = f"<w{len(slots) - 1}>"
+        words.append(w)
+    return Normalized(words=words, numbers=numbers, coords=coords, slots=slots)

@@ -19,7 +19,7 @@ from .backends import Backend, load_backend
 from .compact import SYMBOLS, CompactError, decode, target_vocabulary
 from .errors import TranslationError
 from .normalize import CoordinateError, Normalized, normalize
-from .vocab import EOS, MAX_NUMBERS, MAX_PAIRS, PAD, UNK
+from .vocab import EOS, MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS, PAD, UNK
 
 DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
 MAX_TEXT_CHARS = 4000
@@ -60,9 +60,10 @@ def prepare(text: object) -> Normalized:
     if not norm.coords:
         raise TranslationError("no start position found: a mission starts at a coordinate, "
                                "e.g. 'start at 38.7969 N, 75.1538 W'")
-    if len(norm.numbers) > MAX_NUMBERS or len(norm.coords) > MAX_PAIRS:
+    if len(norm.numbers) > MAX_NUMBERS or len(norm.coords) > MAX_PAIRS or len(norm.slots) > MAX_SLOTS:
         raise TranslationError(f"too many values in one mission ({len(norm.numbers)} numbers, {len(norm.coords)} "
-                               f"positions; at most {MAX_NUMBERS} and {MAX_PAIRS}): split it into shorter missions")
+                               f"positions, {len(norm.slots)} directions; at most {MAX_NUMBERS}, {MAX_PAIRS} and "
+                               f"{MAX_SLOTS}): split it into shorter missions")
     return norm
 
 
@@ -114,8 +115,8 @@ class Translator:
 
     def _banned(self, norm: Normalized) -> list[str]:
         """Output tokens that cannot be right for this text: input-only words, and placeholders
-        beyond the numbers and positions the text holds."""
-        allowed = set(target_vocabulary(len(norm.numbers), len(norm.coords))) | {EOS}
+        beyond the numbers, positions and direction words the text holds."""
+        allowed = set(target_vocabulary(len(norm.numbers), len(norm.coords), len(norm.slots))) | {EOS}
         return [t for t in self.backend.vocabulary if t not in allowed and t not in (PAD, UNK)]
 
     def translate(self, text: object) -> Translation:

@@ -13,6 +13,7 @@ from .compact import target_vocabulary
 PAD, EOS, UNK = "<pad>", "</s>", "<unk>"
 MAX_NUMBERS = 64
 MAX_PAIRS = 8
+MAX_SLOTS = 32
 MIN_WORD_COUNT = 4
 
 
@@ -21,7 +22,7 @@ def build_tokenizer(inputs: Iterable[list[str]], min_count: int = MIN_WORD_COUNT
     Rare words map to <unk>, which the corpus's filler teaches the model to ignore."""
     counts = Counter(w for words in inputs for w in words)
     vocab: dict[str, int] = {}
-    for tok in [PAD, EOS, UNK, *target_vocabulary(MAX_NUMBERS, MAX_PAIRS)]:
+    for tok in [PAD, EOS, UNK, *target_vocabulary(MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS)]:
         vocab.setdefault(tok, len(vocab))
     for word, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])):
         if n >= min_count:
