@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -120,8 +121,7 @@ def cmd_train(args: argparse.Namespace) -> int:
 
     cfg = TrainConfig(examples=args.examples, minutes=args.minutes, seed=args.seed, d_model=args.d_model,
                       d_ff=args.d_ff, layers=args.layers, heads=args.heads, batch_size=args.batch_size,
-                      threads=args.threads, lr=args.lr, warmup_steps=args.warmup_steps, init_from=args.init,
-                      tie_embeddings=not args.untied)
+                      threads=args.threads, lr=args.lr, warmup_steps=args.warmup_steps, init_from=args.init)
     train(cfg, Path(args.out) if args.out else DEFAULT_CHECKPOINT)
     return 0
 
@@ -209,9 +209,69 @@ def cmd_record_info(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from services.launcher import Stack, main as launch
+    from shared.profiles import load
 
+    name = args.profile or os.environ.get("W2W_PROFILE")
+    profile = load(name) if name else None
     return launch(Stack(endpoint=args.endpoint, vessel=args.vessel, ui_host=args.host, ui_port=args.port,
-                        recordings=Path(args.recordings), translators=args.translator or ["default"]))
+                        recordings=Path(args.recordings), translators=args.translator or ["default"],
+                        profile=profile))
+
+
+def cmd_certs_init(args: argparse.Namespace) -> int:
+    from shared.certs import init
+
+    written = init(Path(args.folder), hosts=args.host or [], force=args.force)
+    for path in written:
+        print(path)
+    print(f"{len(written)} files in {args.folder}: keep ca-key.pem offline and the folder private", file=sys.stderr)
+    return 0
+
+
+def cmd_certs_show(args: argparse.Namespace) -> int:
+    from shared.certs import describe
+
+    for line in describe(Path(args.folder)):
+        print(line)
+    return 0
+
+
+def cmd_users_add(args: argparse.Namespace) -> int:
+    import getpass
+
+    from services.ui.auth import add_user
+
+    if args.password_stdin:
+        password = sys.stdin.readline().rstrip("\n")
+    else:
+        password = getpass.getpass(f"password for {args.name}: ")
+        if getpass.getpass("again: ") != password:
+            print("w2w users add: the two passwords differ", file=sys.stderr)
+            return 2
+    add_user(Path(args.file), args.name, args.role, password)
+    print(f"{args.name} ({args.role}) written to {args.file}")
+    return 0
+
+
+def cmd_profile(args: argparse.Namespace) -> int:
+    from services.router.node import RouterSettings
+    from shared.profiles import load
+
+    p = load(args.name)
+    if not args.router_config:
+        print(f"{p.name}: {p.description}\n  runs: router ({p.router_identity}), {', '.join(p.services)}\n"
+              f"  router listens on {', '.join(p.router_listen)}; connects to {', '.join(p.router_connect) or 'nothing'}\n"
+              f"  services connect to {p.services_connect}\n  secure: {p.secure}"
+              + (f" (certificates in {p.certs})" if p.certs else ""))
+        return 0
+    settings = RouterSettings(listen=list(p.router_listen), connect=list(p.router_connect), certs=p.certs,
+                              identity=p.router_identity, vessel=args.vessel, clients=list(p.clients),
+                              lease_ms=p.lease_ms)
+    text = json.dumps(settings.config(), indent=1)
+    if args.certs_at and p.certs is not None:  # where the router's container mounts the folder
+        text = text.replace(json.dumps(str(p.certs))[1:-1], args.certs_at.rstrip("/"))
+    print(text)
+    return 0
 
 
 def cmd_upload(args: argparse.Namespace) -> int:
@@ -289,7 +349,6 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--lr", type=float, default=d.lr, help="peak learning rate")
     p.add_argument("--warmup-steps", type=int, default=d.warmup_steps)
     p.add_argument("--init", help="continue training from this checkpoint folder")
-    p.add_argument("--untied", action="store_true", help="separate input and output embeddings")
     p.add_argument("--out", help="checkpoint folder (default: the shipped one)")
     p.set_defaults(func=cmd_train)
 
@@ -335,7 +394,35 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("file")
     p.set_defaults(func=cmd_record_info)
 
+    p = sub.add_parser("certs", help="the deployment's certificate authority and identities")
+    csub = p.add_subparsers(dest="certs_command", required=True)
+    p = csub.add_parser("init", help="create a CA, a certificate and a password per service, the routers' dictionary")
+    p.add_argument("folder", nargs="?", default="deploy/certs")
+    p.add_argument("--host", action="append", help="a name or address the routers are reached by (repeat)")
+    p.add_argument("--force", action="store_true", help="replace an existing CA and everything it signed")
+    p.set_defaults(func=cmd_certs_init)
+    p = csub.add_parser("show", help="each identity's certificate and expiry")
+    p.add_argument("folder", nargs="?", default="deploy/certs")
+    p.set_defaults(func=cmd_certs_show)
+
+    p = sub.add_parser("users", help="the UI's sign-in users")
+    usub = p.add_subparsers(dest="users_command", required=True)
+    p = usub.add_parser("add", help="add or replace a user (the password is asked for, and stored hashed)")
+    p.add_argument("file", help="the user file the UI reads (W2W_USERS)")
+    p.add_argument("name")
+    p.add_argument("--role", required=True, choices=["viewer", "operator", "supervisor"])
+    p.add_argument("--password-stdin", action="store_true", help="read the password from the first line of stdin")
+    p.set_defaults(func=cmd_users_add)
+
+    p = sub.add_parser("profile", help="show a deployment profile (local, vessel, shore or a .toml path)")
+    p.add_argument("name")
+    p.add_argument("--router-config", action="store_true", help="print the router's Zenoh configuration (zenohd -c)")
+    p.add_argument("--vessel", default="local", help="the vessel whose keys the access control list covers")
+    p.add_argument("--certs-at", help="the certificate folder's path inside the router's container")
+    p.set_defaults(func=cmd_profile)
+
     p = sub.add_parser("run", help="start the whole system on this machine (router, services, UI)")
+    p.add_argument("--profile", help="deployment profile: local (default), vessel, shore or a .toml (env W2W_PROFILE)")
     p.add_argument("--endpoint", default="tcp/127.0.0.1:7447", help="the router's endpoint")
     p.add_argument("--vessel", default="local")
     p.add_argument("--host", default="127.0.0.1", help="UI address")

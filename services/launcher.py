@@ -19,6 +19,7 @@ from pathlib import Path
 
 from shared.bus import ZenohBus
 from shared.language import W2WError
+from shared.profiles import Profile
 from services.router.node import READY_LINE
 
 log = logging.getLogger("w2w.launcher")
@@ -48,12 +49,38 @@ class Stack:
     recordings: Path = Path("recordings")
     translators: list[str] = field(default_factory=lambda: ["default"])
     extra_env: dict[str, str] = field(default_factory=dict)
+    profile: Profile | None = None  # None: every service, plain TCP on ``endpoint``
+
+    @property
+    def services(self) -> list[str]:
+        return ["router", *(s for s in START_ORDER[1:] if self.profile is None or s in self.profile.services)]
+
+    @property
+    def client_endpoint(self) -> str:
+        return self.profile.services_connect if self.profile else self.endpoint
+
+    def identity(self, name: str):
+        return self.profile.identity(name) if self.profile else None
+
+    def _router_env(self) -> dict[str, str]:
+        p = self.profile
+        if p is None:
+            return {"W2W_ROUTER_LISTEN": self.endpoint}
+        env = {"W2W_ROUTER_LISTEN": ",".join(p.router_listen), "W2W_ROUTER_CONNECT": ",".join(p.router_connect),
+               "W2W_ROUTER_IDENTITY": p.router_identity, "W2W_ROUTER_VESSEL": self.vessel}
+        if p.lease_ms is not None:
+            env["W2W_ROUTER_LEASE_MS"] = str(p.lease_ms)
+        if p.certs is not None:
+            env.update(W2W_ROUTER_CERTS=str(p.certs), W2W_ROUTER_CLIENTS=",".join(p.clients))
+        return env
 
     def env_for(self, service: str, name: str | None = None) -> dict[str, str]:
-        env = {"W2W_VESSEL": self.vessel, "W2W_CONNECT": self.endpoint, **self.extra_env}
         if service == "router":
-            env = {"W2W_ROUTER_LISTEN": self.endpoint}
-        elif service == "ui":
+            return self._router_env()
+        env = {"W2W_VESSEL": self.vessel, "W2W_CONNECT": self.client_endpoint, **self.extra_env}
+        if self.profile is not None and self.profile.certs is not None:
+            env["W2W_CERTS"] = str(self.profile.certs)
+        if service == "ui":
             env.update(W2W_HOST=self.ui_host, W2W_PORT=str(self.ui_port), W2W_NAME="ui")
         elif service == "recorder":
             env.update(W2W_DIR=str(self.recordings), W2W_NAME="recorder")
@@ -64,7 +91,7 @@ class Stack:
     def processes(self) -> list[tuple[str, str, list[str], dict[str, str]]]:
         """(service, instance name, argv, env) in start order."""
         out = []
-        for service in START_ORDER:
+        for service in self.services:
             names = self.translators if service == "translator" else [service if service in ("ui", "recorder") else "default"]
             for name in names:
                 argv = [sys.executable, "-m", "services.cli", *SERVICE_COMMANDS[service]]
@@ -96,7 +123,7 @@ class Launcher:
 
         threading.Thread(target=watch, daemon=True).start()
         if not ready.wait(self.timeout) or proc.poll() is not None:
-            raise LaunchError(f"the router did not start on {self.stack.endpoint} (exit code {proc.poll()})")
+            raise LaunchError(f"the router did not start (exit code {proc.poll()})")
 
     def start(self) -> None:
         alive: dict[str, threading.Event] = {}
@@ -104,7 +131,8 @@ class Launcher:
             if service == "router":
                 proc = self._spawn(service, name, argv, env, stdout=subprocess.PIPE, text=True)
                 self._wait_router(proc)
-                self.bus = ZenohBus.open(self.stack.vessel, [self.stack.endpoint])
+                self.bus = ZenohBus.open(self.stack.vessel, [self.stack.client_endpoint],
+                                         identity=self.stack.identity("launcher"))
                 self.bus.watch_alive(self.bus.keys.alive(), lambda key, up: up and alive.setdefault(
                     "/".join(key.split("/")[3:]), threading.Event()).set())
                 continue
@@ -112,15 +140,22 @@ class Launcher:
             alive.setdefault(key, threading.Event())
             proc = self._spawn(service, name, argv, env)
             log.info("started %s (pid %d)", key, proc.pid)
-        for key, ev in alive.items():
+        # services of another machine (shore's translator, seen from the vessel) join ``alive``
+        # as their tokens arrive: wait for this machine's own, as they stood at start
+        for key, ev in list(alive.items()):
             if not ev.wait(self.timeout):
                 dead = [k for k, p in self.children if p.poll() is not None]
                 raise LaunchError(f"{key} did not come up within {self.timeout:g} s"
                                   + (f"; exited: {', '.join(dead)}" if dead else ""))
-        self._wait_http(f"http://{self.stack.ui_host}:{self.stack.ui_port}/api/health")
-        print(f"Word2Wave is up: UI on http://{self.stack.ui_host}:{self.stack.ui_port}, "
-              f"recordings in {self.stack.recordings}/, router {self.stack.endpoint}. Ctrl-C stops everything.",
-              flush=True)
+        where = [f"router {self.stack.client_endpoint}"]
+        if "ui" in self.stack.services:
+            self._wait_http(f"http://{self.stack.ui_host}:{self.stack.ui_port}/api/health")
+            where.insert(0, f"UI on http://{self.stack.ui_host}:{self.stack.ui_port}")
+        if "recorder" in self.stack.services:
+            where.append(f"recordings in {self.stack.recordings}/")
+        profile = self.stack.profile.name if self.stack.profile else "local"
+        print(f"Word2Wave is up ({profile} profile: {', '.join(self.stack.services)}): {', '.join(where)}. "
+              "Ctrl-C stops everything.", flush=True)
 
     def _wait_http(self, url: str) -> None:
         """The UI announces itself on the bus during start-up, a moment before its port accepts

@@ -16,6 +16,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, TypeVar
 
+from shared.certs import Identity
 from shared.codec import CodecError, decode, encode
 from shared.keys import Keys
 from shared.language import W2WError
@@ -140,19 +141,63 @@ class Bus:
 # ---------------------------------------------------------------------------------------
 
 
-def zenoh_config(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None):
-    import zenoh
-
+def config_dict(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None,
+                identity: Identity | None = None, acl: dict | None = None, lease_ms: int | None = None) -> dict:
+    """A Zenoh configuration as plain data (what ``zenohd -c`` reads, too). With ``identity`` every
+    link is TLS with that identity's certificate (mutual: the other side shows one from the same
+    CA) and its user name and password; a router also checks its clients' passwords and enforces
+    ``acl`` (see `shared.acl`)."""
     if mode not in ("client", "peer", "router"):
         raise ValueError(f"zenoh mode must be client, peer or router, not {mode!r}")
-    cfg = zenoh.Config()
-    cfg.insert_json5("mode", json.dumps(mode))
-    cfg.insert_json5("connect/endpoints", json.dumps(connect or []))
-    cfg.insert_json5("listen/endpoints", json.dumps(listen or []))
     # Services find the router by its endpoint, never by multicast: two stacks on one host
     # (tests, vessels sharing a LAN) must not join each other by accident.
-    cfg.insert_json5("scouting/multicast/enabled", "false")
+    cfg: dict = {"mode": mode, "connect": {"endpoints": list(connect or [])},
+                 "listen": {"endpoints": list(listen or [])}, "scouting": {"multicast": {"enabled": False}}}
+    transport: dict = {}
+    if lease_ms is not None:
+        # a link that goes silent (cable cut, radio fade) is declared dead after this long
+        transport["link"] = {"tx": {"lease": lease_ms}}
+    if identity is not None:
+        tls = {"root_ca_certificate": str(identity.ca), "enable_mtls": True, "verify_name_on_connect": True}
+        for side in ("listen", "connect"):
+            tls[f"{side}_private_key"] = str(identity.key)
+            tls[f"{side}_certificate"] = str(identity.cert)
+        transport.setdefault("link", {})["tls"] = tls
+        auth = {"user": identity.name, "password": identity.password()}
+        if mode == "router":
+            auth["dictionary_file"] = str(identity.users)
+        transport["auth"] = {"usrpwd": auth}
+    if transport:
+        cfg["transport"] = transport
+    if acl is not None:
+        cfg["access_control"] = acl
     return cfg
+
+
+def zenoh_config(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None,
+                 identity: Identity | None = None, acl: dict | None = None, lease_ms: int | None = None):
+    if identity is not None:
+        identity.check()
+    return to_zenoh(config_dict(mode, connect, listen, identity, acl, lease_ms))
+
+
+def to_zenoh(data: dict):
+    import zenoh
+
+    cfg = zenoh.Config()
+    for key, value in _leaves(data):
+        cfg.insert_json5(key, json.dumps(value))
+    return cfg
+
+
+def _leaves(d: dict, prefix: str = ""):
+    """Set leaf by leaf, so that Zenoh's defaults beside each one stay as they are."""
+    for key, value in d.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict) and path != "access_control":
+            yield from _leaves(value, path + "/")
+        else:
+            yield path, value
 
 
 class ZenohBus(Bus):
@@ -163,10 +208,11 @@ class ZenohBus(Bus):
         self._publishers: dict[str, object] = {}
 
     @classmethod
-    def open(cls, vessel: str, connect: list[str], mode: str = "client", listen: list[str] | None = None) -> "ZenohBus":
+    def open(cls, vessel: str, connect: list[str], mode: str = "client", listen: list[str] | None = None,
+             identity: Identity | None = None) -> "ZenohBus":
         import zenoh
 
-        return cls(vessel, zenoh.open(zenoh_config(mode, connect, listen)))
+        return cls(vessel, zenoh.open(zenoh_config(mode, connect, listen, identity=identity)))
 
     def _keep(self, entity):
         with self._lock:

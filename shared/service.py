@@ -46,7 +46,7 @@ def run_service(service: str, settings: ServiceSettings,
     """Wire the service onto a bus, then hold it until stopped. ``wire`` returns the status to
     announce; it is called before the liveliness token exists, so nobody sees a half-wired service."""
     stop = stop or stop_event()
-    bus = bus or ZenohBus.open(settings.vessel, settings.connect)
+    bus = bus or ZenohBus.open(settings.vessel, settings.connect, identity=settings.identity(service))
     try:
         status = wire(bus)
         announce(bus, service, settings.name, status)

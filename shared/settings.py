@@ -6,11 +6,13 @@ Bad values are refused at start with the variable's name, never discovered later
 from __future__ import annotations
 
 import re
+from pathlib import Path
 from typing import Annotated
 
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
+from shared.certs import Identity
 from shared.keys import check_name
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
@@ -35,6 +37,8 @@ class ServiceSettings(BaseSettings):
     connect: Annotated[list[str], NoDecode] = Field(default_factory=lambda: [DEFAULT_ENDPOINT],
                                                     description="router endpoints, comma-separated")
     name: str = Field(default="default", description="this instance's name among services of its kind")
+    certs: Path | None = Field(default=None, description="certificate folder from `w2w certs init`: "
+                               "TLS with this service's certificate and password on every link")
 
     @field_validator("vessel", "name")
     @classmethod
@@ -54,3 +58,22 @@ class ServiceSettings(BaseSettings):
         if not v:
             raise ValueError("at least one router endpoint is needed")
         return [check_endpoint(e) for e in v]
+
+    @field_validator("certs")
+    @classmethod
+    def _certs(cls, v: Path | None) -> Path | None:
+        if v is not None and not (v / "ca.pem").is_file():
+            raise ValueError(f"{v} holds no ca.pem: create it with `w2w certs init {v}`")
+        return v
+
+    @model_validator(mode="after")
+    def _secure_links_are_tls(self):
+        plain = [e for e in self.connect if not e.startswith(("tls/", "quic/"))]
+        if self.certs is not None and plain:
+            raise ValueError(f"certificates are configured but {', '.join(plain)} is not a TLS endpoint "
+                             "(tls/host:port): the link would go in the clear")
+        return self
+
+    def identity(self, service: str) -> Identity | None:
+        """This service's identity on secured links, or None on plain loopback."""
+        return Identity(self.certs, service).check() if self.certs is not None else None

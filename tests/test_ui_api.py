@@ -1,6 +1,8 @@
 """The UI's HTTP/WebSocket API against the real planner wiring on the in-memory bus, with a
 scripted translator (the real one is exercised by the integration tests)."""
 
+from contextlib import contextmanager
+
 import pytest
 from fastapi.testclient import TestClient
 
@@ -23,14 +25,15 @@ class OneAnswer:
     vocabulary: list[str] = []
 
     def nbest(self, words, n, max_len, banned=()):
-        return [Hypothesis("S <p0> Mv <n0> dist south E <p1>".split(), -0.01)]
+        return [Hypothesis("S <p0> Mv <n0> dist <w0> E <p1>".split(), -0.01)]
 
     def token_logprobs(self, words, target):
         return [-0.01] * (len(target) + 1)
 
 
-@pytest.fixture
-def system():
+@contextmanager
+def running_ui(settings: UISettings, clock=None):
+    """The UI app on an in-memory bus with the real planner and a scripted translator 'alpha'."""
     hub = MemoryHub()
     planner_bus, translator_bus, ui_bus = MemoryBus("v", hub), MemoryBus("v", hub), MemoryBus("v", hub)
     announce(planner_bus, "planner", "default", wire_planner(planner_bus, PlannerSettings(vessel="v")))
@@ -38,11 +41,19 @@ def system():
     translator_bus.serve(translator_bus.keys.translate("alpha"), TranslateRequest,
                          lambda k, r: handle_translate(translator, "alpha", r))
     token = translator_bus.declare_alive(translator_bus.keys.alive("translator", "alpha"))
-    app = create_app(UISettings(vessel="v"), bus=ui_bus)
-    with TestClient(app) as client:
+    app = create_app(settings, bus=ui_bus, clock=clock)
+    try:
+        with TestClient(app) as client:
+            yield client, token, hub
+    finally:
+        for b in (planner_bus, translator_bus, ui_bus):
+            b.close()
+
+
+@pytest.fixture
+def system():
+    with running_ui(UISettings(vessel="v")) as (client, token, _):
         yield client, token
-    for b in (planner_bus, translator_bus, ui_bus):
-        b.close()
 
 
 def test_translate_gives_tokens_and_plan(system):

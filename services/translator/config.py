@@ -14,7 +14,6 @@ class TrainConfig:
     d_ff: int = 512
     layers: int = 3
     heads: int = 4
-    tie_embeddings: bool = True
     batch_size: int = 64
     lr: float = 7e-4
     warmup_steps: int = 300

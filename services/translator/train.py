@@ -45,7 +45,7 @@ def model_config(vocab_size: int, cfg: TrainConfig):
         vocab_size=vocab_size, d_model=cfg.d_model, d_kv=cfg.d_model // cfg.heads, d_ff=cfg.d_ff,
         num_layers=cfg.layers, num_decoder_layers=cfg.layers, num_heads=cfg.heads,
         relative_attention_num_buckets=32, relative_attention_max_distance=128,
-        dropout_rate=cfg.dropout, feed_forward_proj="relu", tie_word_embeddings=cfg.tie_embeddings,
+        dropout_rate=cfg.dropout, feed_forward_proj="relu", tie_word_embeddings=True,
         pad_token_id=0, eos_token_id=1, decoder_start_token_id=0,
     )
 

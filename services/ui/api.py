@@ -35,6 +35,18 @@ class UploadBody(_Body):
     to: str | None = Field(default=None, max_length=200, description="vehicle address; the planner's default when absent")
 
 
+class LoginBody(_Body):
+    name: str = Field(min_length=1, max_length=64)
+    password: str = Field(min_length=1, max_length=1000)
+
+
+class Me(BaseModel):
+    name: str
+    role: str
+    expires_at_s: float | None
+    sign_in: bool = Field(description="whether this UI asks operators to sign in")
+
+
 class TranslateResponse(BaseModel):
     tokens: str
     plan: Plan

@@ -19,7 +19,9 @@ from shared.messages import (ApproveReply, AudioChunk, ApproveRequest, DraftQuer
                              TranslateRequest, TranslateResult, UploadRequest, UploadStatus)
 from shared.settings import ServiceSettings
 
-from .api import ApproveBody, ErrorBody, Health, PlanBody, TranslateBody, TranslateResponse, UploadBody
+from .api import (ApproveBody, ErrorBody, Health, LoginBody, Me, PlanBody, TranslateBody, TranslateResponse,
+                  UploadBody)
+from .auth import COOKIE, SessionStore, User, UserStore
 from .state import LiveState, attach
 
 log = logging.getLogger("w2w.ui")
@@ -32,6 +34,10 @@ class UISettings(ServiceSettings):
     translate_timeout_s: float = Field(default=10.0, gt=0, le=120)
     plan_timeout_s: float = Field(default=10.0, gt=0, le=120)
     tiles_url: str | None = Field(default=None, description="optional tile layer, e.g. http://127.0.0.1:8080/{z}/{x}/{y}.png")
+    users: Path | None = Field(default=None, description="user file (w2w users add): operators sign in; "
+                               "without it the page is open to anyone who reaches it")
+    session_ttl_s: float = Field(default=8 * 3600, ge=60, le=7 * 24 * 3600, description="how long a sign-in lasts")
+    secure_cookie: bool = Field(default=False, description="mark the session cookie Secure (behind HTTPS)")
 
 
 def audio_event(text: str) -> AudioChunk | str:
@@ -82,13 +88,46 @@ def mount_web(app: FastAPI) -> None:
         return FileResponse(WEB / "static" / "index.html")
 
 
-def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> FastAPI:
+class Auth:
+    """Who is asking. Without a user file everyone is a supervisor named by the page, as on a
+    single-operator laptop; with one, a valid session cookie is needed and names the author."""
+
+    def __init__(self, settings: UISettings, clock=None) -> None:
+        self.users = UserStore.load(settings.users) if settings.users else None
+        self.sessions = SessionStore(settings.session_ttl_s, **({"clock": clock} if clock else {}))
+
+    def user(self, token: str | None, claimed: str = "operator") -> User:
+        if self.users is None:
+            return User(claimed, "supervisor")
+        found = self.sessions.get(token)
+        if isinstance(found, str):
+            raise HTTPException(401, found)
+        return found.user
+
+    def need(self, role: str):
+        def dep(request: Request) -> User:
+            user = self.user(request.cookies.get(COOKIE))
+            if not user.may(role):
+                raise HTTPException(403, f"{user.name} is a {user.role}; this needs a {role} or above")
+            return user
+        return dep
+
+
+def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock=None) -> FastAPI:
     settings = settings or UISettings()
     live = LiveState()
+    auth = Auth(settings, clock)
+    # plain defaults, not Annotated aliases: these are local names, which FastAPI cannot
+    # resolve from this module's postponed annotations
+    viewer, operator, supervisor = (Depends(auth.need(r)) for r in ("viewer", "operator", "supervisor"))
+
+    def author(user: User, claimed: str) -> str:
+        return claimed if auth.users is None else user.name
 
     @asynccontextmanager
     async def lifespan(app: FastAPI):
-        b = bus or await asyncio.to_thread(ZenohBus.open, settings.vessel, settings.connect)
+        b = bus or await asyncio.to_thread(ZenohBus.open, settings.vessel, settings.connect,
+                                            identity=settings.identity("ui"))
         app.state.bus = b
         attach(b, live)
         b.publish(b.keys.status("ui", settings.name), ServiceStatus(service="ui", name=settings.name, state="ready",
@@ -105,7 +144,42 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
                   description="Plain English to AUV missions: translate, plan, check, approve.")
     app.state.live = live
     app.state.settings = settings
+    app.state.auth = auth
     mount_web(app)
+
+    @app.post("/api/login", response_model=Me, responses={401: {"model": ErrorBody}})
+    def login(body: LoginBody):
+        from fastapi.responses import JSONResponse
+
+        if auth.users is None:
+            raise HTTPException(404, "sign-in is off: this UI has no user file (W2W_USERS)")
+        user = auth.users.check(body.name, body.password)
+        if user is None:
+            raise HTTPException(401, "wrong name or password")
+        token, session = auth.sessions.open(user)
+        me = Me(name=user.name, role=user.role, expires_at_s=session.expires_at, sign_in=True)
+        resp = JSONResponse(json.loads(me.model_dump_json()))
+        resp.set_cookie(COOKIE, token, max_age=int(settings.session_ttl_s), httponly=True, samesite="strict",
+                        secure=settings.secure_cookie, path="/")
+        return resp
+
+    @app.post("/api/logout", status_code=204)
+    def logout(request: Request):
+        from fastapi.responses import Response
+
+        auth.sessions.close(request.cookies.get(COOKIE))
+        resp = Response(status_code=204)
+        resp.delete_cookie(COOKIE, path="/")
+        return resp
+
+    @app.get("/api/me", response_model=Me, responses={401: {"model": ErrorBody}})
+    def me(request: Request) -> Me:
+        if auth.users is None:
+            return Me(name="", role="supervisor", expires_at_s=None, sign_in=False)
+        token = request.cookies.get(COOKIE)
+        user = auth.user(token)
+        found = auth.sessions.get(token)
+        return Me(name=user.name, role=user.role, expires_at_s=getattr(found, "expires_at", None), sign_in=True)
 
     def ask(b: Bus, key: str, msg, reply_cls, timeout_s: float, who: str):
         try:
@@ -139,22 +213,22 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
         return alive[0]
 
     @app.post("/api/translate", response_model=TranslateResponse, responses=ERRORS)
-    def translate(body: TranslateBody, b: BusDep) -> TranslateResponse:
+    def translate(body: TranslateBody, b: BusDep, user: User = operator) -> TranslateResponse:
         name = pick_translator(body.translator)
         result: TranslateResult = ask(b, b.keys.translate(name), TranslateRequest(text=body.text), TranslateResult,
                                       settings.translate_timeout_s, f"translator {name!r}")
         if result.error or not result.tokens:
             raise HTTPException(422, result.error or "the translator returned nothing")
-        draft = propose(b, result.tokens, body.author, body.text)
+        draft = propose(b, result.tokens, author(user, body.author), body.text)
         return TranslateResponse(tokens=draft.tokens, plan=draft.plan, draft=draft, translator=result.translator,
                                  confidence=result.confidence)
 
     @app.post("/api/plan", responses=ERRORS)
-    def plan(body: PlanBody, b: BusDep):
-        return propose(b, body.tokens, body.author, body.text)
+    def plan(body: PlanBody, b: BusDep, user: User = operator):
+        return propose(b, body.tokens, author(user, body.author), body.text)
 
     @app.get("/api/draft", responses={404: {"model": ErrorBody}, **ERRORS})
-    def draft(b: BusDep, version: int | None = None):
+    def draft(b: BusDep, version: int | None = None, _user: User = viewer):
         if version is not None and version < 1:
             raise HTTPException(422, "version must be 1 or more")
         reply: PlanReply = ask(b, b.keys.draft_query, DraftQuery(version=version), PlanReply, settings.plan_timeout_s,
@@ -164,8 +238,8 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
         return reply.draft
 
     @app.post("/api/approve", response_model=ApproveReply, responses={409: {"model": ApproveReply}, **ERRORS})
-    def approve(body: ApproveBody, b: BusDep):
-        reply: ApproveReply = ask(b, b.keys.approve, ApproveRequest(version=body.version, author=body.author),
+    def approve(body: ApproveBody, b: BusDep, user: User = supervisor):
+        reply: ApproveReply = ask(b, b.keys.approve, ApproveRequest(version=body.version, author=author(user, body.author)),
                                   ApproveReply, settings.plan_timeout_s, "planner")
         if not reply.approved:
             from fastapi.responses import JSONResponse
@@ -174,9 +248,10 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
         return reply
 
     @app.post("/api/upload", response_model=UploadStatus, status_code=202, responses={409: {"model": UploadStatus}, **ERRORS})
-    def upload(body: UploadBody, b: BusDep):
+    def upload(body: UploadBody, b: BusDep, user: User = supervisor):
         """Start uploading the approved current draft; progress arrives on the WebSocket."""
-        status: UploadStatus = ask(b, b.keys.upload, UploadRequest(version=body.version, author=body.author, to=body.to),
+        status: UploadStatus = ask(b, b.keys.upload, UploadRequest(version=body.version, author=author(user, body.author),
+                                                                  to=body.to),
                                    UploadStatus, settings.plan_timeout_s, "planner")
         if status.state == "failed":
             from fastapi.responses import JSONResponse
@@ -185,21 +260,25 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
         return status
 
     @app.get("/api/health", response_model=Health)
-    def health() -> Health:
+    def health(request: Request) -> Health:
+        """Open to all, for the launcher and container health checks; which services run is
+        shown only to a signed-in operator."""
         services = live.services()
         ok = any(s["service"] == "planner" for s in services) and any(s["service"] == "translator" for s in services)
+        if auth.users is not None and isinstance(auth.sessions.get(request.cookies.get(COOKIE)), str):
+            services = []
         return Health(status="ok" if ok else "degraded", vessel=settings.vessel, services=services)
 
     @app.get("/api/config")
-    def config() -> dict:
+    def config(_user: User = viewer) -> dict:
         return {"vessel": settings.vessel, "tiles_url": settings.tiles_url}
 
     @app.get("/api/translators")
-    def translators() -> list[str]:
+    def translators(_user: User = viewer) -> list[str]:
         return live.alive_names("translator")
 
     @app.get("/api/export/{fmt}", responses={404: {"model": ErrorBody}, **ERRORS})
-    def export(fmt: str, b: BusDep, version: int | None = None):
+    def export(fmt: str, b: BusDep, version: int | None = None, user: User = viewer):
         from fastapi.responses import Response
 
         from services.planner.exports import EXPORTERS, FILE_SUFFIX
@@ -207,7 +286,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
 
         if fmt not in EXPORTERS:
             raise HTTPException(404, f"no export format {fmt!r}: choose one of {', '.join(EXPORTERS)}")
-        d = draft(b, version)
+        d = draft(b, version, user)
         text = EXPORTERS[fmt](parse_mission(d.tokens), d.plan)
         media = {"geojson": "application/geo+json", "qgc": "application/json", "kml": "application/vnd.google-earth.kml+xml",
                  "csv": "text/csv"}[fmt]
@@ -217,7 +296,12 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
     @app.websocket("/api/ws")
     async def events(ws: WebSocket) -> None:
         """Server → browser: every change (draft, services, transcripts, upload, position).
-        Browser → server: audio chunks for the ASR service."""
+        Browser → server: audio chunks for the ASR service (an operator's, not a viewer's)."""
+        try:
+            user = auth.user(ws.cookies.get(COOKIE))
+        except HTTPException as exc:
+            await ws.close(code=4401, reason=str(exc.detail))
+            return
         await ws.accept()
         loop = asyncio.get_running_loop()
         q = live.add_client(loop)
@@ -232,6 +316,8 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None) -> Fa
         async def incoming() -> None:
             while True:
                 event = audio_event(await ws.receive_text())
+                if not isinstance(event, str) and not user.may("operator"):
+                    event = f"{user.name} is a {user.role}: only an operator may speak a mission"
                 if isinstance(event, str):
                     await ws.send_json({"type": "error", "detail": event})
                 else:

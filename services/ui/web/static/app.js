@@ -26,6 +26,7 @@ async function api(method, path, body) {
   const text = await r.text();
   let data = null;
   try { data = text ? JSON.parse(text) : null; } catch (e) { data = { detail: text }; }
+  if (r.status === 401 && path !== "/api/login" && path !== "/api/me") signIn(data && data.detail);
   if (!r.ok) {
     let detail = data && (data.detail ?? data.error ?? data.message);
     if (Array.isArray(detail)) detail = detail.map((d) => `${(d.loc || []).slice(1).join(".")}: ${d.msg}`).join("; ");
@@ -399,11 +400,50 @@ function renderServices(list) {
   sel.value = names.includes(current) ? current : "";
 }
 
+// ---------------------------------------------------------------- sign-in ---------------
+// Where the UI has a user file, the session cookie names the author; the name box is then fixed.
+let signedIn = null;
+function signIn(reason) {
+  signedIn = new Promise((resolve) => {
+    const dlg = $("signin");
+    $("signin-error").textContent = reason && reason !== "sign in first" ? reason : "";
+    $("signin-form").onsubmit = async (e) => {
+      e.preventDefault();
+      try {
+        const me = await api("POST", "/api/login", { name: $("signin-name").value.trim(), password: $("signin-password").value });
+        $("signin-password").value = "";
+        dlg.close(); showMe(me); resolve(me);
+      } catch (err) { $("signin-error").textContent = err.message; }
+    };
+    if (!dlg.open) dlg.showModal();
+    $("signin-name").focus();
+  });
+  return signedIn;
+}
+
+function showMe(me) {
+  if (!me.sign_in) return;
+  state.operator = me.name;
+  $("operator").value = me.name; $("operator").disabled = true;
+  $("who").hidden = false; $("who").textContent = `${me.name} · ${me.role}`;
+  $("signout").hidden = false;
+  document.body.dataset.role = me.role;
+}
+
+async function whoAmI() {
+  try { const me = await api("GET", "/api/me"); showMe(me); return me; }
+  catch (e) { if (e.status === 401) return signIn(e.message); throw e; }
+}
+
 function connect() {
   const ws = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/api/ws`);
   state.ws = ws;
   ws.onopen = () => { $("link").textContent = "live"; $("link").className = "pill ok"; };
-  ws.onclose = () => { $("link").textContent = "offline"; $("link").className = "pill bad"; setTimeout(connect, 1000); };
+  ws.onclose = (e) => {
+    $("link").textContent = "offline"; $("link").className = "pill bad";
+    if (e.code === 4401) { signIn(e.reason).then(connect); return; }  // the session ended: sign in, then resume
+    setTimeout(connect, 1000);
+  };
   ws.onmessage = (e) => {
     let ev; try { ev = JSON.parse(e.data); } catch (err) { return; }
     if (ev.type === "draft") applyDraft(ev.data);
@@ -447,7 +487,10 @@ document.addEventListener("keydown", (e) => {
   if (keys[e.key]) { e.preventDefault(); keys[e.key](); }
 });
 
+$("signout").addEventListener("click", async () => { await api("POST", "/api/logout"); location.reload(); });
+
 (async function start() {
+  try { await whoAmI(); } catch (e) { showError(e.message); }
   try {
     const h = await api("GET", "/api/health");
     $("vessel").textContent = `vessel ${h.vessel}`;
