@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed-stamp
 WEB := services/ui/web
 JS := tests/js
 
-.PHONY: run test bench train web browser clean-venv
+.PHONY: run test bench train web debian clean-venv
 
 $(STAMP): requirements.txt requirements-runtime.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,16 +26,22 @@ $(JS)/node_modules/.stamp: $(JS)/package.json $(JS)/package-lock.json
 
 web: $(WEB)/node_modules/.stamp
 
-# Browser tests drive Debian's Chromium; where it cannot be installed they skip and say so.
-browser:
-	@command -v chromium >/dev/null 2>&1 || { command -v apt-get >/dev/null 2>&1 && \
-	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium fonts-dejavu-core) \
-	  || echo "note: chromium not installed; browser tests will skip"; }
+# Tests use Debian's packages: Chromium for the browser tests (never a browser download),
+# iproute2 for the shore-link test's network namespaces. Where they cannot be installed those
+# tests skip and say so.
+DEBIAN_NEEDS := chromium:chromium ip:iproute2
+debian:
+	@missing=""; for pair in $(DEBIAN_NEEDS); do cmd=$${pair%%:*}; pkg=$${pair#*:}; \
+	  command -v $$cmd >/dev/null 2>&1 || missing="$$missing $$pkg"; done; \
+	if [ -n "$$missing" ]; then \
+	  { command -v apt-get >/dev/null 2>&1 && apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing fonts-dejavu-core; } \
+	  || echo "note: could not install$$missing; the tests that need them will skip"; fi
 
 run: $(STAMP) web
 	$(VENV)/bin/w2w run
 
-test: $(STAMP) web browser $(JS)/node_modules/.stamp
+test: $(STAMP) web debian $(JS)/node_modules/.stamp
 	$(PY) -m pytest -q
 
 bench: $(STAMP)

@@ -1,7 +1,16 @@
 # Word2Wave on containers. Each service runs the same command as under `w2w run`
 # (entrypoint `w2w`, command = the service's name) with its settings in W2W_* variables.
-# The router is the official Zenoh router image. Point the translator at a shore router by
-# setting W2W_TRANSLATOR_CONNECT (e.g. tcp/shore.example:7447) when you bring the stack up.
+# The router is the official Zenoh router image, configured by deploy/generated/router-<profile>.json5.
+#
+# One variable picks the deployment profile (deploy/profiles/): which services start, and the
+# settings they share (deploy/compose/<profile>.env):
+#   docker compose up                          local: everything here, plain TCP
+#   COMPOSE_PROFILES=shore docker compose up   router + translator, TLS
+#   COMPOSE_PROFILES=vessel docker compose up  router + planner, ui, asr, recorder, TLS to shore
+# The secure profiles need, once: `w2w certs init deploy/certs --host <shore address>` and
+# `W2W_ROUTER_LISTEN=tls/0.0.0.0:7447 w2w profile <profile> --router-config --certs-at /certs \
+#    > deploy/generated/router-<profile>.json5` (and W2W_SHORE=tls/<shore address>:7447 for the
+# vessel). See the README, "Shore and vessel".
 name: word2wave
 
 x-w2w: &w2w
@@ -11,26 +20,30 @@ x-w2w: &w2w
   depends_on:
     router:
       condition: service_started
+  env_file: deploy/compose/${COMPOSE_PROFILES:-local}.env
   environment: &w2w-env
     W2W_VESSEL: ${W2W_VESSEL:-local}
-    W2W_CONNECT: ${W2W_CONNECT:-tcp/router:7447}
   volumes:
     - models:/app/models
+    - ./deploy/certs:/certs:ro
 
 services:
   router:
     image: eclipse/zenoh:1.10.2
     restart: unless-stopped
-    command: ["--listen", "tcp/0.0.0.0:7447", "--no-multicast-scouting"]
+    command: ["-c", "/etc/w2w/router.json5"]
+    volumes:
+      - ./deploy/generated/router-${COMPOSE_PROFILES:-local}.json5:/etc/w2w/router.json5:ro
+      - ./deploy/certs:/certs:ro
     ports:
       - "7447:7447"
 
   translator:
     <<: *w2w
+    profiles: ["local", "shore"]
     command: ["translator"]
     environment:
       <<: *w2w-env
-      W2W_CONNECT: ${W2W_TRANSLATOR_CONNECT:-tcp/router:7447}
       W2W_NAME: default
     healthcheck:
       test: ["CMD", "w2w", "alive", "translator", "default"]
@@ -40,6 +53,7 @@ services:
 
   planner:
     <<: *w2w
+    profiles: ["local", "vessel"]
     command: ["planner"]
     healthcheck:
       test: ["CMD", "w2w", "alive", "planner", "default"]
@@ -49,6 +63,7 @@ services:
 
   asr:
     <<: *w2w
+    profiles: ["local", "vessel"]
     command: ["asr"]
     environment:
       <<: *w2w-env
@@ -61,6 +76,7 @@ services:
 
   recorder:
     <<: *w2w
+    profiles: ["local", "vessel"]
     command: ["recorder"]
     environment:
       <<: *w2w-env
@@ -68,6 +84,7 @@ services:
       W2W_DIR: /app/recordings
     volumes:
       - recordings:/app/recordings
+      - ./deploy/certs:/certs:ro
     healthcheck:
       test: ["CMD", "w2w", "alive", "recorder", "recorder"]
       interval: 10s
@@ -76,6 +93,7 @@ services:
 
   ui:
     <<: *w2w
+    profiles: ["local", "vessel"]
     command: ["ui"]
     environment:
       <<: *w2w-env

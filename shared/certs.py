@@ -121,7 +121,8 @@ def init(folder: Path, hosts: list[str] = (), force: bool = False, days: int = V
     for name in IDENTITIES:
         ident = Identity(folder, name)
         key = ec.generate_private_key(ec.SECP256R1())
-        sans = [name, "localhost", "127.0.0.1", *(hosts if name in ROUTERS else ())]
+        # "router" is the router's name on a compose network, whichever identity it has
+        sans = [name, "localhost", "127.0.0.1", *(("router", *hosts) if name in ROUTERS else ())]
         cert = (x509.CertificateBuilder()
                 .subject_name(x509.Name([x509.NameAttribute(NameOID.COMMON_NAME, name)]))
                 .issuer_name(ca_name).public_key(key.public_key()).serial_number(x509.random_serial_number())

@@ -29,14 +29,35 @@ def test_services_and_commands_match_the_launcher(compose):
             continue
         assert svc["command"] == SERVICE_COMMANDS[name], name
         assert "healthcheck" in svc and svc["healthcheck"]["test"][0] == "CMD"
-        assert svc["environment"]["W2W_CONNECT"].startswith("${")
+        assert svc["env_file"] == "deploy/compose/${COMPOSE_PROFILES:-local}.env"
 
 
 def test_volumes_and_ports(compose):
     assert {"recordings", "models"} <= set(compose["volumes"])
     assert "recordings:/app/recordings" in compose["services"]["recorder"]["volumes"]
     assert "8000:8000" in compose["services"]["ui"]["ports"]
-    assert compose["services"]["translator"]["environment"]["W2W_CONNECT"] == "${W2W_TRANSLATOR_CONNECT:-tcp/router:7447}"
+
+
+def test_one_variable_selects_the_profile(compose):
+    """COMPOSE_PROFILES picks the services, their shared settings and the router's configuration,
+    and each compose profile starts what the launcher's profile of that name runs."""
+    from shared.profiles import PROFILES, load
+
+    assert "COMPOSE_PROFILES=local" in (ROOT / ".env").read_text()
+    for name in ("local", "vessel", "shore"):
+        in_compose = {s for s, svc in compose["services"].items() if name in svc.get("profiles", [])}
+        data = __import__("tomllib").loads((PROFILES / f"{name}.toml").read_text())
+        assert in_compose == set(data["run"]), name
+        env = (ROOT / "deploy" / "compose" / f"{name}.env").read_text()
+        assert ("W2W_CERTS=/certs" in env) == data["secure"] and "W2W_CONNECT=" in env
+    assert "router-${COMPOSE_PROFILES:-local}.json5" in compose["services"]["router"]["volumes"][0]
+    local = json.loads((ROOT / "deploy" / "generated" / "router-local.json5").read_text())
+    assert local["listen"]["endpoints"] == ["tcp/0.0.0.0:7447"] and load("local").secure is False
+
+
+def _env_file(name: str = "local") -> dict[str, str]:
+    lines = (ROOT / "deploy" / "compose" / f"{name}.env").read_text().splitlines()
+    return dict(ln.split("=", 1) for ln in lines if ln and not ln.startswith("#"))
 
 
 def test_dockerfile_entrypoint_is_w2w():
@@ -63,8 +84,9 @@ def test_compose_stack_comes_up_where_an_engine_exists(compose):
     try:
         for name in ["router", "recorder", "translator", "planner", "asr", "ui"]:
             svc = compose["services"][name]
-            env = {k: _expand(v) for k, v in (svc.get("environment") or {}).items()}
-            c = client.containers.run(svc.get("image") if name == "router" else tag, command=svc["command"],
+            env = {**_env_file(), **{k: _expand(v) for k, v in (svc.get("environment") or {}).items()}}
+            command = ["--listen", "tcp/0.0.0.0:7447", "--no-multicast-scouting"] if name == "router" else svc["command"]
+            c = client.containers.run(svc.get("image") if name == "router" else tag, command=command,
                                       environment=env, network=net.name, name=f"{net.name}-{name}",
                                       hostname=name, detach=True, ports={"8000/tcp": None} if name == "ui" else None)
             net.reload()

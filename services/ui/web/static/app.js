@@ -396,6 +396,13 @@ function renderServices(list) {
   }
   const sel = $("translator"), current = sel.value;
   const names = list.filter((s) => s.service === "translator").map((s) => s.name);
+  if (!names.length) {  // on a vessel this is the shore link: token edits and planning still work here
+    const p = document.createElement("span");
+    p.className = "pill bad"; p.id = "no-translator";
+    p.textContent = "no translator reachable";
+    p.title = "Translation is unavailable (on a vessel: the shore link is down). Edit the tokens to plan meanwhile.";
+    box.appendChild(p);
+  }
   sel.replaceChildren(new Option("any", ""), ...names.map((n) => new Option(n, n)));
   sel.value = names.includes(current) ? current : "";
 }
