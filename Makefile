@@ -27,9 +27,9 @@ $(JS)/node_modules/.stamp: $(JS)/package.json $(JS)/package-lock.json
 web: $(WEB)/node_modules/.stamp
 
 # Tests use Debian's packages: Chromium for the browser tests (never a browser download),
-# iproute2 for the shore-link test's network namespaces. Where they cannot be installed those
-# tests skip and say so.
-DEBIAN_NEEDS := chromium:chromium ip:iproute2
+# iproute2 for the shore-link test's network namespaces, espeak-ng to speak the spoken cases to
+# the recognisers. Where they cannot be installed those tests skip and say so.
+DEBIAN_NEEDS := chromium:chromium ip:iproute2 espeak-ng:espeak-ng
 debian:
 	@missing=""; for pair in $(DEBIAN_NEEDS); do cmd=$${pair%%:*}; pkg=$${pair#*:}; \
 	  command -v $$cmd >/dev/null 2>&1 || missing="$$missing $$pkg"; done; \

@@ -236,6 +236,59 @@ def cmd_certs_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_transcribe(args: argparse.Namespace) -> int:
+    from services.asr.audio import read_wav
+    from services.asr.endpoint import EndpointConfig
+    from services.asr.recognize import transcribe
+    from services.asr.select import open_engine
+
+    samples, rate = read_wav(args.file)
+    engine = open_engine(args.engine, Path(args.vosk_model) if args.vosk_model else None, not args.no_vocabulary)
+    finals = transcribe(engine, samples, rate, EndpointConfig(silence_s=args.silence_s))
+    if not finals:
+        print(f"w2w transcribe: no speech recognised in {args.file}", file=sys.stderr)
+        return 1
+    print(" ".join(t.text for t in finals))
+    return 0
+
+
+def cmd_models(args: argparse.Namespace) -> int:
+    from services.asr.models import VOSK_MODEL_NAME, vosk_model_state
+    from services.asr.vocabulary import LM_FILE
+
+    path = Path(args.vosk_model) if args.vosk_model else (Path(os.environ["W2W_VOSK_MODEL"])
+                                                          if os.environ.get("W2W_VOSK_MODEL") else None)
+    vosk = vosk_model_state(path)
+    rows = [("vosk", "installed" if vosk.ready else "missing", str(path) if vosk.ready else vosk.detail)]
+    try:
+        from pocketsphinx import get_model_path
+
+        rows.append(("pocketsphinx", "installed", f"{get_model_path()}/en-us (bundled English acoustic model)"))
+    except ImportError:
+        rows.append(("pocketsphinx", "missing", "pip install pocketsphinx==5.1.1"))
+    rows.append(("mission LM", "installed" if LM_FILE.is_file() else "missing",
+                 str(LM_FILE) if LM_FILE.is_file() else "run `w2w asr-lm`"))
+    from services.translator.translate import DEFAULT_CHECKPOINT
+
+    ckpt = (DEFAULT_CHECKPOINT / "model.safetensors").is_file()
+    rows.append(("translator", "installed" if ckpt else "missing",
+                 str(DEFAULT_CHECKPOINT) if ckpt else "run `w2w train` (the checkpoint ships with the repository)"))
+    for name, state, where in rows:
+        print(f"{name:<13} {state:<10} {where}")
+    if not vosk.ready:
+        print(f"\nVosk is optional (PocketSphinx works without it); for it, {VOSK_MODEL_NAME} is expected.")
+    return 0
+
+
+def cmd_asr_lm(args: argparse.Namespace) -> int:
+    from services.asr.engines import pocketsphinx_words
+    from services.asr.vocabulary import LM_FILE, build_lm
+
+    path = build_lm(Path(args.out) if args.out else LM_FILE, known=pocketsphinx_words())
+    print(f"{path} ({path.stat().st_size // 1024} KiB)")
+    return 0
+
+
 def cmd_users_add(args: argparse.Namespace) -> int:
     import getpass
 
@@ -404,6 +457,22 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p = csub.add_parser("show", help="each identity's certificate and expiry")
     p.add_argument("folder", nargs="?", default="deploy/certs")
     p.set_defaults(func=cmd_certs_show)
+
+    p = sub.add_parser("transcribe", help="speech in a WAV file to text with the configured engine")
+    p.add_argument("file")
+    p.add_argument("--engine", default=os.environ.get("W2W_ENGINE", "auto"), choices=["auto", "vosk", "pocketsphinx"])
+    p.add_argument("--vosk-model", default=os.environ.get("W2W_VOSK_MODEL"), help="folder of a Vosk model")
+    p.add_argument("--no-vocabulary", action="store_true", help="the engine's general model, not the mission vocabulary")
+    p.add_argument("--silence-s", type=float, default=0.8, help="silence that ends an utterance")
+    p.set_defaults(func=cmd_transcribe)
+
+    p = sub.add_parser("models", help="which recognition and translation models are installed, and how to get the rest")
+    p.add_argument("--vosk-model", help="a Vosk model folder to check (default W2W_VOSK_MODEL)")
+    p.set_defaults(func=cmd_models)
+
+    p = sub.add_parser("asr-lm", help="rebuild the recogniser's mission language model from the corpus generator")
+    p.add_argument("--out", help="where to write it (default: the shipped one)")
+    p.set_defaults(func=cmd_asr_lm)
 
     p = sub.add_parser("users", help="the UI's sign-in users")
     usub = p.add_subparsers(dest="users_command", required=True)

@@ -145,6 +145,8 @@ class ServiceStatus(Message):
     detail: str = ""
     model: str | None = None
     device: str | None = None
+    sample_rate_hz: int | None = Field(default=None, description="a recogniser's input rate")
+    rtf: float | None = Field(default=None, description="a recogniser's real-time factor (compute / audio time)")
     at_s: float = Field(default_factory=now_s)
 
 

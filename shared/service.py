@@ -31,17 +31,19 @@ def stop_event() -> threading.Event:
     return ev
 
 
-def announce(bus: Bus, service: str, name: str, status: ServiceStatus):
+def announce(bus: Bus, service: str, name: str, status: ServiceStatus | Callable[[], ServiceStatus]):
     """Publish the status, answer status queries from late joiners, and hold the liveliness
-    token that says the service is up."""
+    token that says the service is up. A callable status is asked afresh for each query (a
+    service whose figures change, such as the recogniser's real-time factor)."""
     key = bus.keys.status(service, name)
-    bus.publish(key, status)
-    bus.serve(key, StatusQuery, lambda _k, _q: status)
+    current = status if callable(status) else (lambda: status)
+    bus.publish(key, current())
+    bus.serve(key, StatusQuery, lambda _k, _q: current())
     return bus.declare_alive(bus.keys.alive(service, name))
 
 
 def run_service(service: str, settings: ServiceSettings,
-                wire: Callable[[Bus], ServiceStatus], stop: threading.Event | None = None,
+                wire: Callable[[Bus], ServiceStatus | Callable[[], ServiceStatus]], stop: threading.Event | None = None,
                 bus: Bus | None = None) -> int:
     """Wire the service onto a bus, then hold it until stopped. ``wire`` returns the status to
     announce; it is called before the liveliness token exists, so nobody sees a half-wired service."""
@@ -52,8 +54,9 @@ def run_service(service: str, settings: ServiceSettings,
         announce(bus, service, settings.name, status)
         log.info("%s %s ready on vessel %s via %s", service, settings.name, settings.vessel, settings.connect)
         stop.wait()
+        last = status() if callable(status) else status
         bus.publish(bus.keys.status(service, settings.name),
-                    status.model_copy(update={"state": "stopping", "at_s": time.time()}))
+                    last.model_copy(update={"state": "stopping", "at_s": time.time()}))
     finally:
         bus.close()
     return 0

@@ -46,7 +46,8 @@ def test_text_in_plan_out(stack):
     assert {("translator", "alpha"), ("translator", "beta"), ("planner", "default"), ("asr", "default"),
             ("recorder", "recorder"), ("ui", "ui")} <= names
     asr = next(s for s in health["services"] if s["service"] == "asr")
-    assert asr["state"] == "no_model" and "W2W_VOSK_MODEL" in asr["detail"]
+    # no Vosk model here: PocketSphinx's bundled model runs, and the status says how to get Vosk's
+    assert asr["state"] == "ready" and asr["detail"].startswith("pocketsphinx") and "W2W_VOSK_MODEL" in asr["detail"]
 
 
 def test_choose_translator_by_name(stack):

@@ -33,7 +33,8 @@ PAPER_1_TEXT = ("Start at 38.7969 N, 75.1538 W. Circle once clockwise with a rad
 
 @pytest.fixture(scope="module")
 def stack(tmp_path_factory):
-    with RunningStack(tmp_path_factory.mktemp("ui"), vessel="uitest") as s:
+    # the ASR service asked for Vosk with no model: the page must say how to get one
+    with RunningStack(tmp_path_factory.mktemp("ui"), vessel="uitest", env={"W2W_ENGINE": "vosk"}) as s:
         yield s
 
 

@@ -1,10 +1,17 @@
-"""ASR service wiring. The recognition engines come with their own issue; until a model is
-loaded the service runs, says "no model" with the steps to get one, and drops audio."""
+"""ASR service wiring: audio chunks from the bus, transcripts back onto it.
+
+Recognition runs on one worker thread fed by a queue, so a slow engine never holds up the bus's
+callbacks; each stream_id has its own recogniser. With no engine (no Vosk model and no
+PocketSphinx) the service still runs, says why in its status, and drops audio.
+"""
 
 from __future__ import annotations
 
 import logging
+import queue
+import threading
 from pathlib import Path
+from typing import Literal
 
 from pydantic import Field
 
@@ -13,29 +20,92 @@ from shared.messages import AudioChunk, ServiceStatus
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
+from .audio import AudioError
+from .endpoint import EndpointConfig
+from .engines import Engine, EngineError
 from .models import vosk_model_state
+from .recognize import StreamRecognizer
 
 log = logging.getLogger("w2w.asr")
+MAX_STREAMS = 16
 
 
 class ASRSettings(ServiceSettings):
+    engine: Literal["auto", "vosk", "pocketsphinx"] = Field(
+        default="auto", description="auto: Vosk when a model is configured, else PocketSphinx")
     vosk_model: Path | None = Field(default=None, description="folder of an unpacked Vosk model")
+    vocabulary: bool = Field(default=True, description="bias recognition to the mission vocabulary")
+    silence_s: float = Field(default=0.8, gt=0.1, le=5.0, description="silence that ends an utterance")
 
 
-def wire(bus: Bus, settings: ASRSettings) -> ServiceStatus:
-    state = vosk_model_state(settings.vosk_model)
+def wire(bus: Bus, settings: ASRSettings, engine: Engine | None = None):
+    from .select import open_engine, vosk_hint
+
+    if engine is None:
+        try:
+            engine = open_engine(settings.engine, settings.vosk_model, settings.vocabulary)
+        except EngineError as exc:
+            return _without_engine(bus, settings, str(exc))
+    streams: dict[str, StreamRecognizer] = {}
+    work: queue.Queue = queue.Queue(maxsize=2000)
+    endpoint = EndpointConfig(silence_s=settings.silence_s)
+
+    info = engine.info
+    detail = f"{info.name}, mission vocabulary {'on' if info.vocabulary else 'off'}"
+    if info.name != "vosk" and (hint := vosk_hint(settings.vosk_model)):
+        detail += f". For Vosk instead: {hint}"
+    rtf = {"last": None}
+
+    def status() -> ServiceStatus:
+        return ServiceStatus(service="asr", name=settings.name, state="ready", model=info.model, detail=detail,
+                             sample_rate_hz=info.sample_rate_hz, rtf=rtf["last"])
+
+    def worker() -> None:
+        while (chunk := work.get()) is not None:
+            rec = streams.get(chunk.stream_id)
+            if rec is None:
+                if len(streams) >= MAX_STREAMS:
+                    streams.pop(next(iter(streams)))  # the oldest stream gives way
+                rec = streams[chunk.stream_id] = StreamRecognizer(chunk.stream_id, engine, endpoint)
+            try:
+                transcripts = rec.push_chunk(chunk)
+            except AudioError as exc:
+                log.warning("%s", exc)
+                continue
+            final = any(t.final for t in transcripts)
+            if final and rec.timing.rtf is not None:  # before the final goes out: a status query after it sees it
+                rtf["last"] = round(rec.timing.rtf, 3)
+            for t in transcripts:
+                bus.publish(bus.keys.transcript(chunk.stream_id), t)
+            if final:
+                bus.publish(bus.keys.status("asr", settings.name), status())
+            if chunk.final:
+                streams.pop(chunk.stream_id, None)
+
+    def on_audio(_key: str, chunk: AudioChunk) -> None:
+        try:
+            work.put_nowait(chunk)
+        except queue.Full:
+            log.warning("recognition is behind: a chunk of %s dropped", chunk.stream_id)
+
+    threading.Thread(target=worker, name="asr-worker", daemon=True).start()
+    bus.subscribe(bus.keys.audio(), AudioChunk, on_audio)
+    log.info("recognising with %s (%s)", engine.info.name, engine.info.model)
+    return status
+
+
+def _without_engine(bus: Bus, settings: ASRSettings, why: str) -> ServiceStatus:
     dropped = {"chunks": 0}
 
     def on_audio(key: str, chunk: AudioChunk) -> None:
         dropped["chunks"] += 1
         if dropped["chunks"] == 1 or dropped["chunks"] % 500 == 0:
-            log.warning("audio on %s dropped (%d chunks so far): %s", key, dropped["chunks"], state.detail)
+            log.warning("audio on %s dropped (%d chunks so far): %s", key, dropped["chunks"], why)
 
     bus.subscribe(bus.keys.audio(), AudioChunk, on_audio)
-    if state.ready:  # a model is there, but the streaming engine is not part of this service yet
-        return ServiceStatus(service="asr", name=settings.name, state="degraded", model=str(settings.vosk_model),
-                             detail=f"{state.detail}; streaming recognition is not available in this version")
-    return ServiceStatus(service="asr", name=settings.name, state="no_model", detail=state.detail)
+    state = vosk_model_state(settings.vosk_model)
+    return ServiceStatus(service="asr", name=settings.name, state="no_model",
+                         detail=why if state.ready or settings.engine != "auto" else f"{why} {state.detail}")
 
 
 def main(settings: ASRSettings) -> int:
