@@ -213,3 +213,67 @@ def test_exports_download(ana, stack):
         with ana.page.expect_download() as info:
             ana.page.click(f".exports a[data-format='{fmt}']")
         assert check(Path(info.value.path()).read_text())
+
+
+@pytest.fixture(scope="module")
+def signin_page(tmp_path_factory):
+    """The UI alone (real planner wiring, in-memory bus) with a user file, served by uvicorn."""
+    import threading
+
+    import uvicorn
+
+    from services.planner.node import PlannerSettings
+    from services.planner.node import wire as wire_planner
+    from services.ui.app import UISettings, create_app
+    from services.ui.auth import add_user
+    from shared.bus import MemoryBus, MemoryHub
+    from shared.service import announce
+    from tests.stack import free_port
+
+    users = tmp_path_factory.mktemp("users") / "users.txt"
+    add_user(users, "sue", "supervisor", "supervisor-pass-1")
+    add_user(users, "vic", "viewer", "viewer-pass-1")
+    hub = MemoryHub()
+    planner, ui_bus = MemoryBus("v", hub), MemoryBus("v", hub)
+    announce(planner, "planner", "default", wire_planner(planner, PlannerSettings(vessel="v")))
+    port = free_port()
+    server = uvicorn.Server(uvicorn.Config(create_app(UISettings(vessel="v", users=users, port=port), bus=ui_bus),
+                                           host="127.0.0.1", port=port, log_level="warning"))
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    while not server.started:
+        if not thread.is_alive():
+            raise RuntimeError("the UI did not start")
+        threading.Event().wait(0.02)
+    yield f"http://127.0.0.1:{port}"
+    server.should_exit = True
+    thread.join(10)
+    planner.close()
+    ui_bus.close()
+
+
+def test_operators_sign_in_and_roles_show(browser, signin_page):
+    ctx = browser.new_context(viewport={"width": 1280, "height": 800})
+    ctx.route("**/*", lambda route: route.continue_() if urlparse(route.request.url).hostname == "127.0.0.1"
+              else route.abort("internetdisconnected"))
+    page = ctx.new_page()
+    try:
+        page.goto(signin_page + "/")
+        page.wait_for_selector("#signin[open]")
+        page.fill("#signin-name", "sue")
+        page.fill("#signin-password", "wrong-password")
+        page.click("#signin-ok")
+        page.wait_for_function("document.getElementById('signin-error').textContent.includes('wrong name or password')")
+        page.fill("#signin-password", "supervisor-pass-1")
+        page.click("#signin-ok")
+        page.wait_for_function("!document.getElementById('signin').open")
+        assert page.inner_text("#who") == "sue · supervisor"
+        assert page.locator("#operator").is_disabled() and page.input_value("#operator") == "sue"
+        page.wait_for_selector("#link.ok")  # the live feed opened with the session
+        page.fill("#tokens", PAPER_1)
+        page.press("#tokens", "Enter")
+        page.wait_for_function("state.draft && state.draft.author === 'sue'")
+        page.click("#signout")
+        page.wait_for_selector("#signin[open]")  # signed out: the page asks again, and shows nothing
+    finally:
+        ctx.close()
