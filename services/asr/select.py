@@ -6,7 +6,7 @@ from pathlib import Path
 
 from .engines import Engine, EngineError, PocketSphinxEngine, VoskEngine
 from .models import vosk_model_state
-from .vocabulary import LM_FILE, phrase_list, spoken_sentences
+from .vocabulary import LM_FILE, mission_words
 
 
 def open_engine(kind: str, vosk_model: Path | None, vocabulary: bool = True) -> Engine:
@@ -16,7 +16,7 @@ def open_engine(kind: str, vosk_model: Path | None, vocabulary: bool = True) -> 
         state = vosk_model_state(vosk_model)
         if not state.ready:
             raise EngineError(state.detail)
-        return VoskEngine(vosk_model, phrase_list(spoken_sentences(4000)) if vocabulary else None)
+        return VoskEngine(vosk_model, mission_words() if vocabulary else None)
     if kind not in ("auto", "pocketsphinx"):
         raise EngineError(f"no engine {kind!r}: choose auto, vosk or pocketsphinx")
     return PocketSphinxEngine(LM_FILE if vocabulary else None)

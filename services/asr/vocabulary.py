@@ -13,6 +13,7 @@ from pathlib import Path
 from .lm import arpa
 
 LM_FILE = Path(__file__).with_name("data") / "mission-3gram.arpa"
+WORDS_FILE = LM_FILE.with_name("mission-words.txt")
 LM_EXAMPLES = 20_000
 LM_SEED = 123
 
@@ -38,7 +39,14 @@ def phrase_list(sentences: list[list[str]]) -> list[str]:
 
 
 def build_lm(path: Path = LM_FILE, known: set[str] | None = None) -> Path:
-    """Write the trigram model the PocketSphinx engine loads (``w2w asr-lm`` rebuilds it)."""
+    """Write the trigram model the PocketSphinx engine loads and, beside it, the word list for
+    Vosk's grammar (``w2w asr-lm`` rebuilds both; the service reads them, never the generator)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(arpa(spoken_sentences(known=known)), encoding="utf-8")
+    sentences = spoken_sentences(known=known)
+    path.write_text(arpa(sentences), encoding="utf-8")
+    path.with_name(WORDS_FILE.name).write_text("\n".join(phrase_list(sentences)) + "\n", encoding="utf-8")
     return path
+
+
+def mission_words(path: Path = WORDS_FILE) -> list[str]:
+    return [w for w in path.read_text(encoding="utf-8").split() if w]
