@@ -82,6 +82,10 @@ def grants(vessel: str) -> dict[str, list[Grant]]:
     }
 
 
+# identities with access rules (the same for every vessel)
+CLIENTS: tuple[str, ...] = tuple(grants("local"))
+
+
 def _router_link() -> list[Grant]:
     everything = (f"{ROOT}/**",)
     return [Grant(MESSAGES, "ingress", everything), Grant(MESSAGES, "egress", everything)]

@@ -16,10 +16,9 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from shared.acl import grants
 from shared.certs import ROUTERS, CertError, Identity
 from shared.language import W2WError
-from shared.settings import check_endpoint
+from shared.settings import check_endpoint, plain_endpoints
 
 ROOT = Path(__file__).resolve().parents[1]
 PROFILES = ROOT / "deploy" / "profiles"
@@ -59,11 +58,6 @@ class Profile:
     def identity(self, name: str) -> Identity | None:
         return Identity(self.certs, name).check() if self.certs is not None else None
 
-    def router_acl(self, vessel: str) -> dict | None:
-        from shared.acl import access_control
-
-        return access_control(vessel, list(self.clients), list(self.peers)) if self.secure else None
-
 
 def _endpoints(value, where: str, secure: bool) -> tuple[str, ...]:
     if isinstance(value, str):
@@ -74,7 +68,7 @@ def _endpoints(value, where: str, secure: bool) -> tuple[str, ...]:
         out = tuple(check_endpoint(v) for v in value)
     except ValueError as exc:
         raise ProfileError(f"{where}: {exc}") from None
-    plain = [e for e in out if not e.startswith(("tls/", "quic/"))]
+    plain = plain_endpoints(out)
     if secure and plain:
         raise ProfileError(f"{where}: {', '.join(plain)} is not TLS, but the profile is secure")
     return out
@@ -126,9 +120,6 @@ def load(name: str | Path, env: dict[str, str] | None = None) -> Profile:
                 Identity(certs, who).check()
             except CertError as exc:
                 raise ProfileError(f"profile {path.stem} is secure: {exc}") from None
-    unknown_grants = [s for s in names if s not in grants("x")]
-    if unknown_grants:
-        raise ProfileError(f"{path}: no access rules for {', '.join(unknown_grants)}")
     return Profile(name=path.stem, description=str(data.get("description", "")), services=tuple(names),
                    secure=secure, router_identity=ident, router_listen=listen, router_connect=connect,
                    services_connect=svc_connect, lease_ms=lease, certs=certs)

@@ -30,6 +30,11 @@ def check_endpoint(value: str) -> str:
     return value
 
 
+def plain_endpoints(endpoints) -> list[str]:
+    """The endpoints that would carry traffic in the clear (not TLS or QUIC)."""
+    return [e for e in endpoints if not e.startswith(("tls/", "quic/"))]
+
+
 class ServiceSettings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="W2W_", extra="forbid")
 
@@ -68,7 +73,7 @@ class ServiceSettings(BaseSettings):
 
     @model_validator(mode="after")
     def _secure_links_are_tls(self):
-        plain = [e for e in self.connect if not e.startswith(("tls/", "quic/"))]
+        plain = plain_endpoints(self.connect)
         if self.certs is not None and plain:
             raise ValueError(f"certificates are configured but {', '.join(plain)} is not a TLS endpoint "
                              "(tls/host:port): the link would go in the clear")

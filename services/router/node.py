@@ -15,12 +15,12 @@ from pathlib import Path
 from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
-from shared.acl import access_control, grants
+from shared.acl import CLIENTS, access_control
 from shared.bus import to_zenoh
 from shared.certs import ROUTERS, Identity
 from shared.keys import check_name
 from shared.service import stop_event
-from shared.settings import DEFAULT_ENDPOINT, check_endpoint
+from shared.settings import DEFAULT_ENDPOINT, check_endpoint, plain_endpoints
 
 log = logging.getLogger("w2w.router")
 READY_LINE = "w2w-router-ready"
@@ -36,7 +36,7 @@ class RouterSettings(BaseSettings):
     identity: str = Field(default="router", description="this router's identity in the certificate folder")
     vessel: str = Field(default="local", description="the vessel whose keys the access control list covers")
     clients: Annotated[list[str], NoDecode] = Field(
-        default_factory=lambda: [*grants("x")], description="identities allowed to connect, comma-separated")
+        default_factory=lambda: [*CLIENTS], description="identities allowed to connect, comma-separated")
     lease_ms: int | None = Field(default=None, ge=500, le=60_000,
                                  description="declare a silent link dead after this many ms")
 
@@ -65,16 +65,16 @@ class RouterSettings(BaseSettings):
     @field_validator("clients")
     @classmethod
     def _clients(cls, v: list[str]) -> list[str]:
-        unknown = [c for c in v if c not in grants("x")]
+        unknown = [c for c in v if c not in CLIENTS]
         if unknown:
-            raise ValueError(f"no access rules for {', '.join(unknown)}; known: {', '.join(grants('x'))}")
+            raise ValueError(f"no access rules for {', '.join(unknown)}; known: {', '.join(CLIENTS)}")
         return v
 
     @model_validator(mode="after")
     def _secure(self):
         if self.certs is not None:
             Identity(self.certs, self.identity).check()
-            plain = [e for e in (*self.listen, *self.connect) if not e.startswith(("tls/", "quic/"))]
+            plain = plain_endpoints([*self.listen, *self.connect])
             if plain:
                 raise ValueError(f"certificates are configured but {', '.join(plain)} is not TLS")
         return self
