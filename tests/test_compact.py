@@ -88,3 +88,23 @@ def test_unspoken_single_turn_and_return_to_start():
 def test_to_pair_for_reject():
     ex = next(e for e in generate(200, seed=5) if e.mission is None)
     assert to_pair(ex)[1] == [REJECT]
+
+
+def test_a_number_said_with_a_unit_keeps_to_roles_of_that_unit():
+    norm = normalize("start at 31.4 N, 81.2 W travel at a bearing of 60 degrees for 300 m at 1.5 m/s "
+                     "change altitude to 3 m end at 31.4025 N, 81.1965 W")
+    assert norm.units == ["deg", "m", "mps", "m"]
+    good = "S <p0> Mv <n0> bear <n1> dist <n2> speed Az <n3> alt E <p1>".split()
+    assert str(decode(good, norm)).startswith("[S: 31.4, -81.2] [Mv: 60, 300, 1.5, n, n] [Az: a, 3]")
+    for bad, why in [("S <p0> Az <n0> alt Mv <n1> bear <n2> dist <n3> speed E <p1>", "<n0> is said in deg"),
+                     ("S <p0> Mv <n1> bear <n0> dist E <p1>", "<n1> is said in m, so it cannot be the bear"),
+                     ("S <p0> Mv <n0> bear <n1> dist <n3> speed E <p1>", "cannot be the speed")]:
+        with pytest.raises(CompactError, match=why):
+            decode(bad.split(), norm)
+
+
+def test_equal_values_go_to_the_placeholder_whose_unit_fits():
+    text = "start at 1.5 N, 2.5 E then move 165 metres bearing 165 deg end at 1.6 N, 2.5 E"
+    ex_norm = normalize(text)
+    m = decode("S <p0> Mv <n1> bear <n0> dist E <p1>".split(), ex_norm)
+    assert encode(m, [{}, {}, {}], ex_norm) == "S <p0> Mv <n0> dist <n1> bear E <p1>".split()

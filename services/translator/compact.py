@@ -32,6 +32,9 @@ _SLOT = re.compile(r"<w(\d+)>$")
 # which roles and words each command takes
 _ROLES_OF = {"Mv": {"dist", "bear", "speed", "depth", "alt"}, "Tr": {"spacing", "extent", "depth", "alt"},
              "Az": {"depth", "alt"}, "Cr": {"turns", "radius", "depth", "alt"}, "Sp": {"turns", "radius", "depth", "alt"}}
+# what a number said with a unit can be: "60 degrees" is a bearing, never an altitude; a number
+# said without one may be anything
+_UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
 _WORDS_OF = {"Mv": frozenset(COMPASS_DEG), "Tr": frozenset({"left", "right"}), "Az": frozenset(),
              "Cr": frozenset({"cw", "ccw", "single"}), "Sp": frozenset({"cw", "ccw", "single"})}
 
@@ -64,6 +67,11 @@ def _number(tok: str, norm: Normalized) -> float:
     return norm.numbers[k]
 
 
+def _unit(tok: str, norm: Normalized) -> str:
+    k = int(_NUM.match(tok).group(1))
+    return norm.units[k] if k < len(norm.units) else ""
+
+
 def _command(sym: str, body: list[str], norm: Normalized):
     if sym in ("S", "E"):
         if len(body) != 1 or not _PAIR.match(body[0]):
@@ -86,6 +94,9 @@ def _command(sym: str, body: list[str], norm: Normalized):
                 raise CompactError(f"{sym} has no {role}")
             if role in roles:
                 raise CompactError(f"{sym} has two values for {role}")
+            unit = _unit(tok, norm)
+            if unit in _UNIT_ROLES and role not in _UNIT_ROLES[unit]:
+                raise CompactError(f"{tok} is said in {unit}, so it cannot be the {role} of {sym}")
             roles[role] = _number(tok, norm)
             i += 2
         elif _SLOT.match(tok):
@@ -150,9 +161,11 @@ def decode(tokens: list[str], norm: Normalized) -> Mission:
     return Mission(commands=tuple(_command(sym, body, norm) for sym, body in _split(tokens)))
 
 
-def _placeholder(value, pool: list, used: set[int]) -> int | None:
-    """The first unused placeholder holding ``value``; else the first used one; else None."""
+def _placeholder(value, pool: list, used: set[int], fits=lambda i: True) -> int | None:
+    """The first unused placeholder holding ``value`` (one that ``fits`` if any does: "165 m
+    bearing 165 deg" has two 165s); else the first used one; else None."""
     matches = [i for i, v in enumerate(pool) if _same(v, value)]
+    matches = [i for i in matches if fits(i)] or matches
     for i in matches:
         if i not in used:
             used.add(i)
@@ -218,7 +231,8 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
             fields.append(("depth" if c.z_mode == "d" else "alt", c.z_m))
         placed = []
         for role, value in fields:
-            k = _placeholder(value, norm.numbers, used_n)
+            k = _placeholder(value, norm.numbers, used_n,
+                             lambda i, role=role: role in _UNIT_ROLES.get(norm.units[i], {role}))
             if k is None:
                 raise CompactError(f"{role} {value} is not among the text's numbers {norm.numbers}")
             placed.append((k, role))

@@ -148,6 +148,7 @@ class Normalized:
     numbers: list[float] = field(default_factory=list)
     coords: list[tuple[float, float]] = field(default_factory=list)
     slots: list[str] = field(default_factory=list)  # the word behind each <wK>
+    units: list[str] = field(default_factory=list)  # each number's unit as the model sees it ("" if none)
 
     @property
     def text(self) -> str:
@@ -221,7 +222,7 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
     return re.sub(r"\x00(\d+)\x00", renumber, t)
 
 
-def _take_numbers(t: str, numbers: list[float]) -> str:
+def _take_numbers(t: str, numbers: list[float], units: list[str]) -> str:
     def repl(m: re.Match) -> str:
         value = float(m.group("num"))
         unit = ""
@@ -232,6 +233,7 @@ def _take_numbers(t: str, numbers: list[float]) -> str:
                     value = round_converted(value * factor)
                 break
         numbers.append(value)
+        units.append(unit)
         return f" <n{len(numbers) - 1}> {unit} "
 
     return _NUMBER_WITH_UNIT.sub(repl, t)
@@ -264,9 +266,10 @@ def normalize(text: str) -> Normalized:
     """Normalise operator text for the model. Raises CoordinateError for malformed coordinates."""
     coords: list[tuple[float, float]] = []
     numbers: list[float] = []
+    units: list[str] = []
     t = _prepare(text)
     t = _take_coordinates(t, coords)
-    t = _take_numbers(t, numbers)
+    t = _take_numbers(t, numbers, units)
     slots: list[str] = []
     words = []
     for w in _canonical_words(t):
@@ -274,4 +277,4 @@ def normalize(text: str) -> Normalized:
             slots.append(w)
             w = f"<w{len(slots) - 1}>"
         words.append(w)
-    return Normalized(words=words, numbers=numbers, coords=coords, slots=slots)
+    return Normalized(words=words, numbers=numbers, coords=coords, slots=slots, units=units)
