@@ -7,18 +7,23 @@ from dataclasses import dataclass
 
 @dataclass
 class TrainConfig:
+    """The shipped checkpoint's recipe (see the README): a small model, seen many times, learns
+    faster per minute on these cores than a wide one. Measured here: d_model 128 at batch 64
+    passed 300 k examples in 40 min and left its loss plateau after ~3,000 steps; d_model 256 at
+    batch 32 was still on it after 5,000."""
+
     examples: int = 300_000
-    minutes: float = 65.0
-    seed: int = 0
-    d_model: int = 256
-    d_ff: int = 512
+    minutes: float = 80.0
+    seed: int = 2
+    d_model: int = 128
+    d_ff: int = 384
     layers: int = 3
     heads: int = 4
     batch_size: int = 64
-    lr: float = 7e-4
+    lr: float = 1e-3
     warmup_steps: int = 300
-    dropout: float = 0.0  # every example is new: nothing to overfit
-    threads: int = 2
+    dropout: float = 0.0  # each generated example is seen about twice: little to overfit
+    threads: int = 1  # two runs side by side use the two cores best; one run gains little from a second thread
     eval_examples: int = 600
     bf16: bool = True
     log_every: int = 100
