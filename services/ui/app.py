@@ -21,7 +21,7 @@ from shared.settings import ServiceSettings
 
 from .api import (ApproveBody, ErrorBody, Health, LoginBody, Me, PlanBody, TranslateBody, TranslateResponse,
                   UploadBody)
-from .auth import COOKIE, SessionStore, User, UserStore
+from .auth import COOKIE, Session, SessionStore, User, UserStore
 from .state import LiveState, attach
 
 log = logging.getLogger("w2w.ui")
@@ -96,13 +96,15 @@ class Auth:
         self.users = UserStore.load(settings.users) if settings.users else None
         self.sessions = SessionStore(settings.session_ttl_s, **({"clock": clock} if clock else {}))
 
-    def user(self, token: str | None, claimed: str = "operator") -> User:
-        if self.users is None:
-            return User(claimed, "supervisor")
+    def session(self, token: str | None) -> Session:
         found = self.sessions.get(token)
         if isinstance(found, str):
             raise HTTPException(401, found)
-        return found.user
+        return found
+
+    def user(self, token: str | None) -> User:
+        # without a user file the body's author names the change (see ``author`` below)
+        return User("operator", "supervisor") if self.users is None else self.session(token).user
 
     def need(self, role: str):
         def dep(request: Request) -> User:
@@ -176,10 +178,8 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     def me(request: Request) -> Me:
         if auth.users is None:
             return Me(name="", role="supervisor", expires_at_s=None, sign_in=False)
-        token = request.cookies.get(COOKIE)
-        user = auth.user(token)
-        found = auth.sessions.get(token)
-        return Me(name=user.name, role=user.role, expires_at_s=getattr(found, "expires_at", None), sign_in=True)
+        session = auth.session(request.cookies.get(COOKIE))
+        return Me(name=session.user.name, role=session.user.role, expires_at_s=session.expires_at, sign_in=True)
 
     def ask(b: Bus, key: str, msg, reply_cls, timeout_s: float, who: str):
         try:
