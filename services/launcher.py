@@ -140,13 +140,13 @@ class Launcher:
             alive.setdefault(key, threading.Event())
             proc = self._spawn(service, name, argv, env)
             log.info("started %s (pid %d)", key, proc.pid)
+            if service == "recorder":
+                # the others start only once it listens: their first messages are recorded too
+                self._wait_alive(key, alive[key])
         # services of another machine (shore's translator, seen from the vessel) join ``alive``
         # as their tokens arrive: wait for this machine's own, as they stood at start
         for key, ev in list(alive.items()):
-            if not ev.wait(self.timeout):
-                dead = [k for k, p in self.children if p.poll() is not None]
-                raise LaunchError(f"{key} did not come up within {self.timeout:g} s"
-                                  + (f"; exited: {', '.join(dead)}" if dead else ""))
+            self._wait_alive(key, ev)
         where = [f"router {self.stack.client_endpoint}"]
         if "ui" in self.stack.services:
             self._wait_http(f"http://{self.stack.ui_host}:{self.stack.ui_port}/api/health")
@@ -156,6 +156,12 @@ class Launcher:
         profile = self.stack.profile.name if self.stack.profile else "local"
         print(f"Word2Wave is up ({profile} profile: {', '.join(self.stack.services)}): {', '.join(where)}. "
               "Ctrl-C stops everything.", flush=True)
+
+    def _wait_alive(self, key: str, ev: threading.Event) -> None:
+        if not ev.wait(self.timeout):
+            dead = [k for k, p in self.children if p.poll() is not None]
+            raise LaunchError(f"{key} did not come up within {self.timeout:g} s"
+                              + (f"; exited: {', '.join(dead)}" if dead else ""))
 
     def _wait_http(self, url: str) -> None:
         """The UI announces itself on the bus during start-up, a moment before its port accepts

@@ -89,8 +89,8 @@ def test_impossible_outputs_are_banned_from_the_search():
     backend = ScriptedBackend((GOOD, -0.01))
     Translator(backend=backend).translate(TEXT)
     # the text holds 3 numbers, 2 positions and 2 direction words: <n3>, <n9>, <p2>, <w2> cannot
-    # be right, nor input words, nor a direction the text did not say
-    assert backend.banned == {"<n3>", "<n9>", "<p2>", "<w2>", "move", "south"}
+    # be right; words are left to validation (banning them all upset the beam search)
+    assert backend.banned == {"<n3>", "<n9>", "<p2>", "<w2>"}
 
 
 def test_a_reading_that_drops_a_value_is_not_taken():

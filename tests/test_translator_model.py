@@ -50,7 +50,6 @@ def test_dev_set_answers_are_valid_missions_or_errors(fast):
     assert report.invalid_outputs == 0
 
 
-@pytest.mark.xfail(reason=BELOW_TARGET, strict=False)
 @pytest.mark.skipif(not DEV.exists(), reason=f"{DEV} is not here")
 def test_dev_set(fast):
     cases = [json.loads(line) for line in DEV.read_text().splitlines() if line.strip()]

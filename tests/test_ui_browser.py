@@ -95,7 +95,6 @@ def current(stack):
     return stack.call("GET", "/api/draft")[1]
 
 
-@pytest.mark.xfail(reason="the shipped translator is below the issue's accuracy target (issue 3 is open)", strict=False)
 def test_typed_paper_mission_is_translated(ana, stack):
     p = ana.page
     p.fill("#text", PAPER_1_TEXT)

@@ -114,10 +114,13 @@ class Translator:
         self.nbest = nbest
 
     def _banned(self, norm: Normalized) -> list[str]:
-        """Output tokens that cannot be right for this text: input-only words, and placeholders
-        beyond the numbers, positions and direction words the text holds."""
-        allowed = set(target_vocabulary(len(norm.numbers), len(norm.coords), len(norm.slots))) | {EOS}
-        return [t for t in self.backend.vocabulary if t not in allowed and t not in (PAD, UNK)]
+        """Placeholders beyond the numbers, positions and direction words the text holds: they
+        cannot be right. Only those: suppressing the ~500 input-only words as well (which the
+        model never writes anyway) made both engines' beam searches lose the best hypothesis at
+        beam widths 4–6 (measured: "move west 200 m at a depth of 8 m" came out with a bearing)."""
+        allowed = set(target_vocabulary(len(norm.numbers), len(norm.coords), len(norm.slots)))
+        possible = set(target_vocabulary(MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS))
+        return [t for t in self.backend.vocabulary if t in possible and t not in allowed]
 
     def translate(self, text: object) -> Translation:
         norm = prepare(text)
