@@ -19,7 +19,7 @@ from .backends import Backend, load_backend
 from .compact import SYMBOLS, CompactError, decode, target_vocabulary
 from .errors import TranslationError
 from .normalize import CoordinateError, Normalized, normalize
-from .vocab import EOS, MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS, PAD, UNK
+from .vocab import MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS
 
 DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
 MAX_TEXT_CHARS = 4000
