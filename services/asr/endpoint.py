@@ -32,10 +32,9 @@ class Endpointer:
         self._floor_db = None
         self.speech_frames = 0
         self.silent_frames = 0
-        self.heard = 0  # samples seen in this utterance
 
     def reset(self) -> None:
-        self.speech_frames = self.silent_frames = self.heard = 0
+        self.speech_frames = self.silent_frames = 0
 
     def push(self, x: np.ndarray) -> bool:
         """Feed 16 kHz samples; True when the utterance has just ended."""
@@ -44,7 +43,6 @@ class Endpointer:
         self._pending = buf[n * FRAME:]
         ended = False
         for frame in buf[: n * FRAME].reshape(n, FRAME) if n else ():
-            self.heard += FRAME
             level = 10 * np.log10(float(np.mean(frame.astype(np.float64) ** 2)) + 1.0)
             # the floor falls at once to a quieter frame and rises slowly (3 dB a second)
             self._floor_db = level if self._floor_db is None else min(level, self._floor_db + 0.1)
@@ -57,5 +55,5 @@ class Endpointer:
             if (self.speech_frames * FRAME >= self.cfg.min_speech_s * RATE_HZ
                     and self.silent_frames * FRAME >= self.cfg.silence_s * RATE_HZ):
                 ended = True
-                self.speech_frames = self.silent_frames = 0
+                self.reset()
         return ended

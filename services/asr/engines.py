@@ -11,7 +11,6 @@ text as it goes and the final text when the utterance ends.
 from __future__ import annotations
 
 import json
-import logging
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -20,9 +19,6 @@ from shared.language import W2WError
 
 from .audio import RATE_HZ
 from .models import vosk_model_state
-
-log = logging.getLogger("w2w.asr")
-
 
 class EngineError(W2WError):
     """An engine that cannot start with what it was given."""

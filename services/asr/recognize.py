@@ -24,8 +24,6 @@ from .engines import Engine
 class Timing:
     audio_s: float = 0.0
     compute_s: float = 0.0
-    finals: int = 0
-    last_final_latency_s: float | None = None  # from the end of speech to the final transcript
 
     @property
     def rtf(self) -> float | None:
@@ -81,21 +79,18 @@ class StreamRecognizer:
             self._samples += len(piece)
             ended = self._endpointer.push(piece)
             if ended:
-                out.append(self._final(t0_end=time.perf_counter()))
+                out.append(self._final())
             elif text and text != self._partial:
                 self._partial = text
                 out.append(self._transcript(text, final=False))
         if final:
-            out.append(self._final(t0_end=time.perf_counter()))
+            out.append(self._final())
         self.timing.audio_s += len(x) / RATE_HZ
         self.timing.compute_s += time.perf_counter() - t0
         return [t for t in out if t.text]  # an empty final would blank the operator's text box
 
-    def _final(self, t0_end: float) -> Transcript:
-        text = self._stream.finish()
-        self.timing.finals += 1
-        self.timing.last_final_latency_s = self.endpoint.silence_s + (time.perf_counter() - t0_end)
-        t = self._transcript(text, final=True)
+    def _final(self) -> Transcript:
+        t = self._transcript(self._stream.finish(), final=True)
         self._utt_start = self._samples
         self._partial = ""
         self._endpointer.reset()
@@ -111,4 +106,4 @@ def transcribe(engine: Engine, samples: np.ndarray, rate_hz: int, endpoint: Endp
     from .audio import resample
 
     rec = StreamRecognizer("file", engine, endpoint or EndpointConfig())
-    return [t for t in rec.push(resample(samples, rate_hz), final=True) if t.final and t.text]
+    return [t for t in rec.push(resample(samples, rate_hz), final=True) if t.final]

@@ -13,10 +13,7 @@ def open_engine(kind: str, vosk_model: Path | None, vocabulary: bool = True) -> 
     """``auto``: Vosk when its model is there, else PocketSphinx. Raises EngineError saying why
     none could start (and, for Vosk, how to get a model)."""
     if kind == "vosk" or (kind == "auto" and vosk_model is not None):
-        state = vosk_model_state(vosk_model)
-        if not state.ready:
-            raise EngineError(state.detail)
-        return VoskEngine(vosk_model, mission_words() if vocabulary else None)
+        return VoskEngine(vosk_model, mission_words() if vocabulary else None)  # it says what is missing
     if kind not in ("auto", "pocketsphinx"):
         raise EngineError(f"no engine {kind!r}: choose auto, vosk or pocketsphinx")
     return PocketSphinxEngine(LM_FILE if vocabulary else None)
