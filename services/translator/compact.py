@@ -60,16 +60,12 @@ def _split(tokens: list[str]) -> list[tuple[str, list[str]]]:
     return commands
 
 
-def _number(tok: str, norm: Normalized) -> float:
+def _number(tok: str, norm: Normalized) -> tuple[float, str]:
+    """The value behind a number placeholder, and the unit it was said in."""
     k = int(_NUM.match(tok).group(1))
     if k >= len(norm.numbers):
         raise CompactError(f"{tok} refers to no number in the text")
-    return norm.numbers[k]
-
-
-def _unit(tok: str, norm: Normalized) -> str:
-    k = int(_NUM.match(tok).group(1))
-    return norm.units[k] if k < len(norm.units) else ""
+    return norm.numbers[k], norm.units[k]
 
 
 def _command(sym: str, body: list[str], norm: Normalized):
@@ -94,10 +90,10 @@ def _command(sym: str, body: list[str], norm: Normalized):
                 raise CompactError(f"{sym} has no {role}")
             if role in roles:
                 raise CompactError(f"{sym} has two values for {role}")
-            unit = _unit(tok, norm)
+            value, unit = _number(tok, norm)
             if unit in _UNIT_ROLES and role not in _UNIT_ROLES[unit]:
                 raise CompactError(f"{tok} is said in {unit}, so it cannot be the {role} of {sym}")
-            roles[role] = _number(tok, norm)
+            roles[role] = value
             i += 2
         elif _SLOT.match(tok):
             k = int(_SLOT.match(tok).group(1))

@@ -22,6 +22,7 @@ from .normalize import CoordinateError, Normalized, normalize
 from .vocab import MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS
 
 DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
+_TARGETS = frozenset(target_vocabulary(MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS))
 MAX_TEXT_CHARS = 4000
 NBEST = 5
 # Alternatives further than this (in mean log-probability per token) below the best are not
@@ -119,8 +120,7 @@ class Translator:
         model never writes anyway) made both engines' beam searches lose the best hypothesis at
         beam widths 4–6 (measured: "move west 200 m at a depth of 8 m" came out with a bearing)."""
         allowed = set(target_vocabulary(len(norm.numbers), len(norm.coords), len(norm.slots)))
-        possible = set(target_vocabulary(MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS))
-        return [t for t in self.backend.vocabulary if t in possible and t not in allowed]
+        return [t for t in self.backend.vocabulary if t in _TARGETS and t not in allowed]
 
     def translate(self, text: object) -> Translation:
         norm = prepare(text)
