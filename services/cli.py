@@ -317,9 +317,7 @@ def cmd_profile(args: argparse.Namespace) -> int:
               f"  services connect to {p.services_connect}\n  secure: {p.secure}"
               + (f" (certificates in {p.certs})" if p.certs else ""))
         return 0
-    settings = RouterSettings(listen=list(p.router_listen), connect=list(p.router_connect), certs=p.certs,
-                              identity=p.router_identity, vessel=args.vessel, clients=list(p.clients),
-                              lease_ms=p.lease_ms)
+    settings = RouterSettings(**p.router_settings(args.vessel))
     text = json.dumps(settings.config(), indent=1)
     if args.certs_at and p.certs is not None:  # where the router's container mounts the folder
         text = text.replace(json.dumps(str(p.certs))[1:-1], args.certs_at.rstrip("/"))
@@ -474,12 +472,14 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--out", help="where to write it (default: the shipped one)")
     p.set_defaults(func=cmd_asr_lm)
 
+    from services.ui.auth import ROLES
+
     p = sub.add_parser("users", help="the UI's sign-in users")
     usub = p.add_subparsers(dest="users_command", required=True)
     p = usub.add_parser("add", help="add or replace a user (the password is asked for, and stored hashed)")
     p.add_argument("file", help="the user file the UI reads (W2W_USERS)")
     p.add_argument("name")
-    p.add_argument("--role", required=True, choices=["viewer", "operator", "supervisor"])
+    p.add_argument("--role", required=True, choices=ROLES)
     p.add_argument("--password-stdin", action="store_true", help="read the password from the first line of stdin")
     p.set_defaults(func=cmd_users_add)
 

@@ -63,16 +63,10 @@ class Stack:
         return self.profile.identity(name) if self.profile else None
 
     def _router_env(self) -> dict[str, str]:
-        p = self.profile
-        if p is None:
+        if self.profile is None:
             return {"W2W_ROUTER_LISTEN": self.endpoint}
-        env = {"W2W_ROUTER_LISTEN": ",".join(p.router_listen), "W2W_ROUTER_CONNECT": ",".join(p.router_connect),
-               "W2W_ROUTER_IDENTITY": p.router_identity, "W2W_ROUTER_VESSEL": self.vessel}
-        if p.lease_ms is not None:
-            env["W2W_ROUTER_LEASE_MS"] = str(p.lease_ms)
-        if p.certs is not None:
-            env.update(W2W_ROUTER_CERTS=str(p.certs), W2W_ROUTER_CLIENTS=",".join(p.clients))
-        return env
+        return {f"W2W_ROUTER_{k.upper()}": ",".join(v) if isinstance(v, list) else str(v)
+                for k, v in self.profile.router_settings(self.vessel).items() if v is not None}
 
     def env_for(self, service: str, name: str | None = None) -> dict[str, str]:
         if service == "router":

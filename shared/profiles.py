@@ -16,9 +16,9 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from shared.certs import ROUTERS, CertError, Identity
+from shared.certs import ROUTERS, CertError, Identity, peer_routers
 from shared.language import W2WError
-from shared.settings import check_endpoint, plain_endpoints
+from shared.settings import LEASE_MS, check_endpoint, plain_endpoints
 
 ROOT = Path(__file__).resolve().parents[1]
 PROFILES = ROOT / "deploy" / "profiles"
@@ -48,7 +48,7 @@ class Profile:
     @property
     def peers(self) -> tuple[str, ...]:
         """The router identities at the other end of this router's links."""
-        return tuple(r for r in ROUTERS if r != self.router_identity)
+        return tuple(peer_routers(self.router_identity))
 
     @property
     def clients(self) -> tuple[str, ...]:
@@ -57,6 +57,12 @@ class Profile:
 
     def identity(self, name: str) -> Identity | None:
         return Identity(self.certs, name).check() if self.certs is not None else None
+
+    def router_settings(self, vessel: str) -> dict:
+        """The router's settings (`services.router.node.RouterSettings` fields) for this profile."""
+        return {"listen": list(self.router_listen), "connect": list(self.router_connect),
+                "identity": self.router_identity, "vessel": vessel, "lease_ms": self.lease_ms,
+                "certs": self.certs, "clients": list(self.clients)}
 
 
 def _endpoints(value, where: str, secure: bool) -> tuple[str, ...]:
@@ -109,8 +115,8 @@ def load(name: str | Path, env: dict[str, str] | None = None) -> Profile:
         raise ProfileError(f"{path}: the router listens nowhere")
     connect = _endpoints(env.get("W2W_SHORE") or router.get("connect", []), "router connect", secure)
     lease = router.get("lease_ms")
-    if lease is not None and (not isinstance(lease, int) or not 500 <= lease <= 60_000):
-        raise ProfileError(f"{path}: lease_ms must be a whole number of milliseconds from 500 to 60000")
+    if lease is not None and (not isinstance(lease, int) or not LEASE_MS[0] <= lease <= LEASE_MS[1]):
+        raise ProfileError(f"{path}: lease_ms must be a whole number of milliseconds from {LEASE_MS[0]} to {LEASE_MS[1]}")
     svc_connect = _endpoints([data.get("services", {}).get("connect", listen[0])], "services connect", secure)[0]
     certs = None
     if secure:

@@ -16,6 +16,7 @@ from shared.certs import Identity
 from shared.keys import check_name
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
+LEASE_MS = (500, 60_000)  # the range a router's link lease may be set in
 _ENDPOINT = re.compile(r"^(tcp|udp|tls|quic|ws|unixsock-stream)/[^\s]+$")
 
 

@@ -16,11 +16,11 @@ from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
 from shared.acl import CLIENTS, access_control
-from shared.bus import to_zenoh
-from shared.certs import ROUTERS, Identity
+from shared.bus import config_dict, to_zenoh
+from shared.certs import ROUTERS, Identity, peer_routers
 from shared.keys import check_name
 from shared.service import stop_event
-from shared.settings import DEFAULT_ENDPOINT, check_endpoint, plain_endpoints
+from shared.settings import DEFAULT_ENDPOINT, LEASE_MS, check_endpoint, plain_endpoints
 
 log = logging.getLogger("w2w.router")
 READY_LINE = "w2w-router-ready"
@@ -37,7 +37,7 @@ class RouterSettings(BaseSettings):
     vessel: str = Field(default="local", description="the vessel whose keys the access control list covers")
     clients: Annotated[list[str], NoDecode] = Field(
         default_factory=lambda: [*CLIENTS], description="identities allowed to connect, comma-separated")
-    lease_ms: int | None = Field(default=None, ge=500, le=60_000,
+    lease_ms: int | None = Field(default=None, ge=LEASE_MS[0], le=LEASE_MS[1],
                                  description="declare a silent link dead after this many ms")
 
     @field_validator("listen", "connect", "clients", mode="before")
@@ -81,11 +81,8 @@ class RouterSettings(BaseSettings):
 
     def config(self) -> dict:
         """The router's whole Zenoh configuration, as data."""
-        from shared.bus import config_dict
-
         ident = Identity(self.certs, self.identity) if self.certs is not None else None
-        peers = [r for r in ROUTERS if r != self.identity]
-        acl = access_control(self.vessel, self.clients, peers) if ident is not None else None
+        acl = access_control(self.vessel, self.clients, peer_routers(self.identity)) if ident is not None else None
         return config_dict("router", self.connect, self.listen, identity=ident, acl=acl, lease_ms=self.lease_ms)
 
 
