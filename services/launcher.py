@@ -183,14 +183,18 @@ class Launcher:
         return 0
 
     def stop(self, grace_s: float = 10.0) -> None:
-        """Services first, all at once; the router last, so that each service can still say
-        goodbye on the bus (a client whose router vanished waits out its lease on close)."""
+        """Services first, all at once; then the recorder, so that what they last said (a reply's
+        trace still on its way, their goodbyes) is in the file; the router last, so that each
+        service can still say goodbye on the bus (a client whose router vanished waits out its
+        lease on close)."""
         if self.bus is not None:
             self.bus.close()
             self.bus = None
-        services = [(k, p) for k, p in self.children if not k.startswith("router/")]
-        routers = [(k, p) for k, p in self.children if k.startswith("router/")]
-        for group in (services, routers):
+        kind = lambda key: key.split("/", 1)[0]
+        groups = [[(k, p) for k, p in self.children if kind(k) not in ("recorder", "router")],
+                  [(k, p) for k, p in self.children if kind(k) == "recorder"],
+                  [(k, p) for k, p in self.children if kind(k) == "router"]]
+        for group in groups:
             for _, proc in group:
                 if proc.poll() is None:
                     proc.send_signal(signal.SIGTERM)
