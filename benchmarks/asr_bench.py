@@ -58,8 +58,21 @@ def run(engine, clips: list[np.ndarray], silence_s: float) -> dict:
                 latencies.append((fed_s - speech_end) + (time.perf_counter() - t0))
                 break
         rtfs.append(rec.timing.rtf)
+        rec.close()
     return {"rtf_p50": statistics.median(rtfs), "latency_p50_s": statistics.median(latencies) if latencies else None,
             "latency_max_s": max(latencies) if latencies else None, "finals": len(latencies), "clips": len(clips)}
+
+
+def stream_open_ms(engine, pooled: bool, n: int = 5) -> float:
+    """How long a new stream waits for its decoder: a warm one from the pool, or a fresh one."""
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        stream = engine.open_stream() if pooled else engine._new_decoder()
+        times.append((time.perf_counter() - t0) * 1000)
+        if pooled:
+            stream.close()
+    return statistics.median(times)
 
 
 def main() -> int:
@@ -80,6 +93,10 @@ def main() -> int:
         print(f"{name:<42} RTF p50 {r['rtf_p50']:.3f}   end of speech to final p50 {r['latency_p50_s']:.2f} s"
               f" (max {r['latency_max_s']:.2f} s, {r['finals']}/{r['clips']} finals)")
     print(f"rtf ratio (vocabulary / baseline) {vocab['rtf_p50'] / base['rtf_p50']:.2f}")
+    engine = PocketSphinxEngine(LM_FILE)
+    fresh, pooled = stream_open_ms(engine, pooled=False), stream_open_ms(engine, pooled=True)
+    print(f"new stream ready: fresh decoder (baseline) p50 {fresh:.0f} ms, from the pool p50 {pooled:.2f} ms"
+          f"  ratio {pooled / fresh:.4f}")
     return 0
 
 

@@ -172,3 +172,29 @@ def test_bad_chunks_are_dropped_with_a_reason_and_the_stream_goes_on(caplog):
     with pytest.raises(AudioError, match="whole number"):
         rec.push_chunk(AudioChunk(stream_id="s", seq=3, sample_rate_hz=16000, pcm_b64=base64.b64encode(b"\0").decode()))
     assert rec.push_chunk(AudioChunk(stream_id="s", seq=4, sample_rate_hz=16000, pcm_b64=ok.pcm_b64, final=True)) == []
+
+
+@needs_espeak
+def test_a_new_stream_takes_a_warm_decoder_and_none_of_the_last_streams_speech(tmp_path):
+    """A fresh mic session must not wait for a decoder to load, nor hear what an abandoned
+    stream (closed mid-utterance) had said."""
+    from services.asr.engines import PocketSphinxEngine
+    from services.asr.recognize import StreamRecognizer
+    from services.asr.audio import resample
+    from services.asr.vocabulary import LM_FILE
+
+    engine = PocketSphinxEngine(LM_FILE)
+    x, rate = read_wav(speak("move north one hundred meters", tmp_path / "a.wav"))
+    first = StreamRecognizer("a", engine)
+    partials = first.push(resample(x, rate))
+    assert partials and "north" in partials[-1].text  # heard, no utterance end yet (no trailing silence)
+    decoder = first._stream._d
+    first.close()
+    second = StreamRecognizer("b", engine)
+    assert second._stream._d is decoder
+    assert second.push(resample(x[:0], rate), final=True) == []  # nothing carried over
+    second.close()
+    again = StreamRecognizer("c", engine)
+    final = [t.text for t in again.push(resample(x, rate), final=True) if t.final][-1]
+    assert {"north", "hundred"} <= set(final.split())
+    again.close()

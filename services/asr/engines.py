@@ -11,6 +11,7 @@ text as it goes and the final text when the utterance ends.
 from __future__ import annotations
 
 import json
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -20,6 +21,9 @@ from shared.language import W2WError
 from .audio import RATE_HZ
 from .models import vosk_model_state
 
+POOL_SIZE = 4  # idle PocketSphinx decoders kept warm
+
+
 class EngineError(W2WError):
     """An engine that cannot start with what it was given."""
 
@@ -28,6 +32,8 @@ class Stream(Protocol):
     def accept(self, pcm16: bytes) -> str: ...  # the text so far (partial)
 
     def finish(self) -> str: ...  # the utterance's final text; the stream is ready for the next
+
+    def close(self) -> None: ...  # the stream is done: the engine may hand its resources to the next
 
 
 @dataclass(frozen=True)
@@ -64,6 +70,9 @@ class _VoskStream:
         self._done = []
         return text
 
+    def close(self) -> None:
+        self._rec = None  # a Kaldi recogniser is cheap to make: nothing to hand back
+
 
 class VoskEngine:
     def __init__(self, model_path: Path, words: list[str] | None = None) -> None:
@@ -89,8 +98,9 @@ class VoskEngine:
 
 
 class _SphinxStream:
-    def __init__(self, decoder) -> None:
+    def __init__(self, decoder, give_back) -> None:
         self._d = decoder
+        self._give_back = give_back
         self._in_utt = False
 
     def accept(self, pcm16: bytes) -> str:
@@ -109,6 +119,15 @@ class _SphinxStream:
         hyp = self._d.hyp()
         return hyp.hypstr if hyp else ""
 
+    def close(self) -> None:
+        if self._d is None:
+            return
+        if self._in_utt:
+            self._d.end_utt()  # an abandoned utterance must not leak into the next stream's
+            self._in_utt = False
+        decoder, self._d = self._d, None
+        self._give_back(decoder)
+
 
 class PocketSphinxEngine:
     def __init__(self, lm: Path | None = None) -> None:
@@ -122,11 +141,26 @@ class PocketSphinxEngine:
         self._config = Config(loglevel="FATAL", **({"lm": str(lm)} if lm else {}))
         self.info = EngineInfo("pocketsphinx", f"{get_model_path()}/en-us" + (f" + {Path(lm).name}" if lm else ""),
                                vocabulary=lm is not None)
+        # Making a decoder loads the acoustic and language models (~1.8 s here): a fresh mic
+        # session takes a warm one from the pool instead of waiting, and one is made up front.
+        self._idle: list = []
+        self._lock = threading.Lock()
+        self._give_back(self._new_decoder())
 
-    def open_stream(self) -> _SphinxStream:
+    def _new_decoder(self):
         from pocketsphinx import Decoder
 
-        return _SphinxStream(Decoder(self._config))
+        return Decoder(self._config)
+
+    def _give_back(self, decoder) -> None:
+        with self._lock:
+            if len(self._idle) < POOL_SIZE:
+                self._idle.append(decoder)
+
+    def open_stream(self) -> _SphinxStream:
+        with self._lock:
+            decoder = self._idle.pop() if self._idle else None
+        return _SphinxStream(decoder or self._new_decoder(), self._give_back)
 
 
 def pocketsphinx_words() -> set[str]:

@@ -65,7 +65,7 @@ def wire(bus: Bus, settings: ASRSettings, engine: Engine | None = None):
             rec = streams.get(chunk.stream_id)
             if rec is None:
                 if len(streams) >= MAX_STREAMS:
-                    streams.pop(next(iter(streams)))  # the oldest stream gives way
+                    streams.pop(next(iter(streams))).close()  # the oldest stream gives way
                 rec = streams[chunk.stream_id] = StreamRecognizer(chunk.stream_id, engine, endpoint)
             try:
                 transcripts = rec.push_chunk(chunk)
@@ -80,7 +80,7 @@ def wire(bus: Bus, settings: ASRSettings, engine: Engine | None = None):
             if final:
                 bus.publish(bus.keys.status("asr", settings.name), status())
             if chunk.final:
-                streams.pop(chunk.stream_id, None)
+                streams.pop(chunk.stream_id).close()
 
     def on_audio(_key: str, chunk: AudioChunk) -> None:
         try:

@@ -89,6 +89,10 @@ class StreamRecognizer:
         self.timing.compute_s += time.perf_counter() - t0
         return [t for t in out if t.text]  # an empty final would blank the operator's text box
 
+    def close(self) -> None:
+        """The stream is over (or evicted): the engine gets its decoder back."""
+        self._stream.close()
+
     def _final(self) -> Transcript:
         t = self._transcript(self._stream.finish(), final=True)
         self._utt_start = self._samples
@@ -106,4 +110,7 @@ def transcribe(engine: Engine, samples: np.ndarray, rate_hz: int, endpoint: Endp
     from .audio import resample
 
     rec = StreamRecognizer("file", engine, endpoint or EndpointConfig())
-    return [t for t in rec.push(resample(samples, rate_hz), final=True) if t.final]
+    try:
+        return [t for t in rec.push(resample(samples, rate_hz), final=True) if t.final]
+    finally:
+        rec.close()
