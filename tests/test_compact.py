@@ -108,3 +108,38 @@ def test_equal_values_go_to_the_placeholder_whose_unit_fits():
     ex_norm = normalize(text)
     m = decode("S <p0> Mv <n1> bear <n0> dist E <p1>".split(), ex_norm)
     assert encode(m, [{}, {}, {}], ex_norm) == "S <p0> Mv <n0> dist <n1> bear E <p1>".split()
+
+
+_ATTRIBUTE_SLOTS = {
+    "MOVE_COMPASS_ATTR": {"b"}, "MOVE_BEARING_ATTR": {"b"}, "MOVE_DISTANCE_ATTR": {"d"}, "CIRCLE_COUNTED": {"k"},
+    "TURNS_ATTR": {"n"}, "ONE_TURN_ATTR": set(), "CIRCLE_RADIUS_ATTR": {"r"}, "SPIRAL_RADIUS_ATTR": {"r"},
+    "DIRECTION_ATTR": {"dir"}, "TRACK_SIDE_ATTR": {"side"}, "TRACK_SPACING_ATTR": {"sp"},
+    "TRACK_EXTENT_ATTR": {"ext"}, "DEPTH_CLAUSE": {"zv"}, "ALTITUDE_CLAUSE": {"zv"}, "SPEED_CLAUSE": {"s"},
+}
+
+
+@pytest.mark.parametrize("name", sorted(_ATTRIBUTE_SLOTS))
+def test_every_attribute_phrase_holds_exactly_its_slot(name):
+    """A phrasing added with a typo in its slot would silently teach the model a wrong reading."""
+    import string
+
+    from services.translator import phrases
+
+    for phrase in getattr(phrases, name):
+        assert {f for _, f, _, _ in string.Formatter().parse(phrase) if f} == _ATTRIBUTE_SLOTS[name], phrase
+
+
+def test_attributes_are_said_in_more_than_one_order():
+    import random
+
+    from services.translator.corpus import _Generator, _Say
+
+    orders = set()
+    for seed in range(40):
+        rng = random.Random(seed)
+        text = _Generator(rng).compose(_Say(rng, spoken=False), "track", ["left", "20 m apart", "over 100 m"])
+        assert text.startswith("track ")
+        positions = [text.index(a) for a in ("left", "20 m apart", "over 100 m")]
+        orders.add(tuple(sorted(range(3), key=positions.__getitem__)))
+    assert len(orders) >= 4
+

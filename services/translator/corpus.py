@@ -190,6 +190,18 @@ class _Generator:
         return text
 
     # ---- commands -----------------------------------------------------------------------
+    def compose(self, say: _Say, verb: str, attrs: list[str]) -> str:
+        """A verb and its attribute phrases, usually shuffled: word order carries no meaning here."""
+        r = self.rng
+        attrs = [a for a in attrs if a]
+        if r.random() < 0.7:
+            r.shuffle(attrs)
+        joins = P.ATTR_JOIN_SPOKEN if say.spoken else P.ATTR_JOIN_TYPED
+        text = verb
+        for i, a in enumerate(attrs):
+            text += (" " if i == 0 or not text else r.choice(joins)) + a
+        return text.strip()
+
     def z_clause(self, say: _Say) -> tuple[dict, str]:
         mode = "d" if self.rng.random() < 0.6 else "a"
         value, spoken = self.z_value(say, mode)
@@ -215,18 +227,28 @@ class _Generator:
             if say.spoken:
                 spelled = spelled.lower() if len(spelled) > 3 else {"n": "north", "s": "south", "e": "east", "w": "west"}.get(
                     spelled.lower(), r.choice([x for x in COMPASS_SAY[word] if len(x) > 3]).lower())
-            text = r.choice(P.MOVE_COMPASS).format(b=spelled, d=d)
+            plain = spelled.startswith("due ") or spelled.endswith("ward") or len(spelled) <= 3
+            heading = "{b}" if plain else r.choice(P.MOVE_COMPASS_ATTR)
+            templates = P.MOVE_COMPASS
             meta["bearing_word"] = word
         else:
             b_val = float(r.choice([r.randint(0, 359), r.randrange(0, 360, 5), r.randrange(0, 360, 15)]))
-            text = r.choice(P.MOVE_DEGREES).format(b=self.bearing_words(say, b_val), d=d)
+            spelled = self.bearing_words(say, b_val)
+            heading, templates = r.choice(P.MOVE_BEARING_ATTR), P.MOVE_DEGREES
         extra: dict = {}
+        speed_text = ""
         if r.random() < 0.25:
             speed, s = self.speed(say)
             extra["speed_mps"] = speed
             meta["speed_given"] = True
-            text = f"{text} {r.choice(P.SPEED_CLAUSE).format(s=s)}"
-        z, text = self._with_z(say, text, p_z)
+            speed_text = r.choice(P.SPEED_CLAUSE).format(s=s)
+        z, z_text = self._with_z(say, "", p_z)
+        if r.random() < 0.5:
+            text = " ".join(x for x in (r.choice(templates).format(b=spelled, d=d).replace("due due", "due"),
+                                        speed_text, z_text.strip()) if x)
+        else:
+            text = self.compose(say, r.choice(P.MOVE_VERB), [heading.format(b=spelled),
+                                r.choice(P.MOVE_DISTANCE_ATTR).format(d=d), speed_text, z_text.strip()])
         return Move(bearing_deg=b_val, distance_m=dist, **extra, **z), meta, text
 
     def bearing_words(self, say: _Say, b: float) -> str:
@@ -249,8 +271,14 @@ class _Generator:
         else:
             ext = say.unit(LENGTH_UNITS["m"][1:], extent)
         side = r.choice(["left", "right"])
-        text = r.choice(P.TRACK).format(side=side, sp=sp, ext=ext)
-        z, text = self._with_z(say, text, 0.15)
+        if r.random() < 0.5:
+            text = r.choice(P.TRACK).format(side=side, sp=sp, ext=ext)
+            z, text = self._with_z(say, text, 0.15)
+        else:
+            z, z_text = self._with_z(say, "", 0.15)
+            text = self.compose(say, r.choice(P.TRACK_VERB), [
+                r.choice(P.TRACK_SIDE_ATTR).format(side=side), r.choice(P.TRACK_SPACING_ATTR).format(sp=sp),
+                r.choice(P.TRACK_EXTENT_ATTR).format(ext=ext), z_text.strip()])
         return Track(side=side, spacing_m=spacing, extent_m=extent, **z), {}, text
 
     def adjust(self, say: _Say) -> tuple[Adjust, dict, str]:
@@ -274,6 +302,8 @@ class _Generator:
         rtext = say.unit(LENGTH_UNITS["m"][1:], radius)
         turns = 0.0 if bad_turns else float(r.choices([1, 2, 3, 4, 5, 6], weights=[40, 25, 15, 10, 6, 4])[0])
         meta: dict = {}
+        if r.random() < 0.5:
+            return self.circle_composed(say, spiral, radius, rtext, direction, turns)
         if not spiral and direction == "cw" and r.random() < 0.12:  # unsaid direction: clockwise
             text = r.choice(P.CIRCLE_NO_DIRECTION).format(t=self.turns(say, turns), r=rtext)
             meta["direction_implicit"] = True
@@ -288,6 +318,29 @@ class _Generator:
             meta["turns_implicit"] = "once" not in text and not re.search(r"\b1\b", text)
         cls = Spiral if spiral else Circle
         z, text = self._with_z(say, text, 0.3)
+        return cls(turns=turns, radius_m=radius, direction=direction, **z), meta, text
+
+    def circle_composed(self, say: _Say, spiral: bool, radius: float, rtext: str, direction: str,
+                        turns: float) -> tuple:
+        r = self.rng
+        meta: dict = {}
+        dir_text = r.choice(P.DIRECTION_ATTR).format(dir=self.direction(say, direction))
+        if direction == "cw" and r.random() < 0.15:  # unsaid direction: clockwise
+            dir_text = ""
+            meta["direction_implicit"] = True
+        verb = r.choice(P.SPIRAL_VERB if spiral else P.CIRCLE_VERB)
+        if turns == 1:
+            turns_text = r.choice(P.ONE_TURN_ATTR) if r.random() < 0.6 else ""
+            if not re.search(r"\b(one|once)\b", turns_text):
+                meta["turns_implicit"] = True
+        elif not spiral and r.random() < 0.2:
+            verb, turns_text = r.choice(P.CIRCLE_COUNTED).format(k=say.number(turns)), ""
+        else:
+            turns_text = r.choice(P.TURNS_ATTR).format(n=say.number(turns))
+        z, z_text = self._with_z(say, "", 0.3)
+        radius_text = r.choice(P.SPIRAL_RADIUS_ATTR if spiral else P.CIRCLE_RADIUS_ATTR).format(r=rtext)
+        text = self.compose(say, verb, [dir_text, turns_text, radius_text, z_text.strip()])
+        cls = Spiral if spiral else Circle
         return cls(turns=turns, radius_m=radius, direction=direction, **z), meta, text
 
     # ---- missions -----------------------------------------------------------------------
@@ -364,9 +417,11 @@ class _Generator:
     def ripple_distributive(self, say: _Say, radii: list[float], d: str) -> list[tuple]:
         r = self.rng
         unit = r.choice(LENGTH_UNITS["m"][2] if say.spoken else ["m", "meters", "m"])
-        nums = [say.number(x) for x in radii]
-        rs = ", ".join(nums[:-1]) + f" and {nums[-1]} {unit}"
-        tpl = r.choice(P.RIPPLE_DISTRIBUTIVE)
+        each = r.random() < 0.3  # "10 m, 20 m and 30 m"
+        nums = [say.number(x) + (f" {unit}" if each else "") for x in radii]
+        rs = r.choice(P.RADII_LIST_JOIN).join(nums[:-1]) + r.choice(P.RADII_LIST_LAST) + nums[-1]
+        rs += "" if each else f" {unit}"
+        tpl = r.choice(P.RIPPLE_DISTRIBUTIVE + P.RIPPLE_DISTRIBUTIVE_MORE)
         t_text = self.turns(say, 1.0) if "{t}" in tpl else ""
         text = tpl.format(dir=self.direction(say, d), t=t_text, rs=rs, k=say.number(len(radii)))
         implicit = "{t}" not in tpl
@@ -414,6 +469,7 @@ class _Generator:
             elat, elon = self.near(lat, lon)
             items.append((End(lat_deg=elat, lon_deg=elon), {}, r.choice(P.END).format(c=say.coord(elat, elon))))
         parts = [t for _, _, t in items if t is not None]
+        parts[1:-1] = [(r.choice(P.COMMAND_LEAD) if r.random() < 0.08 else "") + t for t in parts[1:-1]]
         joins = P.CONNECT_SPOKEN if spoken else P.CONNECT_TYPED
         text = parts[0]
         for p in parts[1:]:

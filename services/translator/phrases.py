@@ -75,12 +75,14 @@ ALTITUDE_ADJUST = [
 DEPTH_CLAUSE = [
     "at a depth of {zv}", "at {zv} depth", "{zv} below the surface", "at {zv} below the surface",
     "at depth {zv}", "with a depth of {zv}", "at a {zv} depth", "keeping a depth of {zv}",
-    "holding {zv} depth", "at {zv} deep",
+    "holding {zv} depth", "at {zv} deep", "{zv} under the surface", "{zv} beneath the surface",
+    "at a water depth of {zv}", "{zv} deep", "staying at {zv} depth", "at a depth of {zv} below the surface",
 ]
 ALTITUDE_CLAUSE = [
     "at an altitude of {zv}", "{zv} above the seabed", "at {zv} altitude", "{zv} above the bottom",
     "keeping {zv} off the bottom", "at {zv} above the seafloor", "with an altitude of {zv}",
-    "at altitude {zv}", "holding {zv} above the seabed",
+    "at altitude {zv}", "holding {zv} above the seabed", "{zv} above the sea floor", "{zv} off the seabed",
+    "{zv} off the bottom", "at {zv} above the sea bed", "staying {zv} above the bottom", "{zv} altitude",
 ]
 SPEED_CLAUSE = [
     "at {s}", "at a speed of {s}", "with a speed of {s}", "going {s}", "at {s} speed", "doing {s}",
@@ -138,4 +140,84 @@ CHITCHAT = [
     "what does this button do", "turn on the lights", "where is the vehicle right now", "please wait",
     "how fast can it go", "the weather looks rough", "we will deploy tomorrow", "let me think",
     "what was the last mission", "open the hatch", "ping", "roger that", "copy", "status report",
+]
+
+# ---- Compositional phrasings ----------------------------------------------------------------
+# Operators name a command and then its attributes in whatever order occurs to them ("circle
+# twice, radius 8 m, counterclockwise"; "survey lines to the left, 50 m apart, covering 200 m").
+# The generator says a verb, then one phrase per attribute, shuffled. One phrasing per line here.
+MOVE_VERB = ["move", "go", "head", "travel", "proceed", "transit", "drive", "run", "navigate", "steer",
+             "cruise", "swim", "continue", "make a leg", "run a leg", "go straight", "then", "come about and go",
+             "sail", "push on", "keep going", "carry on", "move out", "track straight", "fly", "advance"]
+MOVE_COMPASS_ATTR = ["{b}", "{b}", "{b}", "to the {b}", "towards the {b}", "toward the {b}", "in a {b} direction",
+                     "on a {b} heading", "heading {b}", "due {b}", "in the {b} direction", "{b} direction"]
+MOVE_BEARING_ATTR = ["on a bearing of {b}", "bearing {b}", "heading {b}", "on heading {b}", "at a heading of {b}",
+                     "on course {b}", "course {b}", "along bearing {b}", "with a heading of {b}", "at bearing {b}",
+                     "on a course of {b}", "on a heading of {b}", "along a bearing of {b}", "with bearing {b}",
+                     "at a bearing of {b}", "course of {b}", "on bearing {b}", "along heading {b}"]
+MOVE_DISTANCE_ATTR = ["{d}", "{d}", "{d}", "for {d}", "for {d}", "a distance of {d}", "for a distance of {d}",
+                      "by {d}", "about {d}", "for about {d}", "another {d}", "a further {d}", "for roughly {d}",
+                      "some {d}", "for another {d}", "over {d}", "a leg of {d}", "for a total of {d}", "exactly {d}"]
+CIRCLE_VERB = ["circle", "circle", "loiter", "orbit", "do a circle", "make a circle", "circle around",
+               "do a loiter", "perform a circle", "turn in a circle", "circle the point", "orbit here",
+               "hold in a circle", "loiter here", "circle in place", "do an orbit", "go around in a circle",
+               "make a loop", "do a loiter circle", "run a circle", "then circle", "orbit the spot"]
+CIRCLE_COUNTED = ["do {k} circles", "make {k} circles", "do {k} loops", "make {k} orbits", "{k} circles",
+                  "do {k} orbits", "loiter for {k} circles", "run {k} loops", "circle around {k} times"]
+SPIRAL_VERB = ["spiral", "spiral out", "spiral outward", "do a spiral", "make an outward spiral", "run a spiral",
+               "spiral outwards", "do an expanding spiral", "fly a spiral", "do an outward spiral",
+               "perform a spiral", "expand in a spiral", "then spiral", "spiral away from here"]
+TURNS_ATTR = ["{n} times", "for {n} turns", "{n} turns", "{n} loops", "for {n} loops", "{n} full turns",
+              "{n} laps", "for {n} laps", "{n} revolutions", "{n} rotations", "over {n} turns", "in {n} turns",
+              "with {n} turns", "{n} orbits", "a total of {n} turns", "for {n} revolutions", "making {n} turns",
+              "{n} complete turns", "{n} rounds"]
+ONE_TURN_ATTR = ["once", "one time", "one turn", "for one turn", "one full turn", "a single turn",
+                 "one complete turn", "one lap", "a full circle", "one revolution", "just once"]
+CIRCLE_RADIUS_ATTR = ["with a radius of {r}", "at a radius of {r}", "radius {r}", "{r} radius", "at {r} radius",
+                      "at a {r} radius", "of radius {r}", "with a {r} radius", "with radius {r}", "radius of {r}",
+                      "{r} in radius", "with a radius {r}", "at radius {r}", "a radius of {r}", "of {r} radius",
+                      "around a {r} radius", "keeping a radius of {r}", "at a distance of {r} from the centre"]
+SPIRAL_RADIUS_ATTR = ["out to a radius of {r}", "to a radius of {r}", "to {r}", "out to {r}",
+                      "reaching a radius of {r}", "with a final radius of {r}", "up to {r}", "to a {r} radius",
+                      "with a maximum radius of {r}", "radius {r}", "with a radius of {r}", "{r} radius",
+                      "ending at a radius of {r}", "until the radius is {r}", "out to a {r} radius",
+                      "to an outer radius of {r}", "growing to {r}", "to a final radius of {r}", "max radius {r}"]
+DIRECTION_ATTR = ["{dir}", "{dir}", "{dir}", "going {dir}", "turning {dir}", "in a {dir} direction",
+                  "{dir} direction", "rotating {dir}", "moving {dir}", "direction {dir}"]
+TRACK_VERB = ["track", "do a lawnmower", "mow the lawn", "run survey lines", "survey", "run a lawnmower",
+              "do a boustrophedon", "boustrophedon", "sweep", "run a lawnmower pattern", "do survey lines",
+              "do a lawnmower survey", "cover the area", "mow", "run a survey pattern", "do a track",
+              "run parallel lines", "lawnmower", "then track", "search the area", "do a raster", "run tracklines"]
+TRACK_SIDE_ATTR = ["{side}", "{side}", "to the {side}", "to the {side}", "on the {side}", "toward the {side}",
+                   "to the {side} side", "on the {side} side", "towards the {side}", "offsetting {side}",
+                   "stepping {side}", "stepping to the {side}", "{side} side", "going {side}", "moving {side}"]
+TRACK_SPACING_ATTR = ["with a spacing of {sp}", "{sp} spacing", "at {sp} spacing", "{sp} apart", "lines {sp} apart",
+                      "lanes {sp} apart", "with lanes every {sp}", "lanes every {sp}", "with {sp} between lines",
+                      "spaced {sp}", "spacing {sp}", "with {sp} line spacing", "{sp} between passes",
+                      "line spacing {sp}", "with a line spacing of {sp}", "lane spacing of {sp}", "with {sp} lanes",
+                      "legs {sp} apart", "every {sp}", "a spacing of {sp}", "separated by {sp}",
+                      "with a {sp} spacing", "at a spacing of {sp}", "track spacing {sp}", "spaced {sp} apart",
+                      "with passes {sp} apart", "{sp} lane spacing", "at {sp} intervals", "step {sp}",
+                      "stepping over {sp} each time", "with a {sp} offset between lines", "{sp} line separation"]
+TRACK_EXTENT_ATTR = ["for {ext}", "over {ext}", "covering {ext}", "{ext} wide", "{ext} total", "{ext} in total",
+                     "extent {ext}", "across {ext}", "for a total of {ext}", "over a width of {ext}",
+                     "an extent of {ext}", "with an extent of {ext}", "{ext} across", "for a width of {ext}",
+                     "total width {ext}", "covering a {ext} wide area", "{ext} of coverage", "a {ext} swath",
+                     "to cover {ext}", "width {ext}", "for {ext} total", "{ext} in extent", "over a total of {ext}",
+                     "out to {ext}", "a total width of {ext}", "covering {ext} in all", "for {ext} overall",
+                     "with a width of {ext}", "a {ext} wide area", "over an area {ext} wide"]
+# said before a command other than the first ("then have it circle ...")
+COMMAND_LEAD = ["have it ", "it should ", "the vehicle should ", "i want it to ", "make it ", "we'll ", "let it ",
+                "now ", "next ", "after that ", "then ", "the auv will ", "you should ", "and ", "finally "]
+ATTR_JOIN_TYPED = [" ", " ", " ", ", ", ", ", " and ", ", and "]
+ATTR_JOIN_SPOKEN = [" ", " ", " ", " and "]
+# distributive radii: how a list of radii is written ("10, 20 and 30 m", "10 m, 20 m and 30 m")
+RADII_LIST_JOIN = [", ", " ", ", then "]
+RADII_LIST_LAST = [" and ", ", and ", " and then ", " then "]
+RIPPLE_DISTRIBUTIVE_MORE = [
+    "do {k} {dir} circles of {rs} radius", "circle {dir} at {rs}", "make {dir} circles at radii {rs}",
+    "then do {k} circles {dir} with radii {rs}", "{k} {dir} circles with radii of {rs}", "loiter {dir} at {rs} radii",
+    "circle {dir} once each at {rs}", "do circles of radius {rs} {dir}", "orbit {dir} at {rs} one after another",
+    "make concentric circles {dir} of {rs}", "do {k} concentric {dir} circles of radius {rs}",
+    "circle {dir} with radii {rs}", "{k} circles {dir} at {rs} radius", "ripple {dir} at {rs}",
 ]
