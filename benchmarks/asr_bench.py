@@ -95,8 +95,8 @@ def main() -> int:
     print(f"rtf ratio (vocabulary / baseline) {vocab['rtf_p50'] / base['rtf_p50']:.2f}")
     engine = PocketSphinxEngine(LM_FILE)
     fresh, pooled = stream_open_ms(engine, pooled=False), stream_open_ms(engine, pooled=True)
-    print(f"new stream ready: fresh decoder (baseline) p50 {fresh:.0f} ms, from the pool p50 {pooled:.2f} ms"
-          f"  ratio {pooled / fresh:.4f}")
+    print(f"new stream ready: fresh decoder (baseline) p50 {fresh:.0f} ms, from the pool p50 {pooled * 1000:.0f} µs"
+          f"  ratio {pooled / fresh:.2e}")
     return 0
 
 
