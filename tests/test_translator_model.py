@@ -2,6 +2,7 @@
 paths agreeing token for token."""
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -12,6 +13,10 @@ from services.translator.translate import DEFAULT_CHECKPOINT, Translator
 from tests.conftest import SHARED
 
 DEV = SHARED / "eval" / "dev.jsonl"
+# Written by hand in a development session, in words the generator's templates do not use: the
+# first 40 guided its compositional phrasings, the last 40 were written before the model that
+# they judge was trained. Not a substitute for the held-out set; a guard against regressions.
+SESSION_CASES = Path(__file__).with_name("data") / "session_cases.jsonl"
 pytestmark = pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "ct2-int8" / "model.bin").exists(),
                                 reason="no shipped translator checkpoint")
 
@@ -38,10 +43,6 @@ def run(translator, cases):
     return report, outputs
 
 
-BELOW_TARGET = ("the shipped checkpoint is below the issue's accuracy target (see training.json and the issue "
-                "note): the figure is printed, the threshold is kept, and this mark goes when a model meets it")
-
-
 @pytest.mark.skipif(not DEV.exists(), reason=f"{DEV} is not here")
 def test_dev_set_answers_are_valid_missions_or_errors(fast):
     """Whatever the accuracy, every answer is a mission the language core accepts, or a refusal."""
@@ -61,7 +62,15 @@ def test_dev_set(fast):
     assert report.correct["reject"] == report.total["reject"], report.failures
 
 
-@pytest.mark.xfail(reason=BELOW_TARGET, strict=False)
+def test_hand_written_session_cases(fast):
+    cases = [json.loads(line) for line in SESSION_CASES.read_text().splitlines() if line.strip()]
+    report, _ = run(fast, cases)
+    print(report.table())
+    assert sum(report.correct.values()) / len(cases) >= 0.9, report.failures[:5]
+    assert report.correct["reject"] == report.total["reject"], report.failures
+    assert report.invalid_outputs == 0
+
+
 def test_generated_held_out_set(fast):
     cases = [to_case(ex, f"h{i}") for i, ex in enumerate(generate(150, seed=424242))]
     report, _ = run(fast, cases)
