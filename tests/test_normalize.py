@@ -91,6 +91,8 @@ def test_direction_words_become_slots_in_reading_order():
     ("move north east south and west 50 m each", ["north", "east", "south", "west"]),
     ("move north east, south west and north 50 m each", ["north", "east", "south", "west", "north"]),
     ("go north east 50 m then south west 20 m", ["northeast", "southwest"]),
+    ("travel 410 ft west, northwest 410 ft", ["west", "northwest"]),  # a comma parts two legs
+    ("head west northwest 50 m", ["wnw"]),
 ])
 def test_a_list_of_compass_points_is_not_read_as_intercardinals(text, slots):
     assert normalize(text).slots == slots

@@ -244,11 +244,15 @@ def _canonical_words(t: str) -> list[str]:
     t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b(?!,? (?:and )?(?:north|south|east|west)\b)",
                r"\1\2", t)
     t = re.sub(r"\b(north|south|east|west)(?:erly|ward|wards|bound)\b", r"\1", t)
-    words = re.findall(r"<[np]\d+>|[a-z]+|\d+", t)
+    # punctuation is kept this far only as a barrier: "100 m west, northwest 50 m" is two legs
+    words = re.findall(r"<[np]\d+>|[a-z]+|\d+|[,;.:]", t)
     out: list[str] = []
     i = 0
     while i < len(words):
         w = words[i]
+        if w in ",;.:":
+            i += 1
+            continue
         # north north east -> nne, east south east -> ese
         if (w in _POINT_WORDS and i + 1 < len(words)
                 and words[i + 1] in ("northeast", "northwest", "southeast", "southwest")):
