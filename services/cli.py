@@ -119,7 +119,10 @@ def cmd_train(args: argparse.Namespace) -> int:
     from services.translator.config import TrainConfig
     from services.translator.train import DEFAULT_CHECKPOINT, train
 
-    cfg = TrainConfig(examples=args.examples, minutes=args.minutes, seed=args.seed, d_model=args.d_model,
+    if args.steps is not None and args.steps < 1:
+        print("w2w train: --steps must be at least 1", file=sys.stderr)
+        return 2
+    cfg = TrainConfig(examples=args.examples, minutes=args.minutes, steps=args.steps, seed=args.seed, d_model=args.d_model,
                       d_ff=args.d_ff, layers=args.layers, heads=args.heads, batch_size=args.batch_size,
                       threads=args.threads, lr=args.lr, warmup_steps=args.warmup_steps, init_from=args.init)
     train(cfg, Path(args.out) if args.out else DEFAULT_CHECKPOINT)
@@ -389,6 +392,8 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     d = _TC()
     p = sub.add_parser("train", help="train the translator from scratch (seeded)")
     p.add_argument("--minutes", type=float, default=d.minutes, help="training time budget")
+    p.add_argument("--steps", type=int, default=None,
+                   help="a step budget instead of --minutes, the same on any machine (the shipped run took 8681)")
     p.add_argument("--examples", type=int, default=d.examples, help="generated training pairs")
     p.add_argument("--seed", type=int, default=d.seed)
     p.add_argument("--d-model", type=int, default=d.d_model)

@@ -46,3 +46,9 @@ def test_training_continues_from_a_checkpoint(tiny, tmp_path):
     info = train(cfg, tmp_path / "more", log=lambda *_: None)
     assert info["initial_loss"] < first["initial_loss"]  # it starts from what was learnt
     assert info["history"][-1]["steps"] == first["steps"]
+
+
+def test_a_step_budget_runs_exactly_that_many_steps(tmp_path):
+    cfg = TrainConfig(examples=300, minutes=30, steps=12, seed=3, d_model=32, d_ff=64, layers=1, heads=2,
+                      batch_size=16, warmup_steps=4, threads=1, eval_examples=0)
+    assert train(cfg, tmp_path / "steps", log=lambda *_: None)["steps"] == 12

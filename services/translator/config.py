@@ -16,6 +16,7 @@ class TrainConfig:
 
     examples: int = 300_000
     minutes: float = 80.0
+    steps: int | None = None  # a step budget instead of minutes: the same run on any machine's speed
     seed: int = 2
     d_model: int = 128
     d_ff: int = 384

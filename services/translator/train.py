@@ -171,7 +171,8 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
     while not done:
         epoch += 1
         for x, m, y in _batches(data, cfg.batch_size, rng):
-            frac = min(1.0, (time.time() - start) / max(1.0, deadline - start))
+            frac = (min(1.0, step / cfg.steps) if cfg.steps else
+                    min(1.0, (time.time() - start) / max(1.0, deadline - start)))
             warm = min(1.0, (step + 1) / cfg.warmup_steps)
             for g in opt.param_groups:
                 g["lr"] = cfg.lr * warm * max(0.02, 0.5 * (1 + math.cos(math.pi * frac)))
@@ -190,7 +191,7 @@ def train(cfg: TrainConfig, out_dir: Path = DEFAULT_CHECKPOINT, log=print) -> di
             if time.time() - last_save >= cfg.save_every_minutes * 60:
                 snapshot(model, tok, out_dir.with_name(out_dir.name + "-snapshot"))
                 last_save = time.time()
-            if time.time() >= deadline or step >= est_total:
+            if (step >= cfg.steps) if cfg.steps else (time.time() >= deadline or step >= est_total):
                 done = True
                 break
     held_out = held_out_accuracy(model, [(enc(a), enc(b)) for a, b in eval_raw]) if eval_raw else {}
