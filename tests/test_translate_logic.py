@@ -106,3 +106,15 @@ def test_an_invented_return_to_start_is_not_taken():
     ok = translate(("S <p0> Mv <n0> dist <w0> Cr <n1> turns <n2> radius <w1> E <p0>", -0.01),
                    text=text + " and return to the start")
     assert ok.tokens.endswith("[E: 38.7969, -75.1538]")
+
+
+def test_a_reading_that_drops_a_compass_point_is_not_taken_but_filler_right_may_go_unused():
+    text = "start at 38.7969 N, 75.1538 W move north east south and west 30 m each end at 38.7968 N, 75.1535 W"
+    three_legs = "S <p0> Mv <n0> dist <w0> Mv <n0> dist <w2> Mv <n0> dist <w3> E <p1>"
+    four_legs = "S <p0> Mv <n0> dist <w0> Mv <n0> dist <w1> Mv <n0> dist <w2> Mv <n0> dist <w3> E <p1>"
+    with pytest.raises(TranslationError, match="the text says east but no command uses it"):
+        translate((three_legs, -0.01), text=text)
+    assert translate((three_legs, -0.01), (four_legs, -0.05), text=text).rank == 1
+    said_right = "right " + text.replace(" north east south and west", " north")
+    assert translate(("S <p0> Mv <n0> dist <w1> E <p1>", -0.01), text=said_right).tokens.startswith(
+        "[S: 38.7969, -75.1538] [Mv: 0, 30")

@@ -69,15 +69,16 @@ def prepare(text: object) -> Normalized:
 
 
 _RETURN_WORDS = {"return", "returning", "back", "started", "home"}
+_FILLER_SLOTS = {"left", "right"}
 
 
 def unaccounted(compact: list[str], mission: Mission, norm: Normalized) -> str | None:
     """Why a reading does not account for what the operator said, or None.
 
     Every number said must be used, except a count ("three circles of 10, 20 and 30 m": 3
-    commands of one kind) or a one ("do one circle"); and the end may reuse the start's position
-    only when the text says so ("return to the start"). A reading that drops a value or invents
-    an end is a guess, whatever its score."""
+    commands of one kind) or a one ("do one circle"); so must every compass point and turn
+    direction; and the end may reuse the start's position only when the text says so ("return
+    to the start"). A reading that drops a value or invents an end is a guess, whatever its score."""
     used = {int(t[2:-1]) for t in compact if t.startswith("<n")}
     kinds = [c.kind for c in mission.commands]
     for k, v in enumerate(norm.numbers):
@@ -86,6 +87,12 @@ def unaccounted(compact: list[str], mission: Mission, norm: Normalized) -> str |
         if v == 1 or (v == int(v) and 2 <= v <= 14 and max(kinds.count(x) for x in set(kinds)) >= v):
             continue
         return f"the text says {v:g} but no command uses it"
+    used_w = {int(t[2:-1]) for t in compact if t.startswith("<w")}
+    for k, w in enumerate(norm.slots):
+        # "right" is filler as often as a side ("right, start at …"); a compass point or a turn
+        # direction left over means a leg or a circle was dropped
+        if k not in used_w and w not in _FILLER_SLOTS:
+            return f"the text says {w} but no command uses it"
     pairs = [t for t in compact if t.startswith("<p")]
     if len(pairs) >= 2 and pairs[-1] == pairs[0]:
         words = set(norm.words)
