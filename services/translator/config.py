@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 @dataclass
 class TrainConfig:
-    """The shipped checkpoint's recipe (see the README): a small model, seen many times, learns
-    faster per minute on these cores than a wide one. Measured here, one core each, side by
-    side: d_model 128 at batch 64 left its loss plateau (~0.3) after about 2,500 steps (25 min);
+    """The first step of the shipped checkpoint's recipe (the README gives both): a small model,
+    seen many times, learns faster per minute on these cores than a wide one. Measured here, one
+    core each, side by side: d_model 128 at batch 64 left its loss plateau (~0.3) after about 2,500 steps (25 min);
     d_model 256 at batch 32 was still on it after 5,000 steps (44 min); d_model 128 at batch 128
     and lr 1.5e-3 left it later and ended below (held-out 89.7 % against 91.0 %, on the
     template-only generator of then)."""

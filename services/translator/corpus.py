@@ -199,7 +199,7 @@ class _Generator:
         joins = P.ATTR_JOIN_SPOKEN if say.spoken else P.ATTR_JOIN_TYPED
         text = verb
         for i, a in enumerate(attrs):
-            text += (" " if i == 0 or not text else r.choice(joins)) + a
+            text += (" " if i == 0 else r.choice(joins)) + a
         return text.strip()
 
     def z_clause(self, say: _Say) -> tuple[dict, str]:
@@ -223,10 +223,7 @@ class _Generator:
         if bearing_word or r.random() < 0.7:
             word = bearing_word or r.choice(MAIN_POINTS * 3 + list(COMPASS_DEG))
             b_val = float(COMPASS_DEG[word])
-            spelled = r.choice(COMPASS_SAY[word])
-            if say.spoken:
-                spelled = spelled.lower() if len(spelled) > 3 else {"n": "north", "s": "south", "e": "east", "w": "west"}.get(
-                    spelled.lower(), r.choice([x for x in COMPASS_SAY[word] if len(x) > 3]).lower())
+            spelled = self.compass_words(say, word)
             plain = spelled.startswith("due ") or spelled.endswith("ward") or len(spelled) <= 3
             heading = "{b}" if plain else r.choice(P.MOVE_COMPASS_ATTR)
             templates = P.MOVE_COMPASS
@@ -250,6 +247,32 @@ class _Generator:
             text = self.compose(say, r.choice(P.MOVE_VERB), [heading.format(b=spelled),
                                 r.choice(P.MOVE_DISTANCE_ATTR).format(d=d), speed_text, z_text.strip()])
         return Move(bearing_deg=b_val, distance_m=dist, **extra, **z), meta, text
+
+    def compass_words(self, say: _Say, word: str) -> str:
+        spelled = self.rng.choice(COMPASS_SAY[word])
+        if say.spoken:
+            spelled = spelled.lower() if len(spelled) > 3 else {"n": "north", "s": "south", "e": "east", "w": "west"}.get(
+                spelled.lower(), self.rng.choice([x for x in COMPASS_SAY[word] if len(x) > 3]).lower())
+        return spelled
+
+    def polygon_listed(self, say: _Say, words: list[str]) -> list[tuple]:
+        """One verb for a list of legs ("move north 120 m, east 120 m and west 120 m"), perhaps with
+        one depth for them all ("..., all at 3 m altitude"): it applies from the first leg on."""
+        r = self.rng
+        same = self.length(say, 10, 500) if r.random() < 0.4 else None
+        legs = [(w, *(same or self.length(say, 10, 500))) for w in words]
+        said = [r.choice(["{b} {d}", "{b} {d}", "{d} {b}", "{b} for {d}"]).format(b=self.compass_words(say, w), d=d)
+                for w, _, d in legs]
+        joins = P.CONNECT_SPOKEN[:4] if say.spoken else [", ", ", ", " then ", ", then "]
+        text = r.choice(P.MOVE_VERB[:8]) + " " + said[0]
+        for i, leg in enumerate(said[1:], 1):
+            text += (r.choice([" and ", ", and ", " and then "]) if i == len(said) - 1 else r.choice(joins)) + leg
+        z: dict = {}
+        if r.random() < 0.5:
+            z, clause = self.z_clause(say)
+            text += r.choice(P.SHARED_Z).format(z=clause)
+        return [(Move(bearing_deg=COMPASS_DEG[w], distance_m=dist, **(z if i == 0 else {})), {"bearing_word": w},
+                 text if i == 0 else None) for i, (w, dist, _) in enumerate(legs)]
 
     def bearing_words(self, say: _Say, b: float) -> str:
         r = self.rng
@@ -364,6 +387,8 @@ class _Generator:
             start = r.choice(MAIN_POINTS)
             names = list(COMPASS_DEG)
             step = r.choice([2, 4, 4, -4, 8, -8])
+            if r.random() < 0.2:
+                return out + self.polygon_listed(say, [names[(names.index(start) + i * step) % 16] for i in range(k)])
             for i in range(k):
                 word = names[(names.index(start) + i * step) % 16] if r.random() < 0.8 else None
                 out.append(self.move(say, bearing_word=word, p_z=0.1))
@@ -421,6 +446,12 @@ class _Generator:
         nums = [say.number(x) + (f" {unit}" if each else "") for x in radii]
         rs = r.choice(P.RADII_LIST_JOIN).join(nums[:-1]) + r.choice(P.RADII_LIST_LAST) + nums[-1]
         rs += "" if each else f" {unit}"
+        if r.random() < 0.25:  # "circle clockwise at 10 m radius, then at 20 m, then at 30 m, once each"
+            first = say.unit(LENGTH_UNITS["m"][1:], radii[0])
+            rest = "".join(r.choice(P.RIPPLE_AGAIN).format(r=say.unit(LENGTH_UNITS["m"][1:], x)) for x in radii[1:])
+            text = r.choice(P.RIPPLE_FIRST).format(dir=self.direction(say, d), r=first) + rest + r.choice(P.RIPPLE_EACH)
+            return [(Circle(turns=1.0, radius_m=x, direction=d), {"turns_implicit": True}, text if i == 0 else None)
+                    for i, x in enumerate(radii)]
         tpl = r.choice(P.RIPPLE_DISTRIBUTIVE + P.RIPPLE_DISTRIBUTIVE_MORE)
         t_text = self.turns(say, 1.0) if "{t}" in tpl else ""
         text = tpl.format(dir=self.direction(say, d), t=t_text, rs=rs, k=say.number(len(radii)))

@@ -221,3 +221,11 @@ RIPPLE_DISTRIBUTIVE_MORE = [
     "make concentric circles {dir} of {rs}", "do {k} concentric {dir} circles of radius {rs}",
     "circle {dir} with radii {rs}", "{k} circles {dir} at {rs} radius", "ripple {dir} at {rs}",
 ]
+# one depth or altitude said for a list of legs
+SHARED_Z = [", all {z}", " all {z}", ", each {z}", ", every leg {z}", " the whole way {z}", ", {z} throughout",
+            ", all of them {z}", " {z} for all legs", ", {z} the whole time", ", keeping {z}"]
+# elliptical ripples: the first circle said in full, the others by their radius only
+RIPPLE_FIRST = ["circle {dir} at {r} radius", "circle {dir} at a radius of {r}", "loiter {dir} at {r}",
+                "orbit {dir} with a radius of {r}", "do a {dir} circle at {r}", "circle {dir} with radius {r}"]
+RIPPLE_AGAIN = [", then at {r}", " then at {r}", ", then {r}", " and then at {r}", ", and at {r}", ", then again at {r}"]
+RIPPLE_EACH = ["", "", " once each", " one turn each", ", each once", ", one loop each"]
