@@ -122,9 +122,10 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.steps is not None and args.steps < 1:
         print("w2w train: --steps must be at least 1", file=sys.stderr)
         return 2
-    cfg = TrainConfig(examples=args.examples, minutes=args.minutes, steps=args.steps, seed=args.seed, d_model=args.d_model,
-                      d_ff=args.d_ff, layers=args.layers, heads=args.heads, batch_size=args.batch_size,
-                      threads=args.threads, lr=args.lr, warmup_steps=args.warmup_steps, init_from=args.init)
+    cfg = TrainConfig(examples=args.examples, minutes=args.minutes, steps=args.steps, seed=args.seed,
+                      d_model=args.d_model, d_ff=args.d_ff, layers=args.layers, heads=args.heads,
+                      batch_size=args.batch_size, threads=args.threads, lr=args.lr, warmup_steps=args.warmup_steps,
+                      init_from=args.init)
     train(cfg, Path(args.out) if args.out else DEFAULT_CHECKPOINT)
     return 0
 
@@ -393,7 +394,7 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p = sub.add_parser("train", help="train the translator from scratch (seeded)")
     p.add_argument("--minutes", type=float, default=d.minutes, help="training time budget")
     p.add_argument("--steps", type=int, default=None,
-                   help="a step budget instead of --minutes, the same on any machine (the shipped run took 8681)")
+                   help="a step budget instead of --minutes, the same on any machine (the shipped steps: 8681, 4607)")
     p.add_argument("--examples", type=int, default=d.examples, help="generated training pairs")
     p.add_argument("--seed", type=int, default=d.seed)
     p.add_argument("--d-model", type=int, default=d.d_model)
