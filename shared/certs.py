@@ -22,12 +22,12 @@ from pathlib import Path
 
 IDENTITIES = ("router", "shore-router", "planner", "ui", "asr", "recorder", "translator", "launcher")
 ROUTERS = ("router", "shore-router")
+VALID_DAYS = 825  # the longest lifetime clients commonly accept for a leaf certificate
 
 
 def peer_routers(identity: str) -> list[str]:
     """The router identities at the other end of a router's links (vessel ↔ shore)."""
     return [r for r in ROUTERS if r != identity]
-VALID_DAYS = 825  # the longest lifetime clients commonly accept for a leaf certificate
 
 
 class CertError(Exception):

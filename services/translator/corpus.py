@@ -208,13 +208,15 @@ class _Generator:
         tpl = self.rng.choice(P.DEPTH_CLAUSE if mode == "d" else P.ALTITUDE_CLAUSE)
         return {"z_mode": mode, "z_m": value}, tpl.format(zv=spoken)
 
+    def maybe_z(self, say: _Say, p_z: float) -> tuple[dict, str]:
+        """A depth or altitude clause with probability ``p_z``, else none ("")."""
+        return self.z_clause(say) if self.rng.random() < p_z else ({}, "")
+
     def _with_z(self, say: _Say, text: str, p_z: float) -> tuple[dict, str]:
-        if self.rng.random() >= p_z:
-            return {}, text
-        z, clause = self.z_clause(say)
+        z, clause = self.maybe_z(say, p_z)
         # After the command, never before it: in speech without punctuation a clause in front
         # could belong to the command before just as well.
-        return z, f"{text} {clause}"
+        return z, f"{text} {clause}" if clause else text
 
     def move(self, say: _Say, bearing_word: str | None = None, p_z: float = 0.2) -> tuple[Move, dict, str]:
         r = self.rng
@@ -239,13 +241,13 @@ class _Generator:
             extra["speed_mps"] = speed
             meta["speed_given"] = True
             speed_text = r.choice(P.SPEED_CLAUSE).format(s=s)
-        z, z_text = self._with_z(say, "", p_z)
+        z, z_text = self.maybe_z(say, p_z)
         if r.random() < 0.5:
             text = " ".join(x for x in (r.choice(templates).format(b=spelled, d=d).replace("due due", "due"),
-                                        speed_text, z_text.strip()) if x)
+                                        speed_text, z_text) if x)
         else:
             text = self.compose(say, r.choice(P.MOVE_VERB), [heading.format(b=spelled),
-                                r.choice(P.MOVE_DISTANCE_ATTR).format(d=d), speed_text, z_text.strip()])
+                                r.choice(P.MOVE_DISTANCE_ATTR).format(d=d), speed_text, z_text])
         return Move(bearing_deg=b_val, distance_m=dist, **extra, **z), meta, text
 
     def compass_words(self, say: _Say, word: str) -> str:
@@ -261,12 +263,11 @@ class _Generator:
         r = self.rng
         same = self.length(say, 10, 500) if r.random() < 0.4 else None
         legs = [(w, *(same or self.length(say, 10, 500))) for w in words]
-        said = [r.choice(["{b} {d}", "{b} {d}", "{d} {b}", "{b} for {d}"]).format(b=self.compass_words(say, w), d=d)
-                for w, _, d in legs]
-        joins = P.CONNECT_SPOKEN[:4] if say.spoken else [", ", ", ", " then ", ", then "]
-        text = r.choice(P.MOVE_VERB[:8]) + " " + said[0]
+        said = [r.choice(P.LEG_IN_LIST).format(b=self.compass_words(say, w), d=d) for w, _, d in legs]
+        joins = P.LEG_JOIN_SPOKEN if say.spoken else P.LEG_JOIN_TYPED
+        text = r.choice(P.LEG_LIST_VERB) + " " + said[0]
         for i, leg in enumerate(said[1:], 1):
-            text += (r.choice([" and ", ", and ", " and then "]) if i == len(said) - 1 else r.choice(joins)) + leg
+            text += (r.choice(P.LEG_JOIN_LAST) if i == len(said) - 1 else r.choice(joins)) + leg
         z: dict = {}
         if r.random() < 0.5:
             z, clause = self.z_clause(say)
@@ -298,10 +299,10 @@ class _Generator:
             text = r.choice(P.TRACK).format(side=side, sp=sp, ext=ext)
             z, text = self._with_z(say, text, 0.15)
         else:
-            z, z_text = self._with_z(say, "", 0.15)
+            z, z_text = self.maybe_z(say, 0.15)
             text = self.compose(say, r.choice(P.TRACK_VERB), [
                 r.choice(P.TRACK_SIDE_ATTR).format(side=side), r.choice(P.TRACK_SPACING_ATTR).format(sp=sp),
-                r.choice(P.TRACK_EXTENT_ATTR).format(ext=ext), z_text.strip()])
+                r.choice(P.TRACK_EXTENT_ATTR).format(ext=ext), z_text])
         return Track(side=side, spacing_m=spacing, extent_m=extent, **z), {}, text
 
     def adjust(self, say: _Say) -> tuple[Adjust, dict, str]:
@@ -360,9 +361,9 @@ class _Generator:
             verb, turns_text = r.choice(P.CIRCLE_COUNTED).format(k=say.number(turns)), ""
         else:
             turns_text = r.choice(P.TURNS_ATTR).format(n=say.number(turns))
-        z, z_text = self._with_z(say, "", 0.3)
+        z, z_text = self.maybe_z(say, 0.3)
         radius_text = r.choice(P.SPIRAL_RADIUS_ATTR if spiral else P.CIRCLE_RADIUS_ATTR).format(r=rtext)
-        text = self.compose(say, verb, [dir_text, turns_text, radius_text, z_text.strip()])
+        text = self.compose(say, verb, [dir_text, turns_text, radius_text, z_text])
         cls = Spiral if spiral else Circle
         return cls(turns=turns, radius_m=radius, direction=direction, **z), meta, text
 

@@ -221,6 +221,12 @@ RIPPLE_DISTRIBUTIVE_MORE = [
     "make concentric circles {dir} of {rs}", "do {k} concentric {dir} circles of radius {rs}",
     "circle {dir} with radii {rs}", "{k} circles {dir} at {rs} radius", "ripple {dir} at {rs}",
 ]
+# a list of legs under one verb ("move north 120 m, east 120 m and west 120 m")
+LEG_LIST_VERB = ["move", "go", "head", "travel", "proceed", "transit", "drive", "run"]
+LEG_IN_LIST = ["{b} {d}", "{b} {d}", "{d} {b}", "{b} for {d}"]
+LEG_JOIN_TYPED = [", ", ", ", " then ", ", then "]
+LEG_JOIN_SPOKEN = [" then ", " and ", " and then ", " "]
+LEG_JOIN_LAST = [" and ", ", and ", " and then "]
 # one depth or altitude said for a list of legs
 SHARED_Z = [", all {z}", " all {z}", ", each {z}", ", every leg {z}", " the whole way {z}", ", {z} throughout",
             ", all of them {z}", " {z} for all legs", ", {z} the whole time", ", keeping {z}"]
