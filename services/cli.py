@@ -8,7 +8,7 @@ import os
 import sys
 from pathlib import Path
 
-from shared.language import W2WError
+from shared.language import W2WError, print_command
 
 
 def _write(text: str, output: str | None) -> None:
@@ -79,7 +79,9 @@ def cmd_translate(args: argparse.Namespace) -> int:
     if args.jsonl:
         for case in _read_jsonl(args.jsonl):
             try:
-                out = {"id": case.get("id"), "tokens": translator.translate(case["text"]).tokens}
+                t = translator.translate(case["text"])
+                out = {"id": case.get("id"), "tokens": t.tokens,
+                       "uncertain": [{"index": d.index, "reason": d.reason} for d in t.uncertain]}
             except TranslationError as exc:
                 out = {"id": case.get("id"), "error": str(exc)}
             print(json.dumps(out), flush=True)
@@ -87,6 +89,9 @@ def cmd_translate(args: argparse.Namespace) -> int:
     text = args.text if args.text is not None else sys.stdin.read()
     result = translator.translate(text)
     print(result.tokens)
+    for d in result.uncertain:
+        print(f"uncertain: command {d.index} {print_command(result.mission.commands[d.index])}: {d.reason}",
+              file=sys.stderr)
     if args.confidence:
         from services.translator.translate import describe_confidence
 
@@ -105,7 +110,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
         if "expect" not in case or "kind" not in case or "style" not in case:
             raise W2WError(f"{args.file}: case {case.get('id')!r} lacks 'kind', 'style' or 'expect'")
         try:
-            report.add(case, translator.translate(case["text"]).tokens, None)
+            t = translator.translate(case["text"])
+            report.add(case, t.tokens, None, [d.index for d in t.uncertain])
         except TranslationError as exc:
             report.add(case, None, str(exc))
     print(report.table())

@@ -30,7 +30,8 @@ class ScriptedBackend:
 
 
 def translate(*hyps, text=TEXT):
-    return Translator(backend=ScriptedBackend(*hyps)).translate(text)
+    """The model's reading alone (the rule reader is tested with the combination, below)."""
+    return Translator(backend=ScriptedBackend(*hyps), rules=False).translate(text)
 
 
 def test_best_valid_hypothesis():

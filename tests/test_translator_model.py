@@ -35,12 +35,33 @@ def run(translator, cases):
     report, outputs = Report(), []
     for case in cases:
         try:
-            tokens, error = translator.translate(case["text"]).tokens, None
+            t = translator.translate(case["text"])
+            tokens, error, uncertain = t.tokens, None, [d.index for d in t.uncertain]
         except TranslationError as exc:
-            tokens, error = None, str(exc)
-        report.add(case, tokens, error)
+            tokens, error, uncertain = None, str(exc), []
+        report.add(case, tokens, error, uncertain)
         outputs.append(tokens)
     return report, outputs
+
+
+# Written independently of the generator, by helpers who saw only the language contract and the
+# case format (README: "The translator's figures"). Set A guided the normaliser and the rule
+# reader; set B was written the same way and is only measured. Frozen: never edited to fit.
+INDEPENDENT_A = Path(__file__).with_name("data") / "independent_a.jsonl"
+INDEPENDENT_B = Path(__file__).with_name("data") / "independent_b.jsonl"
+
+
+@pytest.mark.parametrize("path, floor", [(INDEPENDENT_A, 0.85), (INDEPENDENT_B, 0.75)])
+def test_independent_sets(fast, path, floor):
+    """Floors a little under what is measured today (see the README), so a regression fails; every
+    reject refused; a wrong mission with no command marked uncertain at most 2 in 100."""
+    cases = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    report, _ = run(fast, cases)
+    print(report.table())
+    assert sum(report.correct.values()) / len(cases) >= floor, report.failures[:5]
+    assert report.correct["reject"] == report.total["reject"], [f for f in report.failures if not f["expect"]]
+    assert sum(report.silent.values()) <= 0.02 * len(cases), [f for f in report.failures if not f["uncertain"]]
+    assert report.invalid_outputs == 0
 
 
 @pytest.mark.skipif(not DEV.exists(), reason=f"{DEV} is not here")
@@ -72,8 +93,9 @@ def test_hand_written_session_cases(fast):
 
 
 def test_generated_held_out_set(fast):
+    """The model alone has learnt the generator's language (the rule reader is not asked)."""
     cases = [to_case(ex, f"h{i}") for i, ex in enumerate(generate(150, seed=424242))]
-    report, _ = run(fast, cases)
+    report, _ = run(Translator(backend=fast.backend, rules=False), cases)
     print(report.table())
     total = sum(report.total.values())
     assert sum(report.correct.values()) / total >= 0.95, report.failures[:5]

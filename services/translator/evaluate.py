@@ -27,7 +27,7 @@ def _close(a, b, field_name: str) -> bool:
     return abs(a - b) <= max(0.011, 0.006 * abs(b))
 
 
-def _without_redundant_z(m: Mission) -> list[dict]:
+def comparable_commands(m: Mission) -> list[dict]:
     """Commands as dicts, with z that repeats the z in force replaced by no change."""
     z = ("d", 0.0)
     out = []
@@ -49,7 +49,7 @@ def commands_equal(a: dict, b: dict) -> bool:
 
 
 def missions_match(pred: Mission, expected: Mission) -> bool:
-    p, e = _without_redundant_z(pred), _without_redundant_z(expected)
+    p, e = comparable_commands(pred), comparable_commands(expected)
     return len(p) == len(e) and all(commands_equal(x, y) for x, y in zip(p, e))
 
 
@@ -62,8 +62,11 @@ class Report:
     hyps: list[str] = field(default_factory=list)
     refs: list[str] = field(default_factory=list)
     failures: list[dict] = field(default_factory=list)
+    wrong: Counter = field(default_factory=Counter)  # a mission came back that is not an answer
+    silent: Counter = field(default_factory=Counter)  # ... with no command marked uncertain
+    flagged_right: int = 0  # right missions with a command marked uncertain (operator's extra work)
 
-    def add(self, case: dict, tokens: str | None, error: str | None) -> None:
+    def add(self, case: dict, tokens: str | None, error: str | None, uncertain: list | None = None) -> None:
         group = "reject" if case["kind"] == "reject" else case["style"]
         self.total[group] += 1
         expects = [parse_mission(e) for e in case["expect"]]
@@ -88,12 +91,16 @@ class Report:
             self.refs.append(case["expect"][0])
         if ok:
             self.correct[group] += 1
+            self.flagged_right += bool(tokens is not None and uncertain)
         else:
+            if tokens is not None:
+                self.wrong[group] += 1
+                self.silent[group] += not uncertain
             self.failures.append({"id": case.get("id"), "text": case["text"], "got": tokens or f"error: {error}",
-                                  "expect": case["expect"]})
+                                  "expect": case["expect"], "uncertain": uncertain or []})
 
     def _command_classes(self, pred: Mission, exp: Mission) -> None:
-        p, e = _without_redundant_z(pred), _without_redundant_z(exp)
+        p, e = comparable_commands(pred), comparable_commands(exp)
         sm = difflib.SequenceMatcher(a=[c["kind"] for c in e], b=[c["kind"] for c in p], autojunk=False)
         for op, i1, i2, j1, j2 in sm.get_opcodes():
             if op == "equal":
@@ -117,12 +124,16 @@ class Report:
         return sacrebleu.corpus_bleu(self.hyps, [self.refs]).score / 100
 
     def table(self) -> str:
-        lines = ["group     cases  exact", "-------- ------ ------"]
-        for g in ("typed", "spoken", "reject"):
+        lines = ["group      cases  exact  wrong  silent", "---------- ----- ------ ------ -------"]
+        known = ("typed", "spoken", "shorthand", "narrative", "list", "reject")
+        for g in [*known, *sorted(set(self.total) - set(known))]:
             if self.total[g]:
-                lines.append(f"{g:<8} {self.total[g]:>6} {100 * self.correct[g] / self.total[g]:5.1f}%")
+                lines.append(f"{g:<10} {self.total[g]:>5} {100 * self.correct[g] / self.total[g]:5.1f}% "
+                             f"{self.wrong[g]:>6} {self.silent[g]:>7}")
         n, c = sum(self.total.values()), sum(self.correct.values())
-        lines.append(f"{'all':<8} {n:>6} {100 * c / max(1, n):5.1f}%")
+        lines.append(f"{'all':<10} {n:>5} {100 * c / max(1, n):5.1f}% {sum(self.wrong.values()):>6} "
+                     f"{sum(self.silent.values()):>7}")
+        lines.append(f"right missions with a command marked uncertain: {self.flagged_right}")
         lines += ["", "command  total correct erroneous missed hallucinated", "------- ------ ------- --------- ------ ------------"]
         for kind in ("S", "E", "Mv", "Tr", "Az", "Cr", "Sp"):
             s = self.per_command.get(kind)

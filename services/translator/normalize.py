@@ -131,7 +131,8 @@ def _component_value(m: re.Match, p: str) -> float:
         if float(minutes) >= 60 or (seconds is not None and float(seconds) >= 60):
             raise CoordinateError(f"minutes or seconds of 60 or more in {m.group(0).strip()!r}")
         d += float(minutes) / 60 + (float(seconds) / 3600 if seconds is not None else 0)
-    hem = m.groupdict().get(f"{p}h1") or m.groupdict().get(f"{p}h2")
+    # with a letter on both sides ("S 44.61N"), the one before is a command letter (S for start)
+    hem = m.groupdict().get(f"{p}h2") or m.groupdict().get(f"{p}h1")
     negative = bool(m.groupdict().get(f"{p}neg")) or (hem is not None and hem[0] in "sw")
     return round(-d if negative else d, 7)
 
@@ -149,17 +150,101 @@ class Normalized:
     coords: list[tuple[float, float]] = field(default_factory=list)
     slots: list[str] = field(default_factory=list)  # the word behind each <wK>
     units: list[str] = field(default_factory=list)  # each number's unit as the model sees it ("" if none)
+    # for the rule reader: the punctuation that stood before each word ("" where none; the model never sees it)
+    breaks: list[str] = field(default_factory=list)
 
     @property
     def text(self) -> str:
         return " ".join(self.words)
 
 
+# A step marker at the start of a line ("Step 4:", "3)", "2.", "- ", "* ", "•"): its number is
+# not a value. "2. Move" is a step; "2.5 m" is not (a digit follows the point).
+_STEP_MARK = re.compile(r"^\s*(?:(?:step|item|leg|phase|wp)\s*#?\d+\s*[:.)/\-]?|#\s*\d+\s*[:.)/\-]?"
+                        r"|\(?\d+\s*(?:[:.)/](?!\d)|-(?=\s))|[-*•·>]+)\s*", re.IGNORECASE)
+# Control-room shorthand, as a watch officer writes it, to the words the readers know. Applied to
+# whole words after lower-casing; "sp" and "r" depend on what follows, so they are handled apart.
+_SHORTHAND = {
+    "st": "start at", "strt": "start at", "stt": "start at", "beg": "begin at", "fin": "end at",
+    "fnsh": "end at", "fini": "end at", "rcv": "recover at", "recov": "recover at",
+    "hdg": "heading", "brg": "bearing", "crs": "course", "az": "bearing", "dpt": "depth", "dpth": "depth",
+    "dep": "depth", "alt": "altitude", "spd": "speed", "ext": "extent", "rad": "radius", "dia": "diameter",
+    "diam": "diameter", "lm": "lawnmower", "circ": "circle", "orb": "orbit", "spir": "spiral",
+    "trk": "track", "mv": "move", "lt": "left", "rt": "right", "stbd": "right", "port": "left",
+    "starboard": "right", "ea": "each",
+    "mtr": "m", "mtrs": "m", "kt": "kn", "kts": "kn", "knt": "kn", "knts": "kn",
+}
+_SHORTHAND_RE = re.compile(r"\b(" + "|".join(sorted(map(re.escape, _SHORTHAND), key=len, reverse=True)) + r")\b\.?")
+
+
+def _structure(text: str) -> str:
+    """One command per line, numbered or bulleted: the markers go, the line ends stay as breaks."""
+    lines = [_STEP_MARK.sub("", line) for line in re.split(r"[\r\n|]+", text)]
+    return " ; ".join(line.strip() for line in lines if line.strip())
+
+
+def _shorthand(t: str) -> str:
+    t = re.sub(r"(?<=\d)(?=[a-z°])", " ", t)  # units glued to numbers: 900ft, 2.5kts, 20m
+    t = re.sub(r"\b(ext|rad|dpt|dpth|dep|alt|hdg|brg|crs|spd|dia|diam|depth|radius|heading|bearing|course|x)(?=\d)",
+               r"\1 ", t)  # and labels glued to them: ext120, hdg300
+    t = re.sub(r"\b(sp|r)\s*(?=\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)
+    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow)\s+(l|r)\b",
+               lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
+    t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
+    t = t.replace("@", " at ")
+    t = re.sub(r"(?<=\d)\s*/\s*(?=\d)", " , ", t)  # r10/20/30: a list, not two commands
+    t = re.sub(r"\b(\d+)\s*x\b(?!\s*\d)", r" \1 times ", t)  # 3x (but not "100 x 200 m")
+    # S and E as command letters right before a position that carries its own hemispheres
+    t = re.sub(r"(?<![\w.])([se])\s*[:=]?\s*(?=-?\d+(?:\.\d+)?\s*°?\s*[ns]\b)",
+               lambda m: " start at " if m.group(1) == "s" else " end at ", t)
+    return t
+
+
+_TENS = "twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety"
+_UNITS_WORDS = "one|two|three|four|five|six|seven|eight|nine"
+_TEENS = "ten|eleven|twelve|thirteen|fourteen|fifteen|sixteen|seventeen|eighteen|nineteen"
+_WORD_VALUE = {w: i for i, w in enumerate(["zero", *_UNITS_WORDS.split("|")])}
+_WORD_VALUE.update({w: 10 + i for i, w in enumerate(_TEENS.split("|"))})
+_WORD_VALUE.update({w: 20 + 10 * i for i, w in enumerate(_TENS.split("|"))})
+
+
+def _spoken_hundreds(t: str) -> str:
+    """ "one twenty" is 120, "three fifty" 350, "one thirty four" 134, as people say headings,
+    distances and longitudes; text2num reads them as two numbers. "a hundred" is 100."""
+    def repl(m: re.Match) -> str:
+        value = 100 * _WORD_VALUE[m.group(1)] + _WORD_VALUE[m.group(2)] + (_WORD_VALUE[m.group(3)] if m.group(3) else 0)
+        return str(value)
+
+    t = re.sub(rf"(?<!point )\b({_UNITS_WORDS}) ({_TENS}|{_TEENS})(?: ({_UNITS_WORDS}))?\b(?! (?:hundred|thousand))",
+               lambda m: repl(m) if not (m.group(3) and m.group(2) in _TEENS.split("|")) else m.group(0), t)
+    return re.sub(r"\ba (hundred|thousand)\b", r"one \1", t)
+
+
+def _diameters(t: str) -> str:
+    """A diameter is twice the radius the language takes: "a 40 m diameter circle" is radius 20."""
+    def half(v: str) -> str:
+        x = float(v) / 2
+        return f"{x:g}" if x == round(x, 6) else f"{x:.6f}".rstrip("0")
+
+    # "diameters 20 m, 40 m and 60 m": every number of the list
+    t = re.sub(r"\bdiameters\b\s*(?:of\s*)?((?:\d+(?:\.\d+)?(?:\s*[a-z]{1,6})?\s*(?:,|and|or)?\s*)+)",
+               lambda m: "radii " + re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)", lambda x: half(x.group(1)), m.group(1)), t)
+    t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(\s*(?:m|meters?|metres?|ft|feet|foot|yd|yards?|km)?\s*)(?:-\s*)?diameter\b",
+               lambda m: f"{half(m.group(1))}{m.group(2)} radius", t)
+    return re.sub(r"\bdiameter\b\s*(?:of|is|:|=)?\s*(?:about |approximately |roughly )?(\d+(?:\.\d+)?)",
+                  lambda m: f"radius {half(m.group(1))}", t)
+
+
 def _prepare(text: str) -> str:
     t = unicodedata.normalize("NFKC", text)
     t = t.translate(str.maketrans({"’": "'", "‘": "'", "′": "'", "″": '"', "“": '"', "”": '"',
                                    "º": "°", "˚": "°", "–": "-", "—": "-", "−": "-"}))
+    t = _structure(t)
     t = t.lower()
+    t = re.sub(r"->|=>|→|\|", " ; ", t)
+    t = re.sub(r"\bm\s*/\s*s(?:ec)?\b", " mps ", t)
+    t = re.sub(r"\bkm\s*/\s*h(?:r)?\b", " kph ", t)
+    t = _shorthand(t)
     t = re.sub(r"(?<=[a-z])'(?=[a-z])", "", t)  # "let's" -> "lets": a lone "s" would read as south
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)
     t = re.sub(r"(?<=\d)-(?=[a-z])", " ", t)
@@ -174,16 +259,23 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bseconds?\b", "sec", t)
     t = re.sub(r"\s+", " ", t).strip()
     t = _join_digit_runs(t)
+    t = _spoken_hundreds(t)
     # "twenty forty and one hundred" is a list, but text2num would read "forty and one hundred" as 4100.
     t = re.sub(rf"\b({_SMALL_NUMBER_WORDS}) and (?=(?:a|one|two|three|four|five|six|seven|eight|nine) (?:hundred|thousand)\b)",
                r"\1 , and ", t)
+    # "quick one", "this one": a pronoun, not a number
+    t = re.sub(r"\b(quick|this|that|the|which|each|every|last|first|next|another) one\b", r"\1 it", t)
     t = alpha2digit(t, "en", threshold=0)
     # "at point five meters per second": a decimal with its zero left out
     t = re.sub(r"\b(at|of|to|is|by|and|for|about|only) point (\d+)\b(?![.\d])", r"\1 0.\2", t)
     t = re.sub(r"\b(?:minus|negative)\s+(?=\d)", "-", t)
+    t = re.sub(r"\b\d+(?:st|nd|rd|th)\b", " ", t)  # ordinals ("first", "2nd leg") are not values
     t = re.sub(r"\b(\d+) and a half\b", r"\1.5", t)
     t = re.sub(r"\b(?:a |one )?half an? (?=[a-z])", "0.5 ", t)
-    return t
+    # "134 point 5", "38 point 7 9 6 9": the integer part came from a spoken hundreds form
+    t = re.sub(r"\b(\d+) point ((?:\d )*\d)\b", lambda m: m.group(1) + "." + m.group(2).replace(" ", ""), t)
+    t = re.sub(r"\bpoint ((?:\d )*\d)\b", lambda m: "0." + m.group(1).replace(" ", ""), t)
+    return _diameters(t)
 
 
 def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
@@ -222,6 +314,27 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
     return re.sub(r"\x00(\d+)\x00", renumber, t)
 
 
+_LIST_UNIT = re.compile(
+    rf"(?P<lead>\b[a-z]+\s+)?(?P<items>(?:{_NUM}(?:\s*,\s*(?:and\s+|or\s+)?|\s+(?:and|or)\s+))+){_NUM}\s*(?P<unit>{_UNIT_RE})(?![a-z])")
+_LIST_LEADS = {"radii", "radiuses", "spacings", "depths", "altitudes", "distances", "of", "at", "legs", "lengths",
+               "both", "bearings", "headings", "courses", "are", "be", "between"}
+
+
+def _list_units(t: str) -> str:
+    """ "radii of 10, 20 and 30 ft": the unit said once belongs to every number of the list, which is
+    a list when it has three numbers or more, or follows a word that announces one ("radii of 10 and
+    20 m", not "heading 045 and 100 m")."""
+    def repl(m: re.Match) -> str:
+        nums = re.findall(_NUM, m.group("items"))
+        if len(nums) < 2 and (m.group("lead") or "").strip() not in _LIST_LEADS:
+            return m.group(0)
+        unit = m.group("unit")
+        items = re.sub(rf"(?<![\w.])({_NUM})(?![\w.])", lambda x: f"{x.group(1)} {unit}", m.group("items"))
+        return (m.group("lead") or "") + items + m.group(0)[m.start("items") - m.start() + len(m.group("items")):]
+
+    return _LIST_UNIT.sub(repl, t)
+
+
 def _take_numbers(t: str, numbers: list[float], units: list[str]) -> str:
     def repl(m: re.Match) -> str:
         value = float(m.group("num"))
@@ -239,20 +352,27 @@ def _take_numbers(t: str, numbers: list[float], units: list[str]) -> str:
     return _NUMBER_WITH_UNIT.sub(repl, t)
 
 
-def _canonical_words(t: str) -> list[str]:
+def _canonical_words(t: str) -> tuple[list[str], list[str]]:
     # "north east" is northeast, but "north east south and west" is a list of four
     t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b(?!,? (?:and )?(?:north|south|east|west)\b)",
                r"\1\2", t)
     t = re.sub(r"\b(north|south|east|west)(?:erly|ward|wards|bound)\b", r"\1", t)
     # punctuation is kept this far only as a barrier: "100 m west, northwest 50 m" is two legs
-    words = re.findall(r"<[np]\d+>|[a-z]+|\d+|[,;.:]", t)
+    words = re.findall(r"<[np]\d+>|[a-z]+|\d+|[,;.:/()!?]", t)
     out: list[str] = []
+    breaks: list[str] = []
+    pending = ""
     i = 0
     while i < len(words):
         w = words[i]
-        if w in ",;.:":
+        if w in ",;.:/()!?":
+            # the strongest mark between two words is what the rule reader sees
+            pending = max(pending, ";" if w in ";./!?" else ",", key=(",", ";").index) if pending else (
+                ";" if w in ";./!?" else ",")
             i += 1
             continue
+        breaks.append(pending)
+        pending = ""
         # north north east -> nne, east south east -> ese
         if (w in _POINT_WORDS and i + 1 < len(words)
                 and words[i + 1] in ("northeast", "northwest", "southeast", "southwest")):
@@ -263,7 +383,7 @@ def _canonical_words(t: str) -> list[str]:
                 continue
         out.append(_ABBREV.get(w, w))
         i += 1
-    return out
+    return out, breaks
 
 
 def normalize(text: str) -> Normalized:
@@ -273,12 +393,13 @@ def normalize(text: str) -> Normalized:
     units: list[str] = []
     t = _prepare(text)
     t = _take_coordinates(t, coords)
-    t = _take_numbers(t, numbers, units)
+    t = _take_numbers(_list_units(t), numbers, units)
     slots: list[str] = []
     words = []
-    for w in _canonical_words(t):
+    canonical, breaks = _canonical_words(t)
+    for w in canonical:
         if w in SLOT_WORDS:
             slots.append(w)
             w = f"<w{len(slots) - 1}>"
         words.append(w)
-    return Normalized(words=words, numbers=numbers, coords=coords, slots=slots, units=units)
+    return Normalized(words=words, numbers=numbers, coords=coords, slots=slots, units=units, breaks=breaks)

@@ -9,6 +9,7 @@ to the best one.
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +19,8 @@ from shared.language import Mission, print_command, print_mission, validate_miss
 from .backends import Backend, load_backend
 from .compact import SYMBOLS, CompactError, decode, target_vocabulary
 from .errors import TranslationError
+from . import rules
+from .evaluate import commands_equal, comparable_commands, missions_match
 from .normalize import CoordinateError, Normalized, normalize
 from .vocab import MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS
 
@@ -30,6 +33,20 @@ NBEST = 5
 FALLBACK_MARGIN = 0.25
 
 
+# A command the model gave less than this probability (its least likely token) is marked uncertain.
+LOW_CONFIDENCE = 0.5
+# ... and one it gave at least this is one the model is sure of.
+SURE = 0.9
+
+
+@dataclass(frozen=True)
+class Doubt:
+    """A command the translator is not sure of, and why (0-based command index)."""
+
+    index: int
+    reason: str
+
+
 @dataclass
 class Translation:
     tokens: str
@@ -38,6 +55,8 @@ class Translation:
     compact: list[str]
     rank: int  # which n-best hypothesis was taken (0 = the best)
     rejected: list[str] = field(default_factory=list)  # why better-scored hypotheses were passed over
+    uncertain: list[Doubt] = field(default_factory=list)  # commands an operator must confirm
+    reader: str = "model"  # which reading was taken: "model" or "rules"
 
 
 def check_text(text: object) -> str:
@@ -117,9 +136,10 @@ def command_confidence(compact: list[str], logprobs: list[float]) -> list[float]
 
 class Translator:
     def __init__(self, backend: Backend | str = "ctranslate2", checkpoint: Path = DEFAULT_CHECKPOINT,
-                 device: str = "auto", nbest: int = NBEST) -> None:
+                 device: str = "auto", nbest: int = NBEST, rules: bool = True) -> None:
         self.backend = load_backend(backend, checkpoint, device) if isinstance(backend, str) else backend
         self.nbest = nbest
+        self.rules = rules  # compare with the rule reading (off: the model alone, as in the paper)
 
     def _banned(self, norm: Normalized) -> list[str]:
         """Placeholders beyond the numbers, positions and direction words the text holds: they
@@ -130,7 +150,61 @@ class Translator:
         return [t for t in self.backend.vocabulary if t in _TARGETS and t not in allowed]
 
     def translate(self, text: object) -> Translation:
+        """Both readings of the text, compared: where they agree the mission is taken as it is;
+        where they differ, the rule reading is taken (it wins on text unlike the generator's,
+        measured on the independent sets) and every command that differs is marked uncertain, as
+        is any command either reading doubts. Refused only when neither reading is a mission."""
         norm = prepare(text)
+        try:
+            model = self.read_model(norm)
+        except TranslationError as exc:
+            model, model_error = None, str(exc)
+        if not self.rules:
+            if model is None:
+                raise TranslationError(model_error)
+            model.uncertain = _low_confidence(model)
+            return model
+        try:
+            reading = rules.read(norm)
+        except TranslationError as exc:
+            reading, rules_error = None, str(exc)
+        if reading is not None:
+            errors = [i for i in validate_mission(reading.mission) if i.level == "error"]
+            if errors:
+                if model is None or any(e.code.startswith("RANGE_") for e in errors):
+                    # the operator said these values: no other reading may stand in for them
+                    raise TranslationError(f"no valid mission in this text: {errors[0].message}")
+                reading, rules_error = None, errors[0].message
+        if model is None and reading is None:
+            raise TranslationError(model_error)
+        if reading is None:
+            model.uncertain = _merge_doubts(_low_confidence(model),
+                                            [Doubt(i, f"only the model found this reading ({rules_error})")
+                                             for i in range(1, len(model.mission.commands) - 1)])
+            return model
+        doubts = [Doubt(i, why) for i, why in sorted(reading.doubts.items())]
+        if model is None:
+            doubts = _merge_doubts(doubts, [Doubt(i, "the model found no reading of this text")
+                                            for i in range(1, len(reading.mission.commands) - 1)])
+            return Translation(tokens=print_mission(reading.mission), mission=reading.mission, confidence=[],
+                               compact=[], rank=-1, rejected=[model_error], uncertain=doubts, reader="rules")
+        if missions_match(reading.mission, model.mission):
+            model.uncertain = _merge_doubts(doubts, _low_confidence(model))
+            return model
+        # They differ. A rule reading with no doubt of its own is right far more often than the model
+        # on text unlike the generator's; one that had to guess loses to a model that is sure.
+        if reading.doubts and min(model.confidence, default=0) >= SURE:
+            model.uncertain = _merge_doubts(_differences(model.mission, reading.mission, "the rule reader"),
+                                            _low_confidence(model))
+            return model
+        doubts = _merge_doubts(doubts, _differences(reading.mission, model.mission, "the model"))
+        return Translation(tokens=print_mission(reading.mission), mission=reading.mission, confidence=[],
+                           compact=model.compact, rank=model.rank, rejected=model.rejected, uncertain=doubts,
+                           reader="rules")
+
+    def read_model(self, norm: Normalized) -> Translation:
+        """The model's reading: the best n-best hypothesis that decodes, accounts for the text and
+        validates (see the module doc)."""
         max_len = min(512, 8 + 3 * len(norm.words))
         hyps = self.backend.nbest(norm.words, self.nbest, max_len, self._banned(norm))
         rejected: list[str] = []
@@ -159,6 +233,39 @@ class Translator:
                                compact=hyp.tokens, rank=rank, rejected=rejected)
         reason = rejected[0].split(": ", 1)[1] if rejected else "the model produced no output"
         raise TranslationError(f"no valid mission in this text: {reason}")
+
+
+def _low_confidence(t: Translation) -> list[Doubt]:
+    return [Doubt(i, f"the model is unsure ({c:.0%})") for i, c in enumerate(t.confidence) if c < LOW_CONFIDENCE]
+
+
+def _merge_doubts(a: list[Doubt], b: list[Doubt]) -> list[Doubt]:
+    """One doubt per command, reasons joined, in command order."""
+    by: dict[int, list[str]] = {}
+    for d in [*a, *b]:
+        by.setdefault(d.index, [])
+        if d.reason not in by[d.index]:
+            by[d.index].append(d.reason)
+    return [Doubt(i, "; ".join(r)) for i, r in sorted(by.items())]
+
+
+def _differences(taken: Mission, other: Mission, who: str) -> list[Doubt]:
+    """The commands of ``taken`` that ``other`` reads differently, aligned command by command."""
+    a, b = comparable_commands(taken), comparable_commands(other)
+    sm = difflib.SequenceMatcher(a=[c["kind"] for c in a], b=[c["kind"] for c in b], autojunk=False)
+    out = []
+    for op, i1, i2, j1, j2 in sm.get_opcodes():
+        theirs = " ".join(print_command(c) for c in other.commands[j1:j2])
+        if op == "equal":
+            out += [Doubt(k, f"{who} reads it as {print_command(other.commands[j1 + k - i1])}")
+                    for k in range(i1, i2) if not commands_equal(a[k], b[j1 + k - i1])]
+        elif op == "replace":
+            out += [Doubt(k, f"{who} reads {theirs} here") for k in range(i1, i2)]
+        elif op == "delete":
+            out += [Doubt(k, f"{who} does not read this command") for k in range(i1, i2)]
+        else:  # the model reads a command more, between two of ours: both neighbours are in doubt
+            out += [Doubt(k, f"{who} reads {theirs} next to it") for k in {max(0, i1 - 1), min(i1, len(a) - 1)}]
+    return out
 
 
 def describe_confidence(t: Translation) -> list[str]:

@@ -1,0 +1,702 @@
+"""A second, rule-based reading of the normalised text.
+
+The model reads missions the way the generator says them; operators say them in ways nobody
+here wrote down. This reader knows no sentences, only the language's pieces: which words head a
+command (circle, spiral, lawnmower, dive …), which words give a number its role (radius,
+spacing, "off the bottom" …), where a command ends (a full stop, a line, "then", a second
+compass point) and how lists and distributive words share values ("radii of 10, 20 and 30 m,
+once each"). It works on the normaliser's output, so units, coordinates and spoken numbers are
+already settled.
+
+Its reading is compared with the model's: where they agree the translation is trusted; where
+they differ, the commands that differ are marked uncertain (see ``translate.py``). Each reading
+also carries its own doubts: a default it had to assume, or a number whose role it guessed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from shared.language import Adjust, Circle, End, Mission, Move, Spiral, Start, Track
+
+from .errors import TranslationError
+from .normalize import COMPASS_DEG, Normalized
+
+# words that head a command of one kind
+HEADS = {
+    "Cr": {"ripple", "ripples", "circle", "circles", "circling", "circled", "orbit", "orbits", "orbiting", "orbited", "loiter", "loiters",
+           "loitering", "loop", "loops", "looping", "ring", "rings", "circuit", "circuits", "pirouette"},
+    "Sp": {"spiral", "spirals", "spiraling", "spiralling", "spiraled", "helix", "corkscrew", "coil"},
+    "Tr": {"track", "tracks", "tracking", "lawnmower", "lawnmowers", "lawn", "mow", "mowing", "boustrophedon",
+           "raster", "bous", "boustro", "tracklines", "transects", "transect", "zigzag", "zig", "ladder", "grid", "swath", "swaths",
+           "lanes", "lines", "sweep", "sweeps", "passes", "mower", "survey", "serpentine", "racetrack"},
+    "Az": {"dive", "dives", "diving", "descend", "descends", "descending", "submerge", "submerges", "sink", "ascend",
+           "ascends", "ascending", "climb", "climbs", "climbing", "rise", "rises", "rising", "adjust", "adjusts",
+           "surface", "drop", "dropping", "settle", "level"},
+}
+KIND_OF_HEAD = {w: k for k, ws in HEADS.items() for w in ws}
+# verbs of going: they start a command whose kind its values decide (a move, or "go down to 5 m")
+MOVE_VERBS = {"move", "moves", "moving", "go", "goes", "going", "head", "heads", "transit", "transits", "transiting",
+              "proceed", "proceeds", "proceeding", "travel", "travels", "traveling", "travelling", "cruise", "cruising",
+              "steer", "steers", "drive", "drives", "driving", "run", "runs", "navigate", "continue", "continues",
+              "swim", "fly", "sail", "advance", "push", "traverse", "motor", "steam", "leg", "legs", "come",
+              "shift", "translate", "jog", "step", "press", "carry", "cross", "follow", "nudge", "hop", "dash",
+              "drift", "glide", "creep", "mv", "reposition", "relocate", "displace"}
+STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subsequently", "followed", "later",
+                 "thereafter", "lastly"}
+REPEAT_WORDS = {"repeat", "again", "redo", "another"}
+# a shape said before its legs: its speed, depth and side length belong to the legs that follow
+POLYGONS = {"square", "rectangle", "triangle", "diamond", "pentagon", "hexagon", "heptagon", "octagon", "polygon",
+            "box", "trapezoid", "parallelogram", "rhombus", "star", "zigzag_legs"}
+DISTRIBUTIVE = {"each", "all", "both", "every", "throughout", "apiece", "them", "alike"}
+RETURN_WORDS = {"return", "returning", "returns", "back", "home", "started", "began", "launched", "origin"}
+
+# role cues: a word near a number that says what the number is
+CUES = {
+    "radius": {"radius", "radii", "radiuses", "wide"},
+    "spacing": {"spacing", "spaced", "apart", "separation", "separated", "interval", "intervals", "offset",
+                "offsets", "stepover", "stepping", "pitch", "between"},
+    "extent": {"extent", "covering", "cover", "covers", "total", "across", "width", "span", "spanning",
+               "overall", "swath", "coverage", "area", "long", "length", "over"},
+    "depth": {"depth", "deep", "below", "beneath", "under", "underwater", "down", "submerged", "subsurface",
+              "deeper", "shallower"},
+    "alt": {"altitude", "above", "off", "bottom", "seabed", "seafloor", "floor", "bed", "height", "clearance",
+            "elevation", "agl", "alt", "higher", "lower"},
+    "speed": {"speed", "velocity", "pace", "spd"},
+    "turns": {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "round",
+              "orbits", "rotations", "rotation", "circuits", "cycles", "passes", "circles", "spirals", "coils"},
+    "bear": {"heading", "bearing", "course", "azimuth", "direction", "true", "hdg", "brg", "headings", "bearings",
+             "courses"},
+    "dist": {"distance", "ahead", "forward", "away", "further", "onward", "onwards", "out"},
+}
+CUE_ROLES: dict[str, list[str]] = {}
+for _role, _words in CUES.items():
+    for _w in _words:
+        CUE_ROLES.setdefault(_w, []).append(_role)
+# words that may stand between a cue and its number: "a depth of about 5 m", "radius is 10"
+FILLER = {"of", "a", "an", "the", "to", "at", "is", "about", "approximately", "roughly", "around", "some", "set",
+          "be", "by", "with", "and", "approx", "circa", "nominal", "constant", "steady", "maintain", "hold",
+          "keeping", "keep", "holding", "target", "its", "line", "lines", "lane", "lanes", "track", "sea",
+          "please", "exactly", "just", "only", "for", "in", "on", "must", "should", "we", "want", "that"}
+ROLES_OF = {"Mv": ("bear", "dist", "speed", "depth", "alt"), "Tr": ("spacing", "extent", "depth", "alt"),
+            "Az": ("depth", "alt"), "Cr": ("turns", "radius", "depth", "alt"), "Sp": ("turns", "radius", "depth", "alt")}
+REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp": ("radius",), "Az": ()}
+UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
+COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides"}
+LIST_OPENERS = {"radii", "radiuses", "spacings", "depths", "altitudes", "distances", "of", "at", "legs", "lengths",
+                "both", "bearings", "headings", "courses", "are", "be"}
+
+
+@dataclass
+class Value:
+    index: int  # into norm.numbers
+    pos: int  # word position
+    end: int  # position of the last word of the number (its unit, if any)
+    role: str = ""
+    cued: bool = False
+    cue: str = ""  # the word that gave the role
+
+
+@dataclass
+class Segment:
+    head: str | None = None  # command kind from a head word
+    verb: bool = False  # a verb of going without a kind
+    repeat: bool = False
+    values: list[Value] = field(default_factory=list)
+    compass: list[str] = field(default_factory=list)
+    sides: list[str] = field(default_factory=list)
+    dirs: list[str] = field(default_factory=list)
+    words: list[str] = field(default_factory=list)
+    strong_before: bool = True  # a sentence boundary before it
+    strong_after: bool = True
+    start: int = 0
+
+    def empty(self) -> bool:
+        return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
+
+
+@dataclass
+class Reading:
+    mission: Mission
+    doubts: dict[int, str]  # command index -> why this reader is unsure of it
+    used: set[int]  # numbers used
+
+
+@dataclass
+class Cmd:
+    kind: str
+    values: dict[str, float] = field(default_factory=dict)
+    word: str | None = None  # compass point, side or direction
+    direction: str | None = None
+    side: str | None = None
+    compass: str | None = None
+    doubts: list[str] = field(default_factory=list)
+    distributive: bool = False
+    said: set[str] = field(default_factory=set)
+
+
+def _is(tok: str, prefix: str) -> bool:
+    return tok.startswith(prefix) and tok.endswith(">")
+
+
+def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
+    words, breaks = norm.words, norm.breaks or [""] * len(norm.words)
+    segs: list[Segment] = []
+    positions: list[int] = []
+    cur = Segment()
+    strong = True
+
+    def close(next_strong: bool) -> None:
+        nonlocal cur
+        cur.strong_after = next_strong
+        if not cur.empty():
+            segs.append(cur)
+        cur = Segment(strong_before=next_strong)
+
+    i = 0
+    while i < len(words):
+        w = words[i]
+        brk = breaks[i] if i < len(breaks) else ""
+        if brk == ";" or w in STRONG_BREAKS:
+            close(True)
+        elif brk == ",":
+            cur.strong_after = False
+        if w in STRONG_BREAKS:
+            i += 1
+            continue
+        if _is(w, "<p"):
+            close(True)
+            positions.append(int(w[2:-1]))
+            i += 1
+            continue
+        kind = KIND_OF_HEAD.get(w)
+        if w in POLYGONS:
+            kind = "Poly"
+        if w == "survey" and not (i + 1 < len(words) and words[i + 1] in {"lines", "line", "pattern", "grid", "lanes",
+                                                                           "legs", "tracks", "passes", "mower"}):
+            kind = None  # "survey the area" heads nothing; "survey lines" is a lawnmower
+        if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
+            kind = None
+        if w in ("keep", "stay", "hold", "maintain", "holding", "keeping", "staying", "maintaining") and cur.empty() \
+                and not cur.verb:
+            kind = "Az"  # "keep 5 m off the bottom", "hold a depth of 74 m" said on their own
+        if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
+                "depth", "altitude", "the", "to"):
+            kind = "Az"  # "change altitude to 3 m", "set depth 10"
+        if w in ("down", "up") and i > 0 and words[i - 1] in MOVE_VERBS:
+            kind = "Az"  # "go down to 5 m", "come up to 2 m"
+        if w == "surface" and i > 0 and words[i - 1] in ("the", "below", "beneath", "under"):
+            kind = None  # "5 m below the surface" is a depth, not a command
+        if w in ("turn", "turns", "round", "rounds", "loops", "circles", "spirals", "passes") and cur.head in ("Cr", "Sp", "Tr"):
+            kind = None  # a count of the command already under way
+        if w == "loop" and cur.head in ("Cr", "Sp"):
+            kind = None
+        if kind is not None:
+            if cur.head is None and _is_leg(cur, norm):
+                close(False)  # "east for 100 m, circle …": the leg is complete
+            if cur.head is None and not cur.verb:
+                cur.head = kind
+            elif cur.head is None and cur.verb and not (cur.compass or cur.values):
+                cur.head = kind  # "go and circle"
+            elif cur.head == kind and not cur.values and not cur.dirs:
+                pass  # "circle, loiter …": one command said twice
+            elif cur.head is None and cur.verb and kind == "Az":
+                cur.head = kind
+            else:
+                close(False)
+                cur.head = kind
+            cur.start = cur.start or i
+            cur.words.append(w)
+            i += 1
+            continue
+        if w in MOVE_VERBS and not (w in ("make", "come", "run", "follow", "carry", "step", "leg", "legs")
+                                    and cur.head is not None):
+            if cur.head is not None or cur.compass or any(v for v in cur.values):
+                if cur.head is not None or cur.compass or _core_move(cur, norm):
+                    close(False)
+            cur.verb = True
+            cur.words.append(w)
+            i += 1
+            continue
+        if w in REPEAT_WORDS and (w != "another" or (i + 1 < len(words) and words[i + 1] in KIND_OF_HEAD)):
+            if w != "another" and (cur.head or cur.compass or cur.values):
+                close(False)
+            cur.repeat = w != "another"
+            cur.words.append(w)
+            i += 1
+            continue
+        if _is(w, "<w"):
+            slot = norm.slots[int(w[2:-1])]
+            if slot in COMPASS_DEG:
+                if cur.compass or (cur.head not in (None, "Az") and not cur.verb) or any(
+                        v for v in cur.values if norm.units[v.index] == "deg"):
+                    close(False)
+                cur.compass.append(slot)
+            elif slot in ("left", "right"):
+                cur.sides.append(slot)
+            else:
+                if cur.dirs and (cur.values or cur.head):
+                    close(False)
+                cur.dirs.append(slot)
+            i += 1
+            continue
+        if w in ("heading", "bearing", "course", "azimuth", "headings", "bearings") and i + 1 < len(words) and _is(
+                words[i + 1], "<n") and (_is_leg(cur, norm) or cur.head not in (None, "Az", "Poly")):
+            close(False)  # "… 3 times, heading 090 300 m": a bearing starts the next leg
+        if _is(w, "<n"):
+            k = int(w[2:-1])
+            end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
+            if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head is None and _has_distance(cur, norm) and not (
+                    _cued(words, i, end)):
+                close(False)  # "SE 60 m, 60 m SW": a second distance starts the next leg
+            cur.values.append(Value(index=k, pos=i, end=end))
+            i = end + 1
+            continue
+        cur.words.append(w)
+        i += 1
+    close(True)
+    return segs, positions
+
+
+COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
+                    "counterclockwise", "further", "additional", "straight"}
+
+
+def _count_noun(words: list[str], j: int) -> str:
+    while j < len(words) and (_is(words[j], "<w") or words[j] in COUNT_ADJECTIVES):
+        j += 1
+    return words[j] if j < len(words) and words[j] in COUNT_NOUNS | {"circles", "orbits", "loops", "spirals"} else ""
+
+
+def _fits_unit(roles: list[str], unit: str) -> bool:
+    allowed = UNIT_ROLES.get(unit)
+    return allowed is None or any(r in allowed for r in roles)
+
+
+Z_CUES = CUES["depth"] | CUES["alt"] | CUES["radius"] | CUES["spacing"] | CUES["extent"] | {"deep", "altitude"}
+
+
+def _cued(words: list[str], pos: int, end: int) -> bool:
+    """Whether a number has a role word right before or after it ("at a depth of 40 m", "5 m deep")."""
+    after = words[end + 1] if end + 1 < len(words) else ""
+    before = [w for w in words[max(0, pos - 3):pos] if w not in FILLER]
+    return after in Z_CUES or after in ("of", "the") or bool(before and before[-1] in CUE_ROLES)
+
+
+def _has_distance(seg: Segment, norm: Normalized) -> bool:
+    return any(norm.units[v.index] == "m" and not _cued(norm.words, v.pos, v.end) for v in seg.values)
+
+
+def _is_leg(seg: Segment, norm: Normalized) -> bool:
+    """A headless segment that already says a leg: a compass point or a bearing, and a number."""
+    bearing = seg.compass or any(norm.units[v.index] == "deg" for v in seg.values) or (
+        set(seg.words) & {"heading", "bearing", "course", "azimuth"} and seg.values)
+    return bool(bearing)
+
+
+def _core_move(seg: Segment, norm: Normalized) -> bool:
+    return any(norm.units[v.index] == "m" for v in seg.values)
+
+
+def _cue_roles(norm: Normalized, values: list[Value]) -> None:
+    """Give each number the role its nearby cue words say (see the module doc). Cues are looked for
+    within the sentence only: "depth 6 ; bearing 060" gives 6 no bearing."""
+    words = norm.words
+    breaks = norm.breaks or [""] * len(words)
+
+    def sentence_break(j: int) -> bool:  # a full stop, a line or a separator before word j
+        return j < len(breaks) and breaks[j] == ";"
+
+    pre: dict[int, tuple[int, list[str]]] = {}
+    post: dict[int, tuple[int, list[str]]] = {}
+    for n, v in enumerate(values):
+        # a cue before the number, across filler: "at a depth of 5", "radius 10", "spacing: 20"
+        j = v.pos - 1
+        while j >= 0 and not sentence_break(j + 1) and words[j] in FILLER:
+            j -= 1
+        if j >= 0 and not sentence_break(j + 1) and words[j] in CUE_ROLES and (n == 0 or j > values[n - 1].end):
+            pre[n] = (j, CUE_ROLES[words[j]])
+        # a cue right after it: "5 m depth", "20 m apart", "3 m off the bottom", "10 m radius"
+        j = v.end + 1
+        while (j + 1 < len(words) and words[j] in ("of", "the", "in", "from", "above", "below")
+               and words[j + 1] in CUE_ROLES and not sentence_break(j) and not sentence_break(j + 1)):
+            j += 1
+        if (j < len(words) and not sentence_break(j) and words[j] in CUE_ROLES
+                and (n + 1 >= len(values) or j < values[n + 1].pos)):
+            post[n] = (j, CUE_ROLES[words[j]])
+    for n, v in enumerate(values):
+        unit = norm.units[v.index]
+        fits = UNIT_ROLES.get(unit)
+        own_post, own_pre = post.get(n), pre.get(n)
+        # a cue word between this number and the next belongs to the next unless the next has a
+        # cue of its own (or a unit that says its role): "radius 10 m depth 5 m", "10 m radius 2 times"
+        if own_post and n + 1 < len(values) and pre.get(n + 1) and pre[n + 1][0] == own_post[0]:
+            nxt = values[n + 1]
+            nxt_has_other = (n + 1) in post or norm.units[nxt.index] in ("mps", "deg")
+            fits_next = _fits_unit(own_post[1], norm.units[nxt.index])
+            if fits_next and (not nxt_has_other or own_pre or not _fits_unit(own_post[1], unit)):
+                own_post = None
+        choices: list[str] = []
+        cue_word = ""
+        for cue in (own_post, own_pre):
+            if cue:
+                found = [r for r in cue[1] if fits is None or r in fits]
+                if found and not cue_word:
+                    cue_word = words[cue[0]]
+                choices += found
+        if unit == "mps":
+            choices = ["speed"]
+        elif unit == "deg":
+            choices = ["bear"]
+        if choices:
+            v.role, v.cued, v.cue = choices[0], True, cue_word
+        elif not unit and _count_noun(words, v.end + 1):
+            v.role, v.cue = "count", _count_noun(words, v.end + 1)  # "6 legs", "3 clockwise circles"
+    # a list shares its cue: "bearings 000, 060 and 120", "radii 10, 20 and 30 m"
+    for a, b in zip(values, values[1:]):
+        joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
+        if joined and not any(sentence_break(j) for j in range(a.end + 1, b.pos + 1)):
+            if a.role and not b.role and norm.units[a.index] == norm.units[b.index]:
+                b.role, b.cued, b.cue = a.role, a.cued, a.cue
+
+
+def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
+    if seg.head:
+        if seg.head == "Tr" and seg.compass and not seg.sides:
+            return "Mv"  # "track north 100 m": a leg
+        if seg.head == "Az" and (seg.compass or any(norm.units[v.index] == "deg" for v in seg.values)):
+            return "Mv"
+        return seg.head
+    if seg.compass or any(norm.units[v.index] == "deg" or v.role == "bear" for v in seg.values):
+        return "Mv"
+    if seg.dirs and prev is not None and prev.kind in ("Cr", "Sp"):
+        return prev.kind
+    vals = [v for v in seg.values if v.role != "count"]
+    if (len(vals) == 2 and not vals[0].role and not norm.units[vals[0].index] and norm.units[vals[1].index] == "m"
+            and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides):
+        vals[0].role = "bear"  # "/ 072 60m /": a leg in shorthand, bearing then distance
+        return "Mv"
+    roles = {v.role for v in seg.values if v.role}
+    if seg.verb and not roles - {"depth", "alt"} and roles:
+        return "Az"
+    if seg.verb:
+        return "Mv"
+    return None
+
+
+def _assign(kind: str, seg: Segment, norm: Normalized) -> list[Cmd]:
+    """Values of one segment to one command, or several when a role is given as a list."""
+    by_role: dict[str, list[float]] = {}
+    doubts: list[str] = []
+    free = []
+    for v in seg.values:
+        if v.role == "count":
+            continue
+        if v.role and v.role in ROLES_OF[kind]:
+            by_role.setdefault(v.role, []).append(v.index)
+        elif v.role in ("depth", "alt") and kind in ROLES_OF:
+            by_role.setdefault(v.role, []).append(v.index)
+        else:
+            free.append(v)
+    for v in free:
+        unit = norm.units[v.index]
+        value = norm.numbers[v.index]
+        role = None
+        if kind == "Mv":
+            if unit in ("", "deg") and "bear" not in by_role and not seg.compass and 0 <= value < 360 and unit != "m":
+                if any(norm.units[x.index] == "m" for x in seg.values if x is not v) or unit == "deg":
+                    role = "bear"
+            if role is None and unit in ("", "m"):
+                role = "dist"
+        elif kind in ("Cr", "Sp"):
+            if unit == "" and value == int(value) and 0 < value <= 50 and "turns" not in by_role and (
+                    "radius" in by_role or any(norm.units[x.index] == "m" for x in seg.values if x is not v)):
+                role = "turns"
+            elif unit in ("", "m"):
+                role = "radius"
+        elif kind == "Tr":
+            if unit in ("", "m"):
+                role = "?tr"
+        elif kind == "Az":
+            if unit in ("", "m"):
+                role = "depth"
+                doubts.append(f"{value:g} m read as a depth")
+        if role is None:
+            continue
+        if role != "?tr" and unit == "" and kind != "Az":
+            doubts.append(f"{value:g} has no unit; read as the {role}")
+        by_role.setdefault(role, []).append(v.index)
+    # survey lines: of two numbers said without a role, the smaller is the spacing (spacing <= extent)
+    if "?tr" in by_role:
+        free_tr = by_role.pop("?tr")
+        missing = [r for r in ("spacing", "extent") if r not in by_role]
+        if len(free_tr) >= 2 and len(missing) == 2:
+            a, b = sorted(free_tr[:2], key=lambda k: norm.numbers[k])
+            by_role["spacing"], by_role["extent"] = [a], [b]
+            doubts.append("spacing and extent told apart by size")
+        elif missing:
+            by_role[missing[0]] = free_tr[:1]
+            doubts.append(f"{norm.numbers[free_tr[0]]:g} m read as the {missing[0]}")
+    for ks in by_role.values():
+        ks.sort(key=lambda k: next(v.pos for v in seg.values if v.index == k))
+    # "three circles of 10, 20 and 30 m": a count of commands, not of turns
+    counted = [v for v in seg.values if v.index in by_role.get("turns", ())
+               and v.cue in ("", "circles", "loops", "orbits", "spirals", "rings")]
+    if kind in ("Cr", "Sp") and counted and len(by_role.get("radius", [])) == norm.numbers[counted[0].index] > 1:
+        by_role["turns"].remove(counted[0].index)
+        if not by_role["turns"]:
+            del by_role["turns"]
+    count = max([len(v) for v in by_role.values()] + [len(seg.compass) or 1, len(seg.dirs) if kind in ("Cr", "Sp") else 1])
+    cmds = []
+    for n in range(count):
+        c = Cmd(kind=kind, doubts=list(doubts))
+        for role, ks in by_role.items():
+            if len(ks) == count:
+                c.values[role] = norm.numbers[ks[n]]
+            elif len(ks) == 1:
+                c.values[role] = norm.numbers[ks[0]]
+            elif n < len(ks):
+                c.values[role] = norm.numbers[ks[n]]
+                c.doubts.append(f"{role} list and command count differ")
+        if seg.compass:
+            c.compass = seg.compass[min(n, len(seg.compass) - 1)]
+        if seg.sides:
+            c.side = seg.sides[-1]
+        if seg.dirs:
+            c.direction = seg.dirs[min(n, len(seg.dirs) - 1)]
+        c.distributive = bool(set(seg.words) & DISTRIBUTIVE)
+        c.said = set(c.values)
+        cmds.append(c)
+    return cmds
+
+
+def read(norm: Normalized) -> Reading:
+    """The rule-based reading of a normalised text; TranslationError when it finds no mission."""
+    norm = Normalized(words=norm.words, numbers=norm.numbers, coords=norm.coords, slots=norm.slots,
+                      units=list(norm.units), breaks=norm.breaks)
+    segs, positions = _segments(norm)
+    if not positions:
+        raise TranslationError("no start position")
+    cmds: list[Cmd] = []
+    used: set[int] = set()
+    pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
+    shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
+    shape_legs = 0
+    for s_i, seg in enumerate(segs):
+        _cue_roles(norm, seg.values)
+        prev = cmds[-1] if cmds else None
+        if seg.repeat and prev is not None:
+            copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
+                       direction=prev.direction, doubts=["a repeat of the command before"])
+            for v in seg.values:
+                used.add(v.index)
+                word = norm.words[v.pos + 2] if v.pos + 2 < len(norm.words) else ""
+                delta = norm.numbers[v.index]
+                if word in ("deeper", "lower") and prev.values.get("depth") is not None:
+                    copy.values["depth"] = prev.values["depth"] + delta
+                elif word in ("shallower", "higher") and prev.values.get("depth") is not None:
+                    copy.values["depth"] = prev.values["depth"] - delta
+                elif word in ("wider", "larger", "bigger", "further", "out") and "radius" in prev.values:
+                    copy.values["radius"] = prev.values["radius"] + delta
+                elif v.role and v.role in ROLES_OF.get(prev.kind, ()):
+                    copy.values[v.role] = delta
+            copy.said = set(copy.values)
+            cmds.append(copy)
+            continue
+        if seg.head == "Poly":
+            if seg.compass or any(v.role == "bear" for v in seg.values):
+                seg.head = "Mv"  # "a hexagon of 100 m sides on headings 0, 60, …": the legs themselves
+            else:
+                shape = {}
+                for v in seg.values:
+                    role = v.role or ("dist" if norm.units[v.index] in ("m", "") else "")
+                    if role in ROLES_OF["Mv"]:
+                        shape[role] = norm.numbers[v.index]
+                        used.add(v.index)
+                continue
+        kind = _kind(seg, prev, norm)
+        if kind is None:
+            roles = {v.role for v in seg.values}
+            attrs_only = (seg.values or seg.dirs or seg.sides) and not seg.compass
+            if attrs_only:
+                nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+                if seg.strong_before and nxt is not None and not seg.strong_after and (nxt.head or nxt.verb or nxt.compass):
+                    pending.append(seg)
+                    for v in seg.values:
+                        used.add(v.index)
+                    continue
+                if prev is not None and _fits(prev, seg, norm):
+                    _merge(prev, seg, norm)
+                    for v in seg.values:
+                        used.add(v.index)
+                    continue
+                if roles and roles <= {"depth", "alt"}:
+                    kind = "Az"
+                elif nxt is not None and (nxt.head or nxt.verb or nxt.compass):
+                    pending.append(seg)
+                    for v in seg.values:
+                        used.add(v.index)
+                    continue
+                elif prev is not None and prev.kind in ("Cr", "Sp", "Mv", "Tr"):
+                    kind = prev.kind  # "circle at 10 m, then at 20 m": the same command again
+                else:
+                    continue
+            else:
+                continue
+        for p in pending:
+            seg.values = p.values + seg.values
+            seg.dirs = p.dirs + seg.dirs
+            seg.sides = p.sides + seg.sides
+            seg.words = p.words + seg.words
+        pending = []
+        new = _assign(kind, seg, norm)
+        for v in seg.values:
+            used.add(v.index)
+        if (kind == "Mv" and prev is not None and prev.kind == "Mv" and prev.compass is None
+                and "bear" not in prev.values and all(c.compass or "bear" in c.values for c in new)):
+            # "6 legs, 50 m each at 1.2 m/s, headings 000/060/…": the legs said before their bearings
+            cmds.pop()
+            for c in new:
+                for role, value in prev.values.items():
+                    c.values.setdefault(role, value)
+                    c.said.add(role)
+        if kind != "Mv":
+            shape, shape_legs = {}, 0
+        for c in new if kind == "Mv" else ():
+            for role, value in shape.items():
+                if role in ("depth", "alt"):
+                    if shape_legs == 0 and "depth" not in c.values and "alt" not in c.values:
+                        c.values[role] = value  # a depth for the whole shape applies from its first leg
+                else:
+                    c.values.setdefault(role, value)
+                c.said.add(role)
+            shape_legs += 1
+        cmds.extend(new)
+    for p in pending:  # attributes said last with nothing after them: the last command's
+        if cmds and _fits(cmds[-1], p, norm):
+            _merge(cmds[-1], p, norm)
+    _distribute(cmds)
+    return _build(cmds, positions, norm, used)
+
+
+def _fits(cmd: Cmd, seg: Segment, norm: Normalized) -> bool:
+    """Whether an attribute-only segment can complete ``cmd`` (it has no such values yet)."""
+    for v in seg.values:
+        role = v.role or ("turns" if cmd.kind in ("Cr", "Sp") and not norm.units[v.index] else "")
+        if not role or role not in ROLES_OF[cmd.kind]:
+            return False
+        if role in cmd.said and not (set(seg.words) & DISTRIBUTIVE):
+            return False
+    if seg.dirs and (cmd.kind not in ("Cr", "Sp") or (cmd.direction and not set(seg.words) & DISTRIBUTIVE)):
+        return False
+    if seg.sides and cmd.kind != "Tr":
+        return False
+    return True
+
+
+def _merge(cmd: Cmd, seg: Segment, norm: Normalized) -> None:
+    for v in seg.values:
+        role = v.role or "turns"
+        cmd.values[role] = norm.numbers[v.index]
+        cmd.said.add(role)
+    if seg.dirs:
+        cmd.direction = seg.dirs[-1]
+    if seg.sides:
+        cmd.side = seg.sides[-1]
+    if set(seg.words) & DISTRIBUTIVE:
+        cmd.distributive = True
+
+
+def _distribute(cmds: list[Cmd]) -> None:
+    """Required values missing in a run of commands of one kind come from the run ("north, east and
+    south 100 m"); optional ones only where a distributive word says so ("both at 0.8 m/s")."""
+    i = 0
+    while i < len(cmds):
+        j = i
+        while j + 1 < len(cmds) and cmds[j + 1].kind == cmds[i].kind:
+            j += 1
+        run = cmds[i:j + 1]
+        shared = any(c.distributive for c in run)
+        for role in ROLES_OF.get(cmds[i].kind, ()):
+            givers = [c for c in run if role in c.said]
+            if not givers:
+                continue
+            for n, c in enumerate(run):
+                if role in c.values:
+                    continue
+                if role in REQUIRED.get(c.kind, ()) or (shared and any(g.distributive for g in givers)) or (
+                        shared and role not in ("depth", "alt", "speed")):
+                    later = [g for g in run[n + 1:] if role in g.said]
+                    c.values[role] = (later[0] if later else givers[-1]).values[role]
+        if shared:
+            dirs = [c.direction for c in run if c.direction]
+            sides = [c.side for c in run if c.side]
+            for c in run:
+                c.direction = c.direction or (dirs[-1] if dirs else None)
+                c.side = c.side or (sides[-1] if sides else None)
+        i = j + 1
+
+
+def _z(values: dict[str, float]) -> dict:
+    if "depth" in values:
+        return {"z_mode": "d", "z_m": values["depth"]}
+    if "alt" in values:
+        return {"z_mode": "a", "z_m": values["alt"]}
+    return {}
+
+
+def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[int]) -> Reading:
+    out = []
+    doubts: dict[int, str] = {}
+    lat, lon = norm.coords[positions[0]]
+    out.append(Start(lat_deg=lat, lon_deg=lon))
+    for c in cmds:
+        v = c.values
+        z = _z(v)
+        if "depth" in v and "alt" in v:
+            raise TranslationError("one command has both a depth and an altitude")
+        if c.kind == "Mv":
+            if c.compass is not None and "bear" in v:
+                raise TranslationError("a leg has both a compass point and a bearing")
+            bearing = float(COMPASS_DEG[c.compass]) if c.compass is not None else v.get("bear")
+            if bearing is None or "dist" not in v:
+                raise TranslationError("a leg without its " + ("direction" if bearing is None else "distance"))
+            extra = {"speed_mps": v["speed"]} if "speed" in v else {}
+            cmd = Move(bearing_deg=0.0 if bearing == 360 else bearing, distance_m=v["dist"], **extra, **z)
+        elif c.kind == "Tr":
+            if c.side is None or "spacing" not in v or "extent" not in v:
+                raise TranslationError("survey lines without their side, spacing or extent")
+            cmd = Track(side=c.side, spacing_m=v["spacing"], extent_m=v["extent"], **z)
+        elif c.kind == "Az":
+            if not z:
+                raise TranslationError("a depth change without its depth")
+            cmd = Adjust(**z)
+        else:
+            if "radius" not in v:
+                raise TranslationError("a circle or spiral without its radius")
+            if "turns" not in v:
+                c.doubts.append("no number of turns said: one assumed")
+            if c.direction is None:
+                c.doubts.append("no turn direction said: clockwise assumed")
+            cls = Circle if c.kind == "Cr" else Spiral
+            cmd = cls(turns=v.get("turns", 1.0), radius_m=v["radius"], direction=c.direction or "cw", **z)
+        if c.doubts:
+            doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
+        out.append(cmd)
+    if len(positions) >= 2:
+        if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
+            raise TranslationError("more than two positions: the language has no command to go to a position")
+        lat, lon = norm.coords[positions[-1]]
+    elif set(norm.words) & RETURN_WORDS:
+        pass  # "… and return to the start": the end is the start
+    else:
+        raise TranslationError("no end position")
+    out.append(End(lat_deg=lat, lon_deg=lon))
+    unused = [k for k in range(len(norm.numbers)) if k not in used]
+    for k in unused:
+        v = norm.numbers[k]
+        kinds = [c.kind for c in cmds]
+        if v == int(v) and 1 <= v <= 20 and kinds and max(kinds.count(x) for x in set(kinds)) >= v:
+            continue  # a count: "three circles of 10, 20 and 30 m"
+        raise TranslationError(f"the text says {v:g} but no command uses it")
+    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used)
