@@ -52,6 +52,14 @@ class TranslateRequest(Message):
     request_id: str = ""
 
 
+class Doubt(BaseModel):
+    """A command of a translation the translator is not sure of: an operator confirms it before approval."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    index: int = Field(ge=0, description="0-based index of the command in the tokens")
+    reason: str = Field(max_length=2000)
+
+
 class TranslateResult(Message):
     SCHEMA: ClassVar[str] = "w2w/translate/v1/TranslateResult"
     request_id: str = ""
@@ -60,6 +68,7 @@ class TranslateResult(Message):
     tokens: str | None = None
     error: str | None = None
     confidence: list[float] = Field(default_factory=list)
+    uncertain: list[Doubt] = Field(default_factory=list, description="commands to confirm, with why")
     latency_ms: float = 0.0
 
 

@@ -119,3 +119,34 @@ def test_a_reading_that_drops_a_compass_point_is_not_taken_but_filler_right_may_
     said_right = "right " + text.replace(" north east south and west", " north")
     assert translate(("S <p0> Mv <n0> dist <w1> E <p1>", -0.01), text=said_right).tokens.startswith(
         "[S: 38.7969, -75.1538] [Mv: 0, 30")
+
+
+def combined(*hyps, text=TEXT):
+    return Translator(backend=ScriptedBackend(*hyps)).translate(text)
+
+
+def test_readings_that_agree_are_not_doubted():
+    t = combined((GOOD, -0.01))
+    assert t.tokens.startswith("[S: 38.7969") and t.uncertain == []
+
+
+def test_readings_that_differ_mark_the_commands_that_differ():
+    # the model reads "5 m depth" as an altitude; the rule reader, sure of its reading, as a depth
+    text = TEXT.replace("at 10 m", "at 10 m radius and 5 m depth")
+    altitude = "S <p0> Mv <n0> dist <w0> Cr <n1> turns <n2> radius <n3> alt <w1> E <p1>"
+    t = combined((altitude, -0.01), text=text)
+    assert t.reader == "rules" and "[Cr: 2, 10, cw, d, 5]" in t.tokens
+    assert [d.index for d in t.uncertain] == [2] and "[Cr: 2, 10, cw, a, 5]" in t.uncertain[0].reason
+
+
+def test_a_sure_model_wins_over_a_rule_reading_that_guessed():
+    # "at 10" has no unit: the rule reader guesses it is the radius and says so; the model is sure
+    text = TEXT.replace("at 10 m", "at 10")
+    t = combined((GOOD, -0.001), text=text)
+    assert t.reader == "model" and "[Cr: 2, 10, cw, n, n]" in t.tokens
+
+
+def test_only_one_reading_marks_every_command_between_start_and_end():
+    t = combined(("S <p0> Mv <w0>", -0.05), text=TEXT)  # the model gives nothing valid
+    assert t.reader == "rules" and [d.index for d in t.uncertain] == [1, 2]
+    assert all("model found no reading" in d.reason for d in t.uncertain)

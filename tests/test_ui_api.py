@@ -125,3 +125,17 @@ def test_health_and_openapi(system):
     assert {"planner", "translator", "ui"} <= {s["service"] for s in h["services"]}
     paths = client.get("/openapi.json").json()["paths"]
     assert {"/api/translate", "/api/plan", "/api/draft", "/api/approve", "/api/health"} <= set(paths)
+
+
+def test_translate_says_which_commands_are_uncertain(system):
+    """The scripted model reads one leg of two (and so no reading at all: a compass point is left
+    over); the rule reader reads both, and each command that only it read is marked for the operator."""
+    client, _ = system
+    text = "start at 38.7969 N, 75.1538 W move south 30 m then north 30 m end at 38.7968 N, 75.1535 W"
+    r = client.post("/api/translate", json={"text": text, "author": "ana"})
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["tokens"] == ("[S: 38.7969, -75.1538] [Mv: 180, 30, 1, n, n] [Mv: 0, 30, 1, n, n] "
+                              "[E: 38.7968, -75.1535]")
+    assert [d["index"] for d in body["uncertain"]] == [1, 2]
+    assert all("model found no reading" in d["reason"] for d in body["uncertain"])

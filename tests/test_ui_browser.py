@@ -276,3 +276,22 @@ def test_operators_sign_in_and_roles_show(browser, signin_page):
         page.wait_for_selector("#signin[open]")  # signed out: the page asks again, and shows nothing
     finally:
         ctx.close()
+
+
+def test_uncertain_commands_must_be_confirmed_before_approval(ana, stack):
+    """No turns and no direction said for the loiter: the translator says what it assumed, the page
+    marks those commands, and Approve waits until the operator has confirmed each one."""
+    p = ana.page
+    p.fill("#text", "Start at 38.7969 N, 75.1538 W. Loiter at 10 m radius, then go south 30 m. "
+                    "End at 38.7968 N, 75.1535 W.")
+    p.press("#text", "Enter")
+    p.wait_for_selector(".chip.doubt", timeout=20000)
+    assert "unsure" in p.inner_text("#banner")
+    confirms = p.locator("#chips button.confirm")
+    assert confirms.count() >= 1 and p.is_disabled("#approve")
+    assert "clockwise assumed" in p.get_attribute(".chip.doubt", "title")
+    while confirms.count():
+        assert p.is_disabled("#approve")
+        confirms.first.click()
+    assert p.locator(".chip.doubt").count() == 0 and p.locator(".chip.confirmed").count() >= 1
+    p.wait_for_function("!document.getElementById('approve').disabled", timeout=5000)

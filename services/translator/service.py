@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from shared.messages import TranslateRequest, TranslateResult
+from shared.messages import Doubt, TranslateRequest, TranslateResult
 
 from .errors import TranslationError
 from .translate import Translator
@@ -22,4 +22,5 @@ def handle_translate(translator: Translator, name: str, req: TranslateRequest) -
     except TranslationError as exc:
         return TranslateResult(**base, error=str(exc), latency_ms=(time.perf_counter() - start) * 1000)
     return TranslateResult(**base, tokens=t.tokens, confidence=t.confidence,
+                           uncertain=[Doubt(index=d.index, reason=d.reason) for d in t.uncertain],
                            latency_ms=(time.perf_counter() - start) * 1000)

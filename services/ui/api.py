@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from shared.messages import Draft
+from shared.messages import Doubt, Draft
 from shared.plan import Plan
 
 
@@ -53,6 +53,9 @@ class TranslateResponse(BaseModel):
     draft: Draft
     translator: str
     confidence: list[float]
+    uncertain: list[Doubt] = Field(default_factory=list,
+                                   description="commands the translator is not sure of; the page asks an operator "
+                                               "to confirm each before it approves")
 
 
 class ServiceInfo(BaseModel):

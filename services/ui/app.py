@@ -221,7 +221,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
             raise HTTPException(422, result.error or "the translator returned nothing")
         draft = propose(b, result.tokens, author(user, body.author), body.text)
         return TranslateResponse(tokens=draft.tokens, plan=draft.plan, draft=draft, translator=result.translator,
-                                 confidence=result.confidence)
+                                 confidence=result.confidence, uncertain=result.uncertain)
 
     @app.post("/api/plan", responses=ERRORS)
     def plan(body: PlanBody, b: BusDep, user: User = operator):

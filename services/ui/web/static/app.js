@@ -9,7 +9,15 @@ const KINDS = {
 };
 const $ = (id) => document.getElementById(id);
 const state = { draft: null, history: new Map(), services: [], layers: [], layerControl: null, path: null,
-                decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false };
+                decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false,
+                // the translator's doubts about the tokens it gave (command index -> reason), each to be
+                // confirmed by the operator before approval; they belong to those tokens only
+                doubts: { tokens: null, items: new Map() } };
+
+function openDoubts(tokens) {
+  if (state.doubts.tokens !== tokens) return [];
+  return [...state.doubts.items].filter(([, d]) => !d.confirmed).map(([i]) => i);
+}
 
 // ---------------------------------------------------------------- messages -------------
 function showError(text) { const b = $("banner"); b.className = ""; b.textContent = text; b.hidden = false; }
@@ -177,6 +185,19 @@ function renderChips(draft, confidence) {
     s.addEventListener("mouseleave", () => highlight(i, false));
     s.addEventListener("click", () => focusCommand(i));
     box.appendChild(s);
+    const doubt = state.doubts.tokens === draft.tokens ? state.doubts.items.get(i) : null;
+    if (doubt) {
+      s.classList.add(doubt.confirmed ? "confirmed" : "doubt");
+      s.title = `translator unsure: ${doubt.reason}`;
+      if (!doubt.confirmed) {
+        const b = document.createElement("button");
+        b.className = "confirm"; b.type = "button"; b.textContent = `confirm ${i + 1}`;
+        b.setAttribute("aria-label", `confirm command ${i + 1}, ${c.text}: the translator is unsure (${doubt.reason})`);
+        b.title = doubt.reason;
+        b.addEventListener("click", () => { doubt.confirmed = true; renderChips(draft, confidence); updateButtons(); });
+        box.appendChild(b);
+      }
+    }
   });
 }
 
@@ -267,8 +288,11 @@ function renderHistory() {
 function updateButtons() {
   const d = state.draft, plan = d && d.plan;
   const errors = plan ? plan.checks.filter((c) => c.level === "error").length : 1;
-  $("approve").disabled = !d || errors > 0 || d.approved;
-  $("approve").title = !d ? "no mission yet" : errors ? `${errors} error check(s) must be fixed first` : d.approved ? `approved by ${d.approved_by}` : "approve this version";
+  const unsure = d ? openDoubts(d.tokens).length : 0;
+  $("approve").disabled = !d || errors > 0 || d.approved || unsure > 0;
+  $("approve").title = !d ? "no mission yet" : errors ? `${errors} error check(s) must be fixed first`
+    : d.approved ? `approved by ${d.approved_by}`
+    : unsure ? `confirm the ${unsure} command(s) the translator is unsure of first` : "approve this version";
   $("upload").disabled = !d || !d.approved;
   document.querySelectorAll(".exports a").forEach((a) => {
     if (d) { a.href = `/api/export/${a.dataset.format}?version=${d.version}`; a.removeAttribute("aria-disabled"); }
@@ -297,8 +321,12 @@ async function translate() {
   $("translate").disabled = true; $("banner").hidden = true;
   try {
     const r = await api("POST", "/api/translate", { text, author: author(), translator: $("translator").value || null });
+    state.doubts = { tokens: r.draft.tokens,
+                     items: new Map((r.uncertain || []).map((d) => [d.index, { reason: d.reason, confirmed: false }])) };
     applyDraft(r.draft, r.confidence);
-    showInfo(`translated by ${r.translator} into version ${r.draft.version}`);
+    const unsure = openDoubts(r.draft.tokens).length;
+    showInfo(`translated by ${r.translator} into version ${r.draft.version}` +
+             (unsure ? `; the translator is unsure of ${unsure} command(s): check and confirm each marked one` : ""));
   } catch (e) { showError(`translation failed: ${e.message}`); }
   finally { $("translate").disabled = false; }
 }
