@@ -72,13 +72,14 @@ def _join_digit_runs(t: str) -> str:
         run = words[i:j]
         after = words[j] if j < len(words) else ""
         before = out[-1] if out else ""
-        joinable = (len(run) >= 3 or (len(run) == 2 and run[0] in ("zero", "oh"))) and \
-            before != "point" and after not in ("hundred", "thousand", "point")
+        # "one zero three point eight" is 103.8 (a longitude read digit by digit); "two point five" stays
+        joinable = (len(run) >= 3 or (len(run) == 2 and (run[0] in ("zero", "oh") or after == "point"))) and \
+            before != "point" and after not in ("hundred", "thousand")
         if joinable:
             out.append("".join(_DIGIT_WORDS[w] for w in run))
             i = j
         elif run and before == "point":
-            out.extend(run)
+            out.extend("zero" if w == "oh" else w for w in run)  # "point nine oh oh three"
             i = j
         else:
             out.append(words[i])
@@ -251,7 +252,9 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(\d{1,3}(?:,\d{3})+)(?![\d.])", lambda m: m.group(1).replace(",", ""), t)
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
     t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
-    t = re.sub(r"\bonce\b", " 1 times ", t)
+    # "once" is a turn count, except as a conjunction: "once it is there", "once over the site"
+    t = re.sub(r"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
+               r"all|everything|at|back|clear|past|down|up|deployed|submerged|launched)\b)", " 1 times ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)
     t = re.sub(r"\bx ?(\d+)\b", r" \1 times ", t)
@@ -273,8 +276,10 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(\d+) and a half\b", r"\1.5", t)
     t = re.sub(r"\b(?:a |one )?half an? (?=[a-z])", "0.5 ", t)
     # "134 point 5", "38 point 7 9 6 9": the integer part came from a spoken hundreds form
-    t = re.sub(r"\b(\d+) point ((?:\d )*\d)\b", lambda m: m.group(1) + "." + m.group(2).replace(" ", ""), t)
-    t = re.sub(r"\bpoint ((?:\d )*\d)\b", lambda m: "0." + m.group(1).replace(" ", ""), t)
+    # (text2num may have joined "zero zero three" into 003: a group led by a zero is still digits)
+    digits = r"((?:(?:\d|0\d+) )*(?:\d|0\d+))\b(?![.\d])"
+    t = re.sub(rf"\b(\d+) point {digits}", lambda m: m.group(1) + "." + m.group(2).replace(" ", ""), t)
+    t = re.sub(rf"\bpoint {digits}", lambda m: "0." + m.group(1).replace(" ", ""), t)
     return _diameters(t)
 
 

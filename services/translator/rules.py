@@ -82,6 +82,8 @@ ROLES_OF = {"Mv": ("bear", "dist", "speed", "depth", "alt"), "Tr": ("spacing", "
             "Az": ("depth", "alt"), "Cr": ("turns", "radius", "depth", "alt"), "Sp": ("turns", "radius", "depth", "alt")}
 REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp": ("radius",), "Az": ()}
 UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
+TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
+              "rotations"}
 COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides"}
 LIST_OPENERS = {"radii", "radiuses", "spacings", "depths", "altitudes", "distances", "of", "at", "legs", "lengths",
                 "both", "bearings", "headings", "courses", "are", "be"}
@@ -183,7 +185,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
                 "depth", "altitude", "the", "to"):
             kind = "Az"  # "change altitude to 3 m", "set depth 10"
-        if w in ("down", "up") and i > 0 and words[i - 1] in MOVE_VERBS:
+        if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS or (
+                words[i - 1] in ("it", "her", "vehicle", "auv") and i > 1 and words[i - 2] in (
+                    "take", "bring", "get", "send", "put"))):
             kind = "Az"  # "go down to 5 m", "come up to 2 m"
         if w == "surface" and i > 0 and words[i - 1] in ("the", "below", "beneath", "under"):
             kind = None  # "5 m below the surface" is a depth, not a command
@@ -219,8 +223,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             i += 1
             continue
         if w in REPEAT_WORDS and (w != "another" or (i + 1 < len(words) and words[i + 1] in KIND_OF_HEAD)):
-            if w != "another" and (cur.head or cur.compass or cur.values):
-                close(False)
+            if w != "another" and (cur.compass or cur.values):
+                close(False)  # "… then do the same spiral again": a head alone becomes the repeat
             cur.repeat = w != "another"
             cur.words.append(w)
             i += 1
@@ -246,6 +250,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if _is(w, "<n"):
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
+            if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
+                    and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
+                close(False)  # "once with 45 m and once more with 60 m": a second count of turns
             if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head is None and _has_distance(cur, norm) and not (
                     _cued(words, i, end)):
                 close(False)  # "SE 60 m, 60 m SW": a second distance starts the next leg
@@ -334,7 +341,13 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             nxt = values[n + 1]
             nxt_has_other = (n + 1) in post or norm.units[nxt.index] in ("mps", "deg")
             fits_next = _fits_unit(own_post[1], norm.units[nxt.index])
-            if fits_next and (not nxt_has_other or own_pre or not _fits_unit(own_post[1], unit)):
+            # "20 m apart for a 100 m": the cue touches this number and not the next; "radius 10 m
+            # depth 5 m": this number has its own cue before it, so the one between is the next's
+            gap_after_this = own_post[0] - v.end - 1
+            gap_before_next = nxt.pos - own_post[0] - 1
+            closer_to_this = gap_after_this < gap_before_next
+            if fits_next and not closer_to_this and (
+                    not nxt_has_other or own_pre or not _fits_unit(own_post[1], unit)):
                 own_post = None
         choices: list[str] = []
         cue_word = ""
@@ -486,8 +499,10 @@ def read(norm: Normalized) -> Reading:
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
         if seg.repeat and prev is not None:
+            # "do the same spiral again": the last command of that kind; else the one before
+            prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev) if seg.head else prev
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
-                       direction=prev.direction, doubts=["a repeat of the command before"])
+                       direction=prev.direction, doubts=["a repeat of an earlier command"])
             for v in seg.values:
                 used.add(v.index)
                 word = norm.words[v.pos + 2] if v.pos + 2 < len(norm.words) else ""
