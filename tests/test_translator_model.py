@@ -51,7 +51,7 @@ INDEPENDENT_A = Path(__file__).with_name("data") / "independent_a.jsonl"
 INDEPENDENT_B = Path(__file__).with_name("data") / "independent_b.jsonl"
 
 
-@pytest.mark.parametrize("path, floor", [(INDEPENDENT_A, 0.85), (INDEPENDENT_B, 0.75)])
+@pytest.mark.parametrize("path, floor", [(INDEPENDENT_A, 0.89), (INDEPENDENT_B, 0.83)])
 def test_independent_sets(fast, path, floor):
     """Floors a little under what is measured today (see the README), so a regression fails; every
     reject refused; a wrong mission with no command marked uncertain at most 2 in 100."""
