@@ -204,6 +204,7 @@ def _shorthand(t: str) -> str:
 _TENS = "twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety"
 _UNITS_WORDS = "one|two|three|four|five|six|seven|eight|nine"
 _TEENS = "ten|eleven|twelve|thirteen|fourteen|fifteen|sixteen|seventeen|eighteen|nineteen"
+_TENS_LOOKBEHIND = ")(?<!".join(f"{w} " for w in _TENS.split("|"))
 _WORD_VALUE = {w: i for i, w in enumerate(["zero", *_UNITS_WORDS.split("|")])}
 _WORD_VALUE.update({w: 10 + i for i, w in enumerate(_TEENS.split("|"))})
 _WORD_VALUE.update({w: 20 + 10 * i for i, w in enumerate(_TENS.split("|"))})
@@ -216,7 +217,8 @@ def _spoken_hundreds(t: str) -> str:
         value = 100 * _WORD_VALUE[m.group(1)] + _WORD_VALUE[m.group(2)] + (_WORD_VALUE[m.group(3)] if m.group(3) else 0)
         return str(value)
 
-    t = re.sub(rf"(?<!point )\b({_UNITS_WORDS}) ({_TENS}|{_TEENS})(?: ({_UNITS_WORDS}))?\b(?! (?:hundred|thousand))",
+    # not after a tens word: "thirty two sixty four" is a list, 32 and 64
+    t = re.sub(rf"(?<!point )(?<!{_TENS_LOOKBEHIND})\b({_UNITS_WORDS}) ({_TENS}|{_TEENS})(?: ({_UNITS_WORDS}))?\b(?! (?:hundred|thousand))",
                lambda m: repl(m) if not (m.group(3) and m.group(2) in _TEENS.split("|")) else m.group(0), t)
     return re.sub(r"\ba (hundred|thousand)\b", r"one \1", t)
 
@@ -250,6 +252,8 @@ def _prepare(text: str) -> str:
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)
     t = re.sub(r"(?<=\d)-(?=[a-z])", " ", t)
     t = re.sub(r"\b(\d{1,3}(?:,\d{3})+)(?![\d.])", lambda m: m.group(1).replace(",", ""), t)
+    # a comma is a word of its own from here on ("heading two oh five, then …"), except inside a number
+    t = re.sub(r"(?<=[a-z]),|,(?=[a-z])", " , ", t)
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
     t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site"
@@ -267,7 +271,8 @@ def _prepare(text: str) -> str:
     t = re.sub(rf"\b({_SMALL_NUMBER_WORDS}) and (?=(?:a|one|two|three|four|five|six|seven|eight|nine) (?:hundred|thousand)\b)",
                r"\1 , and ", t)
     # "quick one", "this one": a pronoun, not a number
-    t = re.sub(r"\b(quick|this|that|the|which|each|every|last|first|next|another) one\b", r"\1 it", t)
+    t = re.sub(r"\b(quick|this|that|which) one\b(?! (?:point|hundred|thousand|and|meters?|metres?|m|km|feet|ft|"
+               r"knots?|turns?|times|laps?|loops?|circles?|spirals?|more))", r"\1 it", t)
     t = alpha2digit(t, "en", threshold=0)
     # "at point five meters per second": a decimal with its zero left out
     t = re.sub(r"\b(at|of|to|is|by|and|for|about|only) point (\d+)\b(?![.\d])", r"\1 0.\2", t)
@@ -279,7 +284,7 @@ def _prepare(text: str) -> str:
     # (text2num may have joined "zero zero three" into 003: a group led by a zero is still digits)
     digits = r"((?:(?:\d|0\d+) )*(?:\d|0\d+))\b(?![.\d])"
     t = re.sub(rf"\b(\d+) point {digits}", lambda m: m.group(1) + "." + m.group(2).replace(" ", ""), t)
-    t = re.sub(rf"\bpoint {digits}", lambda m: "0." + m.group(1).replace(" ", ""), t)
+
     return _diameters(t)
 
 
@@ -359,7 +364,7 @@ def _take_numbers(t: str, numbers: list[float], units: list[str]) -> str:
 
 def _canonical_words(t: str) -> tuple[list[str], list[str]]:
     # "north east" is northeast, but "north east south and west" is a list of four
-    t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b(?!,? (?:and )?(?:north|south|east|west)\b)",
+    t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b(?!\s*,?\s*(?:and )?(?:north|south|east|west)\b)",
                r"\1\2", t)
     t = re.sub(r"\b(north|south|east|west)(?:erly|ward|wards|bound)\b", r"\1", t)
     # punctuation is kept this far only as a barrier: "100 m west, northwest 50 m" is two legs
