@@ -170,7 +170,7 @@ _SHORTHAND = {
     "fnsh": "end at", "fini": "end at", "rcv": "recover at", "recov": "recover at",
     "hdg": "heading", "brg": "bearing", "crs": "course", "az": "bearing", "dpt": "depth", "dpth": "depth",
     "dep": "depth", "alt": "altitude", "spd": "speed", "ext": "extent", "rad": "radius", "dia": "diameter",
-    "diam": "diameter", "lm": "lawnmower", "circ": "circle", "orb": "orbit", "spir": "spiral",
+    "diam": "diameter", "lm": "lawnmower", "circ": "circle", "loit": "loiter", "ltr": "loiter", "orb": "orbit", "spir": "spiral",
     "trk": "track", "mv": "move", "lt": "left", "rt": "right", "stbd": "right", "port": "left",
     "starboard": "right", "ea": "each",
     "mtr": "m", "mtrs": "m", "kt": "kn", "kts": "kn", "knt": "kn", "knts": "kn",

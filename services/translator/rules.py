@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from pydantic import ValidationError
+
 from shared.language import Adjust, Circle, End, Mission, Move, Spiral, Start, Track
 
 from .errors import TranslationError
@@ -161,6 +163,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         brk = breaks[i] if i < len(breaks) else ""
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
+        elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")):
+            close(False)  # "a 200 m square at 1 m/s: north …": the shape's words end at the break
         elif brk == ",":
             cur.strong_after = False
         if w in STRONG_BREAKS:
@@ -232,7 +236,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if _is(w, "<w"):
             slot = norm.slots[int(w[2:-1])]
             if slot in COMPASS_DEG:
-                if cur.compass or (cur.head not in (None, "Az") and not cur.verb) or any(
+                if cur.compass or cur.head == "Poly" or (cur.head not in (None, "Az") and not cur.verb) or any(
                         v for v in cur.values if norm.units[v.index] == "deg"):
                     close(False)
                 cur.compass.append(slot)
@@ -286,8 +290,10 @@ Z_CUES = CUES["depth"] | CUES["alt"] | CUES["radius"] | CUES["spacing"] | CUES["
 def _cued(words: list[str], pos: int, end: int) -> bool:
     """Whether a number has a role word right before or after it ("at a depth of 40 m", "5 m deep")."""
     after = words[end + 1] if end + 1 < len(words) else ""
-    before = [w for w in words[max(0, pos - 3):pos] if w not in FILLER]
-    return after in Z_CUES or after in ("of", "the") or bool(before and before[-1] in CUE_ROLES)
+    j = pos - 1
+    while j >= 0 and words[j] in FILLER:
+        j -= 1
+    return after in Z_CUES or after in ("of", "the") or (j >= 0 and words[j] in CUE_ROLES)
 
 
 def _has_distance(seg: Segment, norm: Normalized) -> bool:
@@ -331,10 +337,13 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         if (j < len(words) and not sentence_break(j) and words[j] in CUE_ROLES
                 and (n + 1 >= len(values) or j < values[n + 1].pos)):
             post[n] = (j, CUE_ROLES[words[j]])
+    claimed: set[int] = set()  # cue words already given to the number before them
     for n, v in enumerate(values):
         unit = norm.units[v.index]
         fits = UNIT_ROLES.get(unit)
         own_post, own_pre = post.get(n), pre.get(n)
+        if own_pre and own_pre[0] in claimed:
+            own_pre = None
         # a cue word between this number and the next belongs to the next unless the next has a
         # cue of its own (or a unit that says its role): "radius 10 m depth 5 m", "10 m radius 2 times"
         if own_post and n + 1 < len(values) and pre.get(n + 1) and pre[n + 1][0] == own_post[0]:
@@ -361,6 +370,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             choices = ["speed"]
         elif unit == "deg":
             choices = ["bear"]
+        if own_post and choices and choices[0] in own_post[1]:
+            claimed.add(own_post[0])
         if choices:
             v.role, v.cued, v.cue = choices[0], True, cue_word
         elif not unit and _count_noun(words, v.end + 1):
@@ -397,8 +408,9 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
     return None
 
 
-def _assign(kind: str, seg: Segment, norm: Normalized) -> list[Cmd]:
-    """Values of one segment to one command, or several when a role is given as a list."""
+def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[int]]:
+    """Values of one segment to one command, or several when a role is given as a list; and the
+    numbers it placed (a number it could give no role is left for the caller to refuse)."""
     by_role: dict[str, list[float]] = {}
     doubts: list[str] = []
     free = []
@@ -411,6 +423,7 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> list[Cmd]:
             by_role.setdefault(v.role, []).append(v.index)
         else:
             free.append(v)
+    free_metres = any(norm.units[v.index] == "m" for v in free)
     for v in free:
         unit = norm.units[v.index]
         value = norm.numbers[v.index]
@@ -419,13 +432,13 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> list[Cmd]:
             if unit in ("", "deg") and "bear" not in by_role and not seg.compass and 0 <= value < 360 and unit != "m":
                 if any(norm.units[x.index] == "m" for x in seg.values if x is not v) or unit == "deg":
                     role = "bear"
-            if role is None and unit in ("", "m"):
-                role = "dist"
+            if role is None and (unit == "m" or (unit == "" and not free_metres)):
+                role = "dist"  # a bare number is a distance only where no distance in metres was said
         elif kind in ("Cr", "Sp"):
             if unit == "" and value == int(value) and 0 < value <= 50 and "turns" not in by_role and (
                     "radius" in by_role or any(norm.units[x.index] == "m" for x in seg.values if x is not v)):
                 role = "turns"
-            elif unit in ("", "m"):
+            elif unit == "m" or (unit == "" and not free_metres):
                 role = "radius"
         elif kind == "Tr":
             if unit in ("", "m"):
@@ -480,11 +493,19 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> list[Cmd]:
         c.distributive = bool(set(seg.words) & DISTRIBUTIVE)
         c.said = set(c.values)
         cmds.append(c)
-    return cmds
+    placed = {k for ks in by_role.values() for k in ks} | {v.index for v in seg.values if v.role == "count"}
+    return cmds, placed
 
 
 def read(norm: Normalized) -> Reading:
     """The rule-based reading of a normalised text; TranslationError when it finds no mission."""
+    try:
+        return _read(norm)
+    except ValidationError as exc:  # a command the language's models refuse (say, a NaN)
+        raise TranslationError(f"no valid command: {exc.errors()[0]['msg']}") from None
+
+
+def _read(norm: Normalized) -> Reading:
     norm = Normalized(words=norm.words, numbers=norm.numbers, coords=norm.coords, slots=norm.slots,
                       units=list(norm.units), breaks=norm.breaks)
     segs, positions = _segments(norm)
@@ -530,6 +551,7 @@ def read(norm: Normalized) -> Reading:
                         used.add(v.index)
                 continue
         kind = _kind(seg, prev, norm)
+        like: Cmd | None = None  # the command an elliptical one repeats, but for what it says
         if kind is None:
             roles = {v.role for v in seg.values}
             attrs_only = (seg.values or seg.dirs or seg.sides) and not seg.compass
@@ -540,20 +562,24 @@ def read(norm: Normalized) -> Reading:
                     for v in seg.values:
                         used.add(v.index)
                     continue
-                if prev is not None and _fits(prev, seg, norm):
-                    _merge(prev, seg, norm)
+                z_only = bool(roles) and roles <= {"depth", "alt"} and not seg.dirs and not seg.sides
+                if prev is not None and _fits(prev, seg, norm) and not (seg.strong_before and z_only):
+                    _merge(prev, seg, norm)  # "move south 60 m, at 2 m altitude"; not "…; dpt 3 ;"
                     for v in seg.values:
                         used.add(v.index)
                     continue
-                if roles and roles <= {"depth", "alt"}:
+                if z_only:
                     kind = "Az"
+                elif (prev is not None and prev.kind in ("Cr", "Sp", "Mv", "Tr") and not seg.strong_before
+                      and all(r in ROLES_OF[prev.kind] for r in roles if r)):
+                    kind, like = prev.kind, prev  # "twice at 15 m radius and twice at 30 m": the same again
                 elif nxt is not None and (nxt.head or nxt.verb or nxt.compass):
                     pending.append(seg)
                     for v in seg.values:
                         used.add(v.index)
                     continue
                 elif prev is not None and prev.kind in ("Cr", "Sp", "Mv", "Tr"):
-                    kind = prev.kind  # "circle at 10 m, then at 20 m": the same command again
+                    kind, like = prev.kind, prev  # "circle at 10 m, then at 20 m": the same command again
                 else:
                     continue
             else:
@@ -564,9 +590,15 @@ def read(norm: Normalized) -> Reading:
             seg.sides = p.sides + seg.sides
             seg.words = p.words + seg.words
         pending = []
-        new = _assign(kind, seg, norm)
-        for v in seg.values:
-            used.add(v.index)
+        new, placed = _assign(kind, seg, norm)
+        used |= placed
+        for c in new if like is not None else ():
+            c.direction = c.direction or like.direction
+            c.side = c.side or like.side
+            c.compass = c.compass if c.compass or "bear" in c.values else like.compass
+            for role in ("turns", "bear"):
+                if role in like.values and role not in c.values and not (role == "bear" and c.compass):
+                    c.values[role] = like.values[role]
         if (kind == "Mv" and prev is not None and prev.kind == "Mv" and prev.compass is None
                 and "bear" not in prev.values and all(c.compass or "bear" in c.values for c in new)):
             # "6 legs, 50 m each at 1.2 m/s, headings 000/060/…": the legs said before their bearings
@@ -633,7 +665,7 @@ def _distribute(cmds: list[Cmd]) -> None:
         run = cmds[i:j + 1]
         shared = any(c.distributive for c in run)
         for role in ROLES_OF.get(cmds[i].kind, ()):
-            givers = [c for c in run if role in c.said]
+            givers = [c for c in run if role in c.said and role in c.values]
             if not givers:
                 continue
             for n, c in enumerate(run):
@@ -641,7 +673,7 @@ def _distribute(cmds: list[Cmd]) -> None:
                     continue
                 if role in REQUIRED.get(c.kind, ()) or (shared and any(g.distributive for g in givers)) or (
                         shared and role not in ("depth", "alt", "speed")):
-                    later = [g for g in run[n + 1:] if role in g.said]
+                    later = [g for g in run[n + 1:] if role in g.said and role in g.values]
                     c.values[role] = (later[0] if later else givers[-1]).values[role]
         if shared:
             dirs = [c.direction for c in run if c.direction]

@@ -1,0 +1,101 @@
+"""The rule reader, class by class (the classes the independent sets showed), and that no text,
+however odd, makes it fail in any way but a clear refusal."""
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from services.translator import rules
+from services.translator.errors import TranslationError
+from services.translator.normalize import CoordinateError, normalize
+from shared.language import print_mission
+
+S, E = "[S: 38.7969, -75.1538]", "[E: 38.7968, -75.1535]"
+START, END = "start at 38.7969 N, 75.1538 W.", "End at 38.7968 N, 75.1535 W."
+
+
+def read(text: str) -> str:
+    return print_mission(rules.read(normalize(text)).mission)
+
+
+@pytest.mark.parametrize("text, middle", [
+    # shorthand: labels, glued units, separators, and S/E command letters before a position
+    ("S 38.7969N 75.1538W / dpt 8 / hdg 300 900ft @2.5kts / LM R sp20 ext120 / E 38.7968N 75.1535W",
+     "[Az: d, 8] [Mv: 300, 274.32, 1.28611, n, n] [Tr: right, 20, 120, n, n]"),
+    ("st 38.7969N 75.1538W | 000 60m | 072 60m | fin 38.7968N 75.1535W",
+     "[Mv: 0, 60, 1, n, n] [Mv: 72, 60, 1, n, n]"),
+    ("st 38.7969N 75.1538W; orb x2 r15 ccw alt 2; fin 38.7968N 75.1535W", "[Cr: 2, 15, ccw, a, 2]"),
+    # a depth said on its own line is a depth change, not the previous command's
+    ("st 38.7969N 75.1538W ; crs 070 600m ; dep 3m ; circ 1x r30 ccw ; fin 38.7968N 75.1535W",
+     "[Mv: 70, 600, 1, n, n] [Az: d, 3] [Cr: 1, 30, ccw, n, n]"),
+    # numbered steps: their numbers are not values
+    (f"Step 1: {START}\n2) Dive to 6 m\n3. Head east 200 m\n4 - {END}", "[Az: d, 6] [Mv: 90, 200, 1, n, n]"),
+    # a distance said before its compass point starts the next leg
+    (f"{START} Travel SE 60 metres, 60 metres SW then north-west 60 metres. {END}",
+     "[Mv: 135, 60, 1, n, n] [Mv: 225, 60, 1, n, n] [Mv: 315, 60, 1, n, n]"),
+    # a shape said before its legs gives them its speed and depth
+    (f"{START} Diamond at 2 m/s, 20 m deep: NE 250 m, SE 250 m. {END}",
+     "[Mv: 45, 250, 2, d, 20] [Mv: 135, 250, 2, n, n]"),
+    (f"{START} Hexagon with 100 m sides on headings 0, 60 and 120. {END}",
+     "[Mv: 0, 100, 1, n, n] [Mv: 60, 100, 1, n, n] [Mv: 120, 100, 1, n, n]"),
+    # lists and distributive words
+    (f"{START} Make three clockwise circles, one turn each, radii 10, 20 and 30 ft. {END}",
+     "[Cr: 1, 3.048, cw, n, n] [Cr: 1, 6.096, cw, n, n] [Cr: 1, 9.144, cw, n, n]"),
+    (f"{START} Three concentric circles, clockwise, 1 turn each, diameters 20 m, 40 m and 60 m. {END}",
+     "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n] [Cr: 1, 30, cw, n, n]"),
+    (f"{START} Orbit counter-clockwise twice at 15 m radius and twice at 30 m radius. {END}",
+     "[Cr: 2, 15, ccw, n, n] [Cr: 2, 30, ccw, n, n]"),
+    # attributes said before the verb belong to the leg they are said with
+    (f"{START} At 2 m/s, go east 200 m, then, 4 m off the bottom, go north 80 m. {END}",
+     "[Mv: 90, 200, 2, n, n] [Mv: 0, 80, 1, a, 4]"),
+    # a role word touching one number is that number's
+    (f"{START} Go north 100 m, then survey lines to the right 20 meters apart for a hundred meters. {END}",
+     "[Mv: 0, 100, 1, n, n] [Tr: right, 20, 100, n, n]"),
+    # spoken forms: hundreds said as two numbers, "oh" for zero, "once" as a conjunction
+    ("start at thirty eight point seven nine six nine north seventy five point one five three eight west "
+     "head two oh five for one twenty meters and once it is there circle once clockwise at ten meters radius "
+     "end at thirty eight point seven nine six eight north seventy five point one five three five west",
+     "[Mv: 205, 120, 1, n, n] [Cr: 1, 10, cw, n, n]"),
+    (f"{START} Spiral out clockwise, 3 turns to a 30 m radius, then move north 120 m and do the same spiral "
+     f"again. {END}", "[Sp: 3, 30, cw, n, n] [Mv: 0, 120, 1, n, n] [Sp: 3, 30, cw, n, n]"),
+])
+def test_classes_of_phrasing(text, middle):
+    assert read(text) == f"{S} {middle} {E}"
+
+
+def test_defaults_it_assumed_are_doubts():
+    r = rules.read(normalize(f"{START} Loiter at 10 m radius. {END}"))
+    assert print_mission(r.mission) == f"{S} [Cr: 1, 10, cw, n, n] {E}"
+    assert "one assumed" in r.doubts[1] and "clockwise assumed" in r.doubts[1]
+
+
+@pytest.mark.parametrize("text, why", [
+    ("circle twice at 10 m radius", "no start position"),
+    (f"{START} go north 100 m", "no end position"),
+    (f"{START} go north. {END}", "without its distance"),
+    (f"{START} go north 100 m and 7 ducks. {END}", "says 7"),
+])
+def test_refusals_name_the_problem(text, why):
+    with pytest.raises(TranslationError, match=why):
+        rules.read(normalize(text))
+
+
+WORDS = ["start", "at", "end", "circle", "spiral", "track", "left", "right", "north", "east", "sw", "then", "m",
+         "ft", "radius", "depth", "altitude", "twice", "once", "each", "all", "again", "repeat", "heading", "knots",
+         "x3", "/", ",", ".", "\n", "1)", "step", "38.7969 N, 75.1538 W", "-12.5", "0", "1e300", "nan", "300",
+         "diameter", "square", "lawnmower", "spacing", "extent", "off the bottom", "same", "clockwise", "dive"]
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(st.sampled_from(WORDS), max_size=40))
+def test_any_text_gives_a_reading_or_a_clear_refusal(words):
+    try:
+        norm = normalize(" ".join(words))
+    except CoordinateError:
+        return
+    try:
+        r = rules.read(norm)
+    except TranslationError as exc:
+        assert str(exc)
+        return
+    assert r.mission.commands[0].kind == "S" and r.mission.commands[-1].kind == "E"
