@@ -218,7 +218,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     name = args.profile or os.environ.get("W2W_PROFILE")
     profile = load(name) if name else None
     return launch(Stack(endpoint=args.endpoint, vessel=args.vessel, ui_host=args.host, ui_port=args.port,
-                        recordings=Path(args.recordings), translators=args.translator or ["default"],
+                        recordings=Path(args.recordings), state=Path(args.state),
+                        translators=args.translator or ["default"],
                         profile=profile))
 
 
@@ -503,6 +504,8 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--host", default="127.0.0.1", help="UI address")
     p.add_argument("--port", type=int, default=8000, help="UI port")
     p.add_argument("--recordings", default="recordings", help="folder for MCAP recordings")
+    p.add_argument("--state", default=os.environ.get("W2W_STATE_DIR", "state"),
+                   help="folder of the planner's draft databases (env W2W_STATE_DIR)")
     p.add_argument("--translator", action="append", help="a translator instance name (repeat for several)")
     p.set_defaults(func=cmd_run)
     return parser

@@ -47,6 +47,7 @@ class Stack:
     ui_host: str = "127.0.0.1"
     ui_port: int = 8000
     recordings: Path = Path("recordings")
+    state: Path = Path("state")  # the planner's draft databases
     translators: list[str] = field(default_factory=lambda: ["default"])
     extra_env: dict[str, str] = field(default_factory=dict)
     profile: Profile | None = None  # None: every service, plain TCP on ``endpoint``
@@ -78,6 +79,9 @@ class Stack:
             env.update(W2W_HOST=self.ui_host, W2W_PORT=str(self.ui_port), W2W_NAME="ui")
         elif service == "recorder":
             env.update(W2W_DIR=str(self.recordings), W2W_NAME="recorder")
+        elif service == "planner":
+            # absolute: the services run in the repository root, the user gave it from where they are
+            env.update(W2W_STATE_DIR=str(self.state.resolve()), W2W_NAME=name or "default")
         else:
             env["W2W_NAME"] = name or "default"
         return env
@@ -147,6 +151,8 @@ class Launcher:
             where.insert(0, f"UI on http://{self.stack.ui_host}:{self.stack.ui_port}")
         if "recorder" in self.stack.services:
             where.append(f"recordings in {self.stack.recordings}/")
+        if "planner" in self.stack.services:
+            where.append(f"drafts in {self.stack.state}/")
         profile = self.stack.profile.name if self.stack.profile else "local"
         print(f"Word2Wave is up ({profile} profile: {', '.join(self.stack.services)}): {', '.join(where)}. "
               "Ctrl-C stops everything.", flush=True)

@@ -24,8 +24,11 @@ def add_flags(parser: argparse.ArgumentParser, cls: type[BaseSettings]) -> None:
         env = f"{prefix}{name}".upper()
         default = f.default if f.default_factory is None else f.default_factory()
         help_text = f"{f.description + '; ' if f.description else ''}env {env}; default {default}"
-        parser.add_argument(f"--{name.replace('_', '-')}", dest=f"setting_{name}", default=None, help=help_text,
-                            metavar=name.upper())
+        # a field may name a shorter flag too (state_dir: --state), as the README writes it
+        short = (f.json_schema_extra or {}).get("flag") if isinstance(f.json_schema_extra, dict) else None
+        flags = [f"--{short}"] if short else []
+        parser.add_argument(*flags, f"--{name.replace('_', '-')}", dest=f"setting_{name}", default=None,
+                            help=help_text, metavar=name.upper())
 
 
 def build(cls: type[BaseSettings], args: argparse.Namespace) -> BaseSettings:

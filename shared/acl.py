@@ -53,7 +53,7 @@ def grants(vessel: str) -> dict[str, list[Grant]]:
     observe = (k.status(), k.draft, k.transcript(), k.upload_status, k.vehicle_position)
     return {
         "translator": _announce(k, "translator") + _serves(k, k.translate("*")),
-        "planner": _announce(k, "planner") + _serves(k, k.plan, k.approve, k.upload, k.draft_query) + [
+        "planner": _announce(k, "planner") + _serves(k, *k.planner_queries) + [
             Grant(("put",), "ingress", (k.draft, k.upload_status, k.vehicle_position)),
         ],
         "asr": _announce(k, "asr") + [
@@ -62,10 +62,8 @@ def grants(vessel: str) -> dict[str, list[Grant]]:
             Grant(("put",), "ingress", (k.transcript(),)),
         ],
         "ui": _announce(k, "ui") + [
-            Grant(("query",), "ingress", (k.translate("*"), k.plan, k.approve, k.upload, k.draft_query,
-                                          f"{k.base}/status/**")),
-            Grant(("reply",), "egress", (k.translate("*"), k.plan, k.approve, k.upload, k.draft_query,
-                                         f"{k.base}/status/**")),
+            Grant(("query",), "ingress", (k.translate("*"), *k.planner_queries, f"{k.base}/status/**")),
+            Grant(("reply",), "egress", (k.translate("*"), *k.planner_queries, f"{k.base}/status/**")),
             Grant(("declare_subscriber",), "ingress", (f"{k.base}/status/**", *observe[1:])),
             Grant(("put",), "egress", observe),
             Grant(("put",), "ingress", (k.audio(),)),

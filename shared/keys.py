@@ -67,6 +67,23 @@ class Keys:
     def draft_query(self) -> str:
         return f"{self.base}/planner/draft/get"
 
+    @property
+    def undo(self) -> str:
+        return f"{self.base}/planner/undo"
+
+    @property
+    def redo(self) -> str:
+        return f"{self.base}/planner/redo"
+
+    @property
+    def history(self) -> str:
+        return f"{self.base}/planner/history"
+
+    @property
+    def planner_queries(self) -> tuple[str, ...]:
+        """Every query the planner answers (its ACL grants and the UI's are built from these)."""
+        return (self.plan, self.approve, self.upload, self.draft_query, self.undo, self.redo, self.history)
+
     def trace(self, query_key: str, part: str) -> str:
         """Where a served query and its reply are published, so the recorder sees them."""
         return f"{self.base}/trace/{query_key[len(self.base) + 1:]}/{part}"

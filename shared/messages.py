@@ -63,11 +63,24 @@ class TranslateResult(Message):
     latency_ms: float = 0.0
 
 
+BASE_VERSION_HELP = ("the version the operator was looking at (0: there was no draft); a change made on any other "
+                     "version is refused as a conflict. Absent: last writer wins, and the history says so")
+
+
 class PlanRequest(Message):
     SCHEMA: ClassVar[str] = "w2w/plan/v1/PlanRequest"
     tokens: str = Field(max_length=20_000)
     author: str = Field(default="operator", max_length=100)
     text: str | None = Field(default=None, description="the operator's words, when the tokens came from a translation")
+    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
+
+
+class StepRequest(Message):
+    """Undo or redo (which one is the key it is sent to): a new version equal to an earlier one."""
+
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/StepRequest"
+    author: str = Field(default="operator", max_length=100)
+    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
 
 
 class Draft(Message):
@@ -83,12 +96,52 @@ class Draft(Message):
     plan: Plan | None = None
     approved: bool = False
     approved_by: str | None = None
+    # Added after v1 was first recorded; each has a default so older recordings still read.
+    approved_at_s: float | None = None
+    store_id: str = Field(default="", description="the draft database's identity: a new one means the numbering "
+                          "started again, so a lower version is not a late message")
+    action: Literal["edit", "translate", "undo", "redo"] = "edit"
+    restores: int | None = Field(default=None, description="undo/redo: the version whose content this brings back")
+    base_version: int | None = Field(default=None, description="the version its author was looking at; "
+                                     "None: sent without one (last writer wins)")
+    undo_to: int | None = Field(default=None, description="the version Undo would bring back from this one")
+    redo_to: int | None = Field(default=None, description="the version Redo would bring back from this one")
+    content_hash: str = Field(default="", description="sha256 of the tokens, vehicle profile and geofence: "
+                              "what an approval is bound to")
+
+
+class Conflict(BaseModel):
+    """Why a change was refused: the draft moved on from the version its author was looking at."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    base_version: int
+    current_version: int
+    changed_by: str = Field(default="", description="the author of the current version")
+    authors: list[str] = Field(default_factory=list, description="everyone who changed the draft since base_version")
+    current: Draft | None = None
 
 
 class PlanReply(Message):
     SCHEMA: ClassVar[str] = "w2w/plan/v1/PlanReply"
     draft: Draft | None = None
     error: str | None = None
+    conflict: Conflict | None = None
+
+
+class HistoryQuery(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/HistoryQuery"
+    before: int | None = Field(default=None, ge=1, description="only versions older than this; the newest when absent")
+    limit: int = Field(default=30, ge=1, le=500)
+
+
+class HistoryReply(Message):
+    """Versions newest first, without their plans (GET one version for its plan)."""
+
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/HistoryReply"
+    versions: list[Draft]
+    current_version: int | None = None
+    store_id: str = ""
+    more: bool = Field(default=False, description="older versions remain")
 
 
 class ApproveRequest(Message):
@@ -158,7 +211,7 @@ class StatusQuery(Message):
 
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
-    for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, Draft, PlanReply,
-                ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus, VehiclePosition,
-                ServiceStatus, StatusQuery)
+    for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, StepRequest, Draft, PlanReply,
+                HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus,
+                VehiclePosition, ServiceStatus, StatusQuery)
 }

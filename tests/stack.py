@@ -20,7 +20,8 @@ def free_port() -> int:
 class RunningStack:
     def __init__(self, tmp: Path, translators=("default",), vessel="itest", env: dict[str, str] | None = None) -> None:
         self.stack = Stack(endpoint=f"tcp/127.0.0.1:{free_port()}", vessel=vessel, ui_port=free_port(),
-                           recordings=tmp / "recordings", translators=list(translators), extra_env=env or {})
+                           recordings=tmp / "recordings", state=tmp / "state", translators=list(translators),
+                           extra_env=env or {})
         self.launcher = Launcher(self.stack, start_timeout_s=90)
         self.base = f"http://127.0.0.1:{self.stack.ui_port}"
 

@@ -1,21 +1,21 @@
 """The UI's HTTP/WebSocket API against the real planner wiring on the in-memory bus, with a
 scripted translator (the real one is exercised by the integration tests)."""
 
-from contextlib import contextmanager
+import tempfile
+from contextlib import ExitStack, contextmanager
+from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
 
-from services.planner.node import PlannerSettings
-from services.planner.node import wire as wire_planner
 from services.translator.backends import Hypothesis
 from services.translator.service import handle_translate
 from services.translator.translate import Translator
 from services.ui.app import UISettings, create_app
 from shared.bus import MemoryBus, MemoryHub
 from shared.messages import TranslateRequest
-from shared.service import announce
 from tests.conftest import PAPER_1
+from tests.planner_util import planner_on
 
 TEXT = "start at 38.7969 N, 75.1538 W move south 30 m end at 38.7968 N, 75.1535 W"
 
@@ -32,11 +32,15 @@ class OneAnswer:
 
 
 @contextmanager
-def running_ui(settings: UISettings, clock=None):
-    """The UI app on an in-memory bus with the real planner and a scripted translator 'alpha'."""
+def running_ui(settings: UISettings, clock=None, state_dir: Path | None = None):
+    """The UI app on an in-memory bus with the real planner (its database in ``state_dir``, a
+    fresh folder when None) and a scripted translator 'alpha'."""
     hub = MemoryHub()
     planner_bus, translator_bus, ui_bus = MemoryBus("v", hub), MemoryBus("v", hub), MemoryBus("v", hub)
-    announce(planner_bus, "planner", "default", wire_planner(planner_bus, PlannerSettings(vessel="v")))
+    resources = ExitStack()
+    if state_dir is None:
+        state_dir = Path(resources.enter_context(tempfile.TemporaryDirectory()))
+    resources.enter_context(planner_on(planner_bus, state_dir))
     translator = Translator(backend=OneAnswer())
     translator_bus.serve(translator_bus.keys.translate("alpha"), TranslateRequest,
                          lambda k, r: handle_translate(translator, "alpha", r))
@@ -48,6 +52,7 @@ def running_ui(settings: UISettings, clock=None):
     finally:
         for b in (planner_bus, translator_bus, ui_bus):
             b.close()
+        resources.close()
 
 
 @pytest.fixture

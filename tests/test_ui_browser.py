@@ -221,12 +221,10 @@ def signin_page(tmp_path_factory):
 
     import uvicorn
 
-    from services.planner.node import PlannerSettings
-    from services.planner.node import wire as wire_planner
     from services.ui.app import UISettings, create_app
     from services.ui.auth import add_user
     from shared.bus import MemoryBus, MemoryHub
-    from shared.service import announce
+    from tests.planner_util import planner_on
     from tests.stack import free_port
 
     users = tmp_path_factory.mktemp("users") / "users.txt"
@@ -234,7 +232,8 @@ def signin_page(tmp_path_factory):
     add_user(users, "vic", "viewer", "viewer-pass-1")
     hub = MemoryHub()
     planner, ui_bus = MemoryBus("v", hub), MemoryBus("v", hub)
-    announce(planner, "planner", "default", wire_planner(planner, PlannerSettings(vessel="v")))
+    drafts = planner_on(planner, tmp_path_factory.mktemp("state"))
+    drafts.__enter__()
     port = free_port()
     server = uvicorn.Server(uvicorn.Config(create_app(UISettings(vessel="v", users=users, port=port), bus=ui_bus),
                                            host="127.0.0.1", port=port, log_level="warning"))
@@ -249,6 +248,7 @@ def signin_page(tmp_path_factory):
     thread.join(10)
     planner.close()
     ui_bus.close()
+    drafts.__exit__(None, None, None)
 
 
 def test_operators_sign_in_and_roles_show(browser, signin_page):

@@ -112,13 +112,13 @@ def test_cli_upload(tmp_path):
     assert r.returncode == 1 and "not uploaded" in r.stderr
 
 
-def test_upload_through_the_planner_service_on_the_bus():
+def test_upload_through_the_planner_service_on_the_bus(tmp_path):
     """Upload status flows over the bus: refusal until approved, then progress to done."""
     import threading
 
-    from services.planner.node import PlannerSettings, wire
     from shared.bus import MemoryBus, MemoryHub
     from shared.messages import ApproveRequest, ApproveReply, PlanReply, PlanRequest, UploadRequest, UploadStatus
+    from tests.planner_util import planner_on
 
     port = free_port()
     sim = SimVehicle(port)
@@ -126,7 +126,8 @@ def test_upload_through_the_planner_service_on_the_bus():
     sim.ready.wait(5)
     hub = MemoryHub()
     planner, client = MemoryBus("v", hub), MemoryBus("v", hub)
-    wire(planner, PlannerSettings(vessel="v", vehicle_url=f"tcp:127.0.0.1:{port}"))
+    drafts = planner_on(planner, tmp_path, vehicle_url=f"tcp:127.0.0.1:{port}")
+    drafts.__enter__()
     statuses, done = [], threading.Event()
 
     def on_status(_k, s):
@@ -153,5 +154,6 @@ def test_upload_through_the_planner_service_on_the_bus():
     finally:
         planner.close()
         client.close()
+        drafts.__exit__(None, None, None)
         sim.stop()
         sim.join(5)

@@ -1,21 +1,22 @@
-"""Planner service wiring: plan queries, approval, the current draft published on every change."""
+"""Planner service wiring: plan, undo/redo, history and draft queries, approval, upload; the
+current draft published on every change. What each does is in `drafts.py` and `upload.py`."""
 
 from __future__ import annotations
 
+import threading
 from pathlib import Path
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from shared.bus import Bus
 from shared.language import ParseError
-import threading
-
-from shared.messages import (ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus, UploadRequest,
-                             UploadStatus)
+from shared.messages import (ApproveRequest, DraftQuery, HistoryQuery, HistoryReply, PlanReply, PlanRequest,
+                             ServiceStatus, StepRequest, UploadRequest, UploadStatus)
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
-from .drafts import DraftStore
+from .draftdb import open_draft_db
+from .drafts import DraftStore, NothingToStep, StaleBase
 from .geofence import load_geofence
 from .profile import load_profile
 
@@ -24,20 +25,51 @@ class PlannerSettings(ServiceSettings):
     vehicle: Path | None = Field(default=None, description="vehicle profile TOML")
     geofence: Path | None = Field(default=None, description="operating area GeoJSON")
     vehicle_url: str | None = Field(default=None, description="MAVLink address of the vehicle, e.g. tcp:10.0.0.2:5760")
+    state_dir: Path = Field(default=Path("state"), json_schema_extra={"flag": "state"},
+                            description="folder of the draft databases, one SQLite file per vessel")
+
+    @field_validator("state_dir")
+    @classmethod
+    def _state_dir(cls, v: Path) -> Path:
+        if v.exists() and not v.is_dir():
+            raise ValueError(f"{v} exists and is not a folder")
+        return v
 
 
-def wire(bus: Bus, settings: PlannerSettings) -> ServiceStatus:
+def open_store(settings: PlannerSettings) -> DraftStore:
+    """The vessel's draft store, from its database file; StateError or ProfileError when unusable."""
     profile = load_profile(settings.vehicle)
     fence = load_geofence(settings.geofence) if settings.geofence else None
-    store = DraftStore(settings.vessel, profile, fence)
+    return DraftStore(open_draft_db(settings.state_dir, settings.vessel), settings.vessel, profile, fence)
+
+
+def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatus:
+    def changed(draft) -> PlanReply:
+        bus.publish(bus.keys.draft, draft)
+        return PlanReply(draft=draft)
 
     def on_plan(_key, req: PlanRequest) -> PlanReply:
         try:
-            draft = store.propose(req.tokens, req.author, req.text)
+            draft = store.propose(req.tokens, req.author, req.text, base_version=req.base_version)
         except ParseError as exc:
             return PlanReply(error=f"the tokens do not parse: {exc}")
-        bus.publish(bus.keys.draft, draft)
-        return PlanReply(draft=draft)
+        except StaleBase as exc:
+            return PlanReply(error=str(exc), conflict=exc.conflict)
+        return changed(draft)
+
+    def on_step(step):
+        def handler(_key, req: StepRequest) -> PlanReply:
+            try:
+                draft = step(req.author, base_version=req.base_version)
+            except NothingToStep as exc:
+                return PlanReply(error=str(exc))
+            except StaleBase as exc:
+                return PlanReply(error=str(exc), conflict=exc.conflict)
+            return changed(draft)
+        return handler
+
+    def on_history(_key, req: HistoryQuery) -> HistoryReply:
+        return store.history(req.before, req.limit)
 
     def on_approve(_key, req: ApproveRequest):
         reply, draft = store.approve(req.version, req.author)
@@ -55,12 +87,12 @@ def wire(bus: Bus, settings: PlannerSettings) -> ServiceStatus:
     uploading = threading.Lock()
 
     def on_upload(_key, req: UploadRequest) -> UploadStatus:
-        from .upload import refuse_reason, upload_draft
+        from .upload import upload_draft
         from .vehicle.mavlink import MAVLinkVehicle, VehicleError
 
         draft = store.get()
         to = req.to or settings.vehicle_url
-        refusal = refuse_reason(draft, req.version) or (None if to else "no vehicle address: set W2W_VEHICLE_URL")
+        refusal = store.upload_refusal(req.version) or (None if to else "no vehicle address: set W2W_VEHICLE_URL")
         if refusal is None:
             try:
                 vehicle = MAVLinkVehicle(to)
@@ -89,8 +121,20 @@ def wire(bus: Bus, settings: PlannerSettings) -> ServiceStatus:
     bus.serve(bus.keys.plan, PlanRequest, on_plan)
     bus.serve(bus.keys.approve, ApproveRequest, on_approve)
     bus.serve(bus.keys.draft_query, DraftQuery, on_draft)
-    return ServiceStatus(service="planner", name=settings.name, state="ready", detail=f"vehicle: {profile.name}")
+    bus.serve(bus.keys.undo, StepRequest, on_step(store.undo))
+    bus.serve(bus.keys.redo, StepRequest, on_step(store.redo))
+    bus.serve(bus.keys.history, HistoryQuery, on_history)
+    cur = store.current
+    return ServiceStatus(service="planner", name=settings.name, state="ready",
+                         detail=f"vehicle: {store.profile.name}; drafts: {store.db.path} "
+                                f"({f'version {cur.version}' if cur else 'empty'})")
 
 
 def main(settings: PlannerSettings) -> int:
-    return run_service("planner", settings, lambda bus: wire(bus, settings))
+    # the database is opened before the bus: a file that cannot be trusted stops the planner
+    # at start, before anyone sees it as up
+    store = open_store(settings)
+    try:
+        return run_service("planner", settings, lambda bus: wire(bus, settings, store))
+    finally:
+        store.db.close()
