@@ -162,11 +162,17 @@ def test_editing_a_token_replans_and_an_error_disables_approve(ana, stack):
     assert p.locator("#approve").is_disabled()
     assert "VEHICLE_MAX_DEPTH" in p.inner_text("#checks")
     p.click("#checks li.error")  # a check is clickable to its place
-    # undo steps back to the version before
+    # undo steps back to the version before, redo forward again; the history says which
     p.click("#undo")
     ana.wait_version(v + 3)
     assert current(stack)["tokens"].startswith("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1]")
     assert p.locator("#approve").is_enabled()
+    assert f"undo (back to v{v + 1})" in p.inner_text("#history li.current")
+    p.locator("#map").click()  # away from the token line: Ctrl+Shift+Z is then the draft's redo
+    p.keyboard.press("Control+Shift+Z")
+    ana.wait_version(v + 4)
+    assert f"redo (v{v + 2})" in p.inner_text("#history li.current")
+    assert "[Cr: 1, 10, cw, d, 400]" in current(stack)["tokens"] and p.locator("#approve").is_disabled()
 
 
 def test_bad_input_gets_a_specific_message(ana):
@@ -203,15 +209,93 @@ def test_two_operators_share_the_draft(browser, stack):
         b.close()
 
 
-def test_exports_download(ana, stack):
+def test_exports_download_and_name_their_approval(ana, stack):
     stack.call("POST", "/api/plan", {"tokens": PAPER_1, "author": "bo"})
-    ana.wait_version(current(stack)["version"])
-    for fmt, check in (("geojson", lambda t: json.loads(t)["type"] == "FeatureCollection"),
-                       ("qgc", lambda t: json.loads(t)["mission"]["vehicleType"] == 12),
-                       ("kml", lambda t: "<kml" in t), ("csv", lambda t: t.startswith("seq,"))):
-        with ana.page.expect_download() as info:
-            ana.page.click(f".exports a[data-format='{fmt}']")
+    v = current(stack)["version"]
+    ana.wait_version(v)
+    p = ana.page
+    # not approved: the links are off until an unapproved copy is asked for, and it says so
+    assert p.get_attribute(".exports a[data-format='qgc']", "aria-disabled") == "true"
+    p.check("#export-unapproved")
+    checks = (("geojson", lambda t: {f["properties"]["approval_status"] for f in json.loads(t)["features"]} == {"unapproved"}),
+              ("qgc", lambda t: json.loads(t)["mission"]["vehicleType"] == 12
+               and json.loads(t)["w2w"]["approval_status"] == "unapproved"),
+              ("kml", lambda t: "<kml" in t), ("csv", lambda t: t.startswith("seq,")))
+    for fmt, check in checks:
+        with p.expect_download() as info:
+            p.click(f".exports a[data-format='{fmt}']")
+        assert info.value.suggested_filename.startswith(f"mission-v{v}-unapproved.")
         assert check(Path(info.value.path()).read_text())
+    assert stack.call("POST", "/api/approve", {"version": v, "author": "sue"})[0] == 200
+    p.wait_for_function("state.draft && state.draft.approved")
+    assert p.locator("#unapproved-box").is_hidden()
+    with p.expect_download() as info:
+        p.click(".exports a[data-format='qgc']")
+    assert info.value.suggested_filename == f"mission-v{v}.plan"
+    assert json.loads(Path(info.value.path()).read_text())["w2w"]["approved_by"] == "sue"
+
+
+def test_bob_is_shown_the_conflict_and_reapplies_on_top(browser, stack):
+    """Bob edits the token line while Ana adds a command: Bob's Enter does not silently undo
+    Ana's change; his page says who changed what, and re-applying keeps both."""
+    stack.call("POST", "/api/plan", {"tokens": PAPER_1, "author": "cy"})
+    v = current(stack)["version"]
+    ana, bob = Operator(browser, stack, "ana"), Operator(browser, stack, "bob")
+    try:
+        for op in (ana, bob):
+            op.wait_version(v)
+        bob.page.fill("#tokens", PAPER_1.replace("[Mv: 180, 30, 1, n, n]", "[Mv: 180, 35, 1, n, n]"))
+        ana.page.fill("#tokens", PAPER_1.replace(" [E:", " [Az: d, 10] [E:"))
+        ana.page.press("#tokens", "Enter")
+        bob.wait_version(v + 1)
+        bob.page.wait_for_selector("#token-stale:not([hidden])")  # told while still typing
+        assert "ana changed the draft" in bob.page.inner_text("#token-stale")
+        assert "[Mv: 180, 35, 1, n, n]" in bob.page.input_value("#tokens")  # his line is not replaced
+        bob.page.press("#tokens", "Enter")
+        bob.page.wait_for_selector("#conflict:not([hidden])")
+        said = bob.page.inner_text("#conflict-text")
+        assert "ana changed the draft" in said and "added [Az: d, 10]" in said and "not saved" in said
+        assert current(stack)["version"] == v + 1 and "[Az: d, 10]" in current(stack)["tokens"]
+        ARTIFACTS.mkdir(exist_ok=True)
+        bob.page.screenshot(path=str(ARTIFACTS / "conflict-bob.png"))
+        bob.page.click("#conflict-reapply")
+        bob.wait_version(v + 2)
+        merged = current(stack)
+        assert merged["author"] == "bob" and merged["base_version"] == v + 1
+        assert "[Mv: 180, 35, 1, n, n]" in merged["tokens"] and "[Az: d, 10]" in merged["tokens"]
+        assert bob.page.locator("#conflict").is_hidden()
+        ana.wait_version(v + 2)
+        assert ana.page.input_value("#tokens") == merged["tokens"]
+    finally:
+        ana.close()
+        bob.close()
+
+
+def test_the_page_survives_a_planner_restart(ana, stack):
+    """SIGKILL of the planner, then a restart on the same state: the page shows the same version,
+    takes the next one (no 'late' drop) and can approve it."""
+    import os
+    import signal
+
+    stack.call("POST", "/api/plan", {"tokens": PAPER_1, "author": "bo"})
+    v = current(stack)["version"]
+    ana.wait_version(v)
+    old = stack.process("planner/default")
+    os.kill(old.pid, signal.SIGKILL)
+    old.wait()
+    stack.launcher.children.remove(("planner/default", old))
+    p = ana.page
+    p.wait_for_function("!state.services.some((s) => s.service === 'planner')", timeout=10000)
+    service, name, argv, env = next(x for x in stack.stack.processes() if x[:2] == ("planner", "default"))
+    stack.launcher._spawn(service, name, argv, env)
+    p.wait_for_function("state.services.some((s) => s.service === 'planner')", timeout=60000)
+    p.wait_for_function(f"state.draft && state.draft.version === {v} && state.history.size > 0", timeout=10000)
+    assert stack.call("POST", "/api/plan", {"tokens": PAPER_1.replace("30,", "31,"), "author": "bo"})[1]["version"] == v + 1
+    ana.wait_version(v + 1)
+    p.click("#approve")
+    p.click("#confirm-ok")
+    p.wait_for_function("state.draft && state.draft.approved", timeout=5000)
+    assert current(stack)["approved_by"] == "ana"
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from shared.messages import Draft
+from shared.messages import BASE_VERSION_HELP, Draft
 from shared.plan import Plan
 
 
@@ -16,12 +16,21 @@ class TranslateBody(_Body):
     text: str = Field(min_length=1, max_length=4000)
     translator: str | None = Field(default=None, description="a translator's name; any live one when absent")
     author: str = Field(default="operator", min_length=1, max_length=100)
+    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
 
 
 class PlanBody(_Body):
     tokens: str = Field(min_length=1, max_length=20_000)
     author: str = Field(default="operator", min_length=1, max_length=100)
     text: str | None = Field(default=None, max_length=4000)
+    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
+
+
+class StepBody(_Body):
+    """Undo or redo."""
+
+    author: str = Field(default="operator", min_length=1, max_length=100)
+    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
 
 
 class ApproveBody(_Body):
@@ -72,3 +81,17 @@ class Health(BaseModel):
 
 class ErrorBody(BaseModel):
     detail: str
+
+
+class ConflictBody(BaseModel):
+    """409: the draft moved on from ``base_version``; nothing was written."""
+
+    detail: str
+    base_version: int
+    current_version: int
+    changed_by: str
+    authors: list[str]
+    current: Draft | None
+    tokens: str | None = Field(default=None, description="/api/translate: the translation that was not applied, "
+                               "to re-apply without translating again")
+    text: str | None = None

@@ -5,6 +5,7 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
+import secrets
 from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Annotated
@@ -15,12 +16,13 @@ from pydantic import Field, ValidationError
 from shared.bus import Bus, BusError, NoReplier, ZenohBus
 from shared.keys import BadKeyName, check_name
 from shared.language import first_problem
-from shared.messages import (ApproveReply, AudioChunk, ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus,
-                             TranslateRequest, TranslateResult, UploadRequest, UploadStatus)
+from shared.messages import (ApproveReply, AudioChunk, ApproveRequest, Draft, DraftQuery, HistoryQuery, HistoryReply,
+                             PlanReply, PlanRequest, ServiceStatus, StepRequest, TranslateRequest, TranslateResult,
+                             UploadRequest, UploadStatus)
 from shared.settings import ServiceSettings
 
-from .api import (ApproveBody, ErrorBody, Health, LoginBody, Me, PlanBody, TranslateBody, TranslateResponse,
-                  UploadBody)
+from .api import (ApproveBody, ConflictBody, ErrorBody, Health, LoginBody, Me, PlanBody, StepBody, TranslateBody,
+                  TranslateResponse, UploadBody)
 from .auth import COOKIE, Session, SessionStore, User, UserStore
 from .state import LiveState, attach
 
@@ -40,8 +42,8 @@ class UISettings(ServiceSettings):
     secure_cookie: bool = Field(default=False, description="mark the session cookie Secure (behind HTTPS)")
 
 
-def audio_event(text: str) -> AudioChunk | str:
-    """A browser's audio message, or the reason it is refused."""
+def audio_event(text: str) -> tuple[AudioChunk, str | None] | str:
+    """A browser's audio message and the operator it names, or the reason it is refused."""
     try:
         obj = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -49,11 +51,37 @@ def audio_event(text: str) -> AudioChunk | str:
     if not isinstance(obj, dict) or obj.get("type") != "audio":
         return "only {\"type\": \"audio\", …} messages are accepted here"
     obj.pop("type")
+    operator = obj.pop("operator", None)
+    if operator is not None and (not isinstance(operator, str) or not 0 < len(operator) <= 100):
+        return "bad audio chunk: operator: a name of 1–100 characters"
     try:
-        return AudioChunk.model_validate(obj)
+        return AudioChunk.model_validate(obj), operator
     except ValidationError as exc:
         where, what = first_problem(exc)
         return f"bad audio chunk: {where}: {what}"
+
+
+def own_stream(client_id: str, chunk: AudioChunk) -> AudioChunk | str:
+    """The chunk under a stream id that starts with its browser connection's, so that transcripts
+    find their way back to that browser and no page can speak into another's stream."""
+    stream = f"{client_id}.{chunk.stream_id}"
+    try:
+        check_name(stream, "audio stream")
+    except BadKeyName as exc:
+        return str(exc)
+    return chunk.model_copy(update={"stream_id": stream})
+
+
+def conflict_response(reply: PlanReply, **extra):
+    """409 with who changed the draft since the version the operator was looking at."""
+    from fastapi.responses import JSONResponse
+
+    c = reply.conflict
+    body = ConflictBody(detail=f"the draft changed: it is at version {c.current_version}"
+                               f"{f' (by {c.changed_by})' if c.changed_by else ''}, not {c.base_version}; "
+                               "nothing was saved", base_version=c.base_version, current_version=c.current_version,
+                        changed_by=c.changed_by, authors=c.authors, current=c.current, **extra)
+    return JSONResponse(status_code=409, content=json.loads(body.model_dump_json()))
 
 
 def get_bus(request: Request) -> Bus:
@@ -62,6 +90,7 @@ def get_bus(request: Request) -> Bus:
 
 BusDep = Annotated[Bus, Depends(get_bus)]
 ERRORS = {422: {"model": ErrorBody}, 503: {"model": ErrorBody}, 504: {"model": ErrorBody}}
+CHANGES = {409: {"model": ConflictBody}, **ERRORS}
 
 
 WEB = Path(__file__).with_name("web")
@@ -189,13 +218,16 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         except BusError as exc:
             raise HTTPException(502, f"the {who} failed: {exc}") from None
 
-    def propose(b: Bus, tokens: str, author: str, text: str | None):
-        reply: PlanReply = ask(b, b.keys.plan, PlanRequest(tokens=tokens, author=author, text=text), PlanReply,
-                               settings.plan_timeout_s, "planner")
+    def changed(reply: PlanReply) -> Draft:
+        """The new version of a change the planner accepted (a conflict is answered before this)."""
         if reply.error or reply.draft is None:
             raise HTTPException(422, reply.error or "the planner returned no draft")
-        live.on_draft(b.keys.draft, reply.draft)
+        live.on_draft(None, reply.draft)
         return reply.draft
+
+    def propose(b: Bus, tokens: str, author: str, text: str | None, base_version: int | None) -> PlanReply:
+        return ask(b, b.keys.plan, PlanRequest(tokens=tokens, author=author, text=text, base_version=base_version),
+                   PlanReply, settings.plan_timeout_s, "planner")
 
     def pick_translator(name: str | None) -> str:
         alive = live.alive_names("translator")
@@ -212,20 +244,51 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
             raise HTTPException(503, "no translator is running")
         return alive[0]
 
-    @app.post("/api/translate", response_model=TranslateResponse, responses=ERRORS)
-    def translate(body: TranslateBody, b: BusDep, user: User = operator) -> TranslateResponse:
+    @app.post("/api/translate", response_model=TranslateResponse, responses=CHANGES)
+    def translate(body: TranslateBody, b: BusDep, user: User = operator):
         name = pick_translator(body.translator)
         result: TranslateResult = ask(b, b.keys.translate(name), TranslateRequest(text=body.text), TranslateResult,
                                       settings.translate_timeout_s, f"translator {name!r}")
         if result.error or not result.tokens:
             raise HTTPException(422, result.error or "the translator returned nothing")
-        draft = propose(b, result.tokens, author(user, body.author), body.text)
+        reply = propose(b, result.tokens, author(user, body.author), body.text, body.base_version)
+        if reply.conflict is not None:
+            return conflict_response(reply, tokens=result.tokens, text=body.text)
+        draft = changed(reply)
         return TranslateResponse(tokens=draft.tokens, plan=draft.plan, draft=draft, translator=result.translator,
                                  confidence=result.confidence)
 
-    @app.post("/api/plan", responses=ERRORS)
+    @app.post("/api/plan", response_model=Draft, responses=CHANGES)
     def plan(body: PlanBody, b: BusDep, user: User = operator):
-        return propose(b, body.tokens, author(user, body.author), body.text)
+        """A new version from edited tokens. With ``base_version``, refused (409) if the draft has
+        moved on from it; without, last writer wins."""
+        reply = propose(b, body.tokens, author(user, body.author), body.text, body.base_version)
+        return conflict_response(reply) if reply.conflict is not None else changed(reply)
+
+    def step(b: Bus, key: str, body: StepBody, user: User):
+        reply: PlanReply = ask(b, key, StepRequest(author=author(user, body.author), base_version=body.base_version),
+                               PlanReply, settings.plan_timeout_s, "planner")
+        return conflict_response(reply) if reply.conflict is not None else changed(reply)
+
+    @app.post("/api/undo", response_model=Draft, responses=CHANGES)
+    def undo(body: StepBody, b: BusDep, user: User = operator):
+        """A new version equal to the one before the current step (Undo again goes further back)."""
+        return step(b, b.keys.undo, body, user)
+
+    @app.post("/api/redo", response_model=Draft, responses=CHANGES)
+    def redo(body: StepBody, b: BusDep, user: User = operator):
+        """A new version equal to the newest undone one; a new edit clears what Redo could bring back."""
+        return step(b, b.keys.redo, body, user)
+
+    @app.get("/api/history", response_model=HistoryReply, responses=ERRORS)
+    def history(b: BusDep, before: int | None = None, limit: int = 30, _user: User = viewer) -> HistoryReply:
+        """Versions newest first (without their plans), in one request."""
+        try:
+            query = HistoryQuery(before=before, limit=limit)
+        except ValidationError as exc:
+            where, what = first_problem(exc)
+            raise HTTPException(422, f"{where}: {what}") from None
+        return ask(b, b.keys.history, query, HistoryReply, settings.plan_timeout_s, "planner")
 
     @app.get("/api/draft", responses={404: {"model": ErrorBody}, **ERRORS})
     def draft(b: BusDep, version: int | None = None, _user: User = viewer):
@@ -277,21 +340,27 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     def translators(_user: User = viewer) -> list[str]:
         return live.alive_names("translator")
 
-    @app.get("/api/export/{fmt}", responses={404: {"model": ErrorBody}, **ERRORS})
-    def export(fmt: str, b: BusDep, version: int | None = None, user: User = viewer):
+    @app.get("/api/export/{fmt}", responses={404: {"model": ErrorBody}, 409: {"model": ErrorBody}, **ERRORS})
+    def export(fmt: str, b: BusDep, version: int | None = None, unapproved: bool = False, user: User = viewer):
+        """A version as a file. One that is not approved is refused unless ``unapproved=1``; its
+        file name then ends in ``-unapproved`` and the GeoJSON and .plan say so inside."""
         from fastapi.responses import Response
 
-        from services.planner.exports import EXPORTERS, FILE_SUFFIX
+        from services.planner.exports import EXPORTERS
+        from services.planner.exports.status import export_refusal, export_status, file_name, mark
         from shared.language import parse_mission
 
         if fmt not in EXPORTERS:
             raise HTTPException(404, f"no export format {fmt!r}: choose one of {', '.join(EXPORTERS)}")
         d = draft(b, version, user)
-        text = EXPORTERS[fmt](parse_mission(d.tokens), d.plan)
+        refusal = export_refusal(d, unapproved)
+        if refusal is not None:
+            raise HTTPException(409, refusal)
+        text = mark(fmt, EXPORTERS[fmt](parse_mission(d.tokens), d.plan), export_status(d))
         media = {"geojson": "application/geo+json", "qgc": "application/json", "kml": "application/vnd.google-earth.kml+xml",
                  "csv": "text/csv"}[fmt]
-        name = f"mission-v{d.version}{FILE_SUFFIX[fmt]}"
-        return Response(text, media_type=media, headers={"content-disposition": f'attachment; filename="{name}"'})
+        return Response(text, media_type=media,
+                        headers={"content-disposition": f'attachment; filename="{file_name(d, fmt)}"'})
 
     @app.websocket("/api/ws")
     async def events(ws: WebSocket) -> None:
@@ -305,6 +374,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         await ws.accept()
         loop = asyncio.get_running_loop()
         q = live.add_client(loop)
+        client_id = secrets.token_hex(4)
 
         async def outgoing() -> None:
             await ws.send_json({"type": "services", "data": live.services()})
@@ -318,10 +388,14 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
                 event = audio_event(await ws.receive_text())
                 if not isinstance(event, str) and not user.may("operator"):
                     event = f"{user.name} is a {user.role}: only an operator may speak a mission"
+                if not isinstance(event, str):
+                    chunk, claimed = event
+                    event = own_stream(client_id, chunk)
                 if isinstance(event, str):
                     await ws.send_json({"type": "error", "detail": event})
-                else:
-                    await asyncio.to_thread(ws.app.state.bus.publish, ws.app.state.bus.keys.audio(event.stream_id), event)
+                    continue
+                live.own_stream(event.stream_id, (loop, q), author(user, claimed or "someone"))
+                await asyncio.to_thread(ws.app.state.bus.publish, ws.app.state.bus.keys.audio(event.stream_id), event)
 
         tasks = [asyncio.create_task(outgoing()), asyncio.create_task(incoming())]
         try:

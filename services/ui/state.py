@@ -8,12 +8,25 @@ import json
 import logging
 import threading
 
-from shared.bus import Bus
+from shared.bus import Bus, BusError
 from shared.keys import BadKeyName, Keys
-from shared.bus import BusError
-from shared.messages import Draft, ServiceStatus, StatusQuery, Transcript, UploadStatus, VehiclePosition
+from shared.messages import (Draft, DraftQuery, PlanReply, ServiceStatus, StatusQuery, Transcript, UploadStatus,
+                             VehiclePosition)
 
 log = logging.getLogger("w2w.ui")
+Client = tuple[asyncio.AbstractEventLoop, asyncio.Queue]
+
+
+def newer(held: Draft | None, incoming: Draft) -> bool:
+    """Whether ``incoming`` should replace the draft held. Version numbers only grow within one
+    draft database, so a lower one there is a late message; from another database (a planner
+    started on a new state folder) the numbering started again and the incoming one is the truth."""
+    if held is None or held.store_id != incoming.store_id:
+        return True
+    if incoming.version != held.version:
+        return incoming.version > held.version
+    # the same version: news only if it changed, and its approval never goes back
+    return incoming != held and (incoming.approved or not held.approved)
 
 
 class LiveState:
@@ -22,7 +35,8 @@ class LiveState:
         self.statuses: dict[tuple[str, str], ServiceStatus] = {}
         self.draft: Draft | None = None
         self._lock = threading.Lock()
-        self._clients: set[tuple[asyncio.AbstractEventLoop, asyncio.Queue]] = set()
+        self._clients: set[Client] = set()
+        self._streams: dict[str, tuple[Client, str]] = {}  # audio stream → the browser it came from, who speaks
 
     # --- fed from the bus ---
     def on_alive(self, key: str, alive: bool) -> None:
@@ -42,15 +56,35 @@ class LiveState:
             self.statuses[(status.service, status.name)] = status
         self.broadcast({"type": "services", "data": self.services()})
 
-    def on_draft(self, _key: str, draft: Draft) -> None:
+    def on_draft(self, _key: str | None, draft: Draft) -> None:
         with self._lock:
-            if self.draft is not None and draft.version < self.draft.version and not draft.approved:
-                return  # an older version arriving late
+            if not newer(self.draft, draft):
+                return
             self.draft = draft
         self.broadcast({"type": "draft", "data": json.loads(draft.model_dump_json())})
 
+    def on_no_draft(self) -> None:
+        """The planner (restarted on an empty database) has no draft: what was held is gone."""
+        with self._lock:
+            if self.draft is None:
+                return
+            self.draft = None
+        self.broadcast({"type": "draft", "data": None})
+
+    def own_stream(self, stream_id: str, client: Client, operator: str) -> None:
+        with self._lock:
+            self._streams[stream_id] = (client, operator)
+
     def on_transcript(self, _key: str, t: Transcript) -> None:
-        self.broadcast({"type": "transcript", "data": t.model_dump()})
+        """The words go to the page whose microphone spoke them; the others hear who is speaking,
+        so nobody's text box is overwritten by another operator's speech."""
+        with self._lock:
+            owner, operator = self._streams.get(t.stream_id, (None, ""))
+            clients = list(self._clients)
+        words = {"type": "transcript", "data": t.model_dump()}
+        speaking = {"type": "speaking", "data": {"operator": operator, "final": t.final, "stream_id": t.stream_id}}
+        for client in clients:
+            self._send(client, words if client == owner else speaking)
 
     def on_upload(self, _key: str, u: UploadStatus) -> None:
         self.broadcast({"type": "upload", "data": u.model_dump()})
@@ -83,15 +117,21 @@ class LiveState:
     def remove_client(self, loop: asyncio.AbstractEventLoop, q: asyncio.Queue) -> None:
         with self._lock:
             self._clients.discard((loop, q))
+            for stream in [s for s, (c, _) in self._streams.items() if c == (loop, q)]:
+                del self._streams[stream]
 
     def broadcast(self, event: dict) -> None:
         with self._lock:
             clients = list(self._clients)
-        for loop, q in clients:
-            try:
-                loop.call_soon_threadsafe(_offer, q, event)
-            except RuntimeError:  # that browser's loop is gone
-                self.remove_client(loop, q)
+        for client in clients:
+            self._send(client, event)
+
+    def _send(self, client: Client, event: dict) -> None:
+        loop, q = client
+        try:
+            loop.call_soon_threadsafe(_offer, q, event)
+        except RuntimeError:  # that browser's loop is gone
+            self.remove_client(loop, q)
 
 
 def _offer(q: asyncio.Queue, event: dict) -> None:
@@ -114,6 +154,24 @@ def fetch_statuses(bus: Bus, state: LiveState, pattern: str) -> None:
     threading.Thread(target=run, daemon=True, name="status-fetch").start()
 
 
+def fetch_draft(bus: Bus, state: LiveState) -> None:
+    """Re-read the current draft from a planner that (re)appeared: it may have restarted on
+    another database, and what it published while nobody listened was missed. Own thread, as above."""
+
+    def run() -> None:
+        try:
+            reply = bus.request_one(bus.keys.draft_query, DraftQuery(), PlanReply, timeout_s=5.0)
+        except BusError as exc:
+            log.info("could not read the current draft: %s", exc)
+            return
+        if reply.draft is not None:
+            state.on_draft(None, reply.draft)
+        else:
+            state.on_no_draft()
+
+    threading.Thread(target=run, daemon=True, name="draft-fetch").start()
+
+
 def attach(bus: Bus, state: LiveState) -> None:
     k = bus.keys
 
@@ -126,6 +184,8 @@ def attach(bus: Bus, state: LiveState) -> None:
                 return
             if (service, name) not in state.statuses:
                 fetch_statuses(bus, state, k.status(service, name))
+            if service == "planner":
+                fetch_draft(bus, state)
 
     bus.subscribe(k.status(), ServiceStatus, state.on_status)
     bus.subscribe(k.draft, Draft, state.on_draft)

@@ -8,8 +8,10 @@ const KINDS = {
   Sp: { name: "spiral", color: "#ef6c00", icon: "@" },
 };
 const $ = (id) => document.getElementById(id);
-const state = { draft: null, history: new Map(), services: [], layers: [], layerControl: null, path: null,
-                decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false };
+const state = { draft: null, history: new Map(), more: false, services: [], layers: [], layerControl: null, path: null,
+                decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false,
+                // the version (and its tokens) the operator started editing the token line from
+                editBase: null, editBaseTokens: null, conflict: null, speaking: new Map(), plannerUp: null };
 
 // ---------------------------------------------------------------- messages -------------
 function showError(text) { const b = $("banner"); b.className = ""; b.textContent = text; b.hidden = false; }
@@ -163,6 +165,62 @@ function parseTokens(tokens) {
   return out;
 }
 
+// Command-level changes, for "who changed what" and for re-applying an edit on top of another.
+function commandsOf(tokens) { return parseTokens(tokens).map((c) => c.text.replace(/\s+/g, " ")); }
+
+// The edits that turn list a into list b: [{start, end, insert}] over a's indices (longest common subsequence).
+function hunks(a, b) {
+  const n = a.length, m = b.length, L = Array.from({ length: n + 1 }, () => new Array(m + 1).fill(0));
+  for (let i = n - 1; i >= 0; i--) for (let j = m - 1; j >= 0; j--) L[i][j] = a[i] === b[j] ? L[i + 1][j + 1] + 1 : Math.max(L[i + 1][j], L[i][j + 1]);
+  const out = []; let i = 0, j = 0, cur = null;
+  while (i < n || j < m) {
+    if (i < n && j < m && a[i] === b[j]) { if (cur) { out.push(cur); cur = null; } i++; j++; }
+    else if (j < m && (i === n || L[i][j + 1] >= L[i + 1][j])) { cur = cur || { start: i, end: i, insert: [] }; cur.insert.push(b[j]); j++; }
+    else { cur = cur || { start: i, end: i, insert: [] }; i++; cur.end = i; }
+  }
+  if (cur) out.push(cur);
+  return out;
+}
+
+function describeChange(fromTokens, toTokens) {
+  const a = commandsOf(fromTokens), parts = [];
+  for (const h of hunks(a, commandsOf(toTokens))) {
+    const gone = a.slice(h.start, h.end).join(" "), added = h.insert.join(" ");
+    parts.push(gone && added ? `changed ${gone} to ${added}` : added ? `added ${added}` : `removed ${gone}`);
+  }
+  return parts.join("; ") || "the same commands";
+}
+
+// Apply both sides' changes to base; where both changed the same commands, mine is kept and counted.
+function merge3(baseTokens, mineTokens, theirTokens) {
+  const base = commandsOf(baseTokens);
+  const all = [...hunks(base, commandsOf(mineTokens)).map((h) => ({ ...h, mine: true })),
+               ...hunks(base, commandsOf(theirTokens)).map((h) => ({ ...h, mine: false }))]
+    .sort((x, y) => x.start - y.start || x.end - y.end);
+  const clash = (x, y) => (x.start < y.end && y.start < x.end) || (x.start === x.end && y.start === y.end && x.start === y.start)
+    || (x.start === x.end && y.start < x.start && x.start < y.end) || (y.start === y.end && x.start < y.start && y.start < x.end);
+  const clusters = [];
+  for (const h of all) {
+    const last = clusters[clusters.length - 1];
+    if (last && last.some((g) => clash(g, h))) last.push(h); else clusters.push([h]);
+  }
+  const out = []; let pos = 0, conflicts = 0;
+  for (const c of clusters) {
+    const start = Math.min(...c.map((h) => h.start)), end = Math.max(...c.map((h) => h.end));
+    out.push(...base.slice(pos, start));
+    const mine = c.filter((h) => h.mine), theirs = c.filter((h) => !h.mine);
+    const same = mine.length === 1 && theirs.length === 1 && JSON.stringify([mine[0].start, mine[0].end, mine[0].insert])
+      === JSON.stringify([theirs[0].start, theirs[0].end, theirs[0].insert]);
+    const take = mine.length && theirs.length && !same ? (conflicts++, mine) : same ? mine : c;
+    let p = start;
+    for (const h of take) { out.push(...base.slice(p, h.start), ...h.insert); p = h.end; }
+    out.push(...base.slice(p, end));
+    pos = end;
+  }
+  out.push(...base.slice(pos));
+  return { tokens: out.join(" "), conflicts };
+}
+
 function renderChips(draft, confidence) {
   const box = $("chips");
   box.replaceChildren();
@@ -247,21 +305,33 @@ function renderProfile(plan) {
   svg.appendChild(t);
 }
 
+function label(v) {
+  let what = v.action === "undo" ? `undo (back to v${v.restores})` : v.action === "redo" ? `redo (v${v.restores})`
+    : v.text ? `translated “${v.text.slice(0, 60)}${v.text.length > 60 ? "…" : ""}”` : "edited the tokens";
+  if (v.base_version === null) what += " (sent without a base version: last writer wins)";
+  if (v.approved) what += ` · approved by ${v.approved_by}`;
+  return what;
+}
+
 function renderHistory() {
   const ol = $("history"); ol.replaceChildren();
   const versions = [...state.history.values()].sort((a, b) => b.version - a.version);
   for (const v of versions) {
     const li = document.createElement("li");
-    li.value = v.version;
+    li.value = v.version; li.dataset.version = String(v.version);
     if (state.draft && v.version === state.draft.version) li.className = "current";
     const when = new Date(v.changed_at_s * 1000).toLocaleTimeString();
-    const what = v.approved ? `approved by ${v.approved_by}` : v.text ? `translated “${v.text.slice(0, 60)}${v.text.length > 60 ? "…" : ""}”` : "edited the tokens";
     li.innerHTML = `<b></b> · ${when} · <span></span><div class="tok"></div>`;
-    li.querySelector("b").textContent = v.author; li.querySelector("span").textContent = what;
+    li.querySelector("b").textContent = v.author; li.querySelector("span").textContent = label(v);
     li.querySelector(".tok").textContent = v.tokens;
     ol.appendChild(li);
   }
-  $("undo").disabled = !(state.draft && state.history.has(state.draft.version - 1));
+  $("history-more").hidden = !state.more;
+  const d = state.draft;
+  $("undo").disabled = !d || d.undo_to == null;
+  $("redo").disabled = !d || d.redo_to == null;
+  $("undo").title = $("undo").disabled ? "nothing to undo" : `undo: back to v${d.undo_to} (Ctrl+Z)`;
+  $("redo").title = $("redo").disabled ? "nothing to redo" : `redo: v${d.redo_to} again (Ctrl+Shift+Z)`;
 }
 
 function updateButtons() {
@@ -270,19 +340,37 @@ function updateButtons() {
   $("approve").disabled = !d || errors > 0 || d.approved;
   $("approve").title = !d ? "no mission yet" : errors ? `${errors} error check(s) must be fixed first` : d.approved ? `approved by ${d.approved_by}` : "approve this version";
   $("upload").disabled = !d || !d.approved;
+  // an unapproved version is exported only when asked for, and the file then says so
+  $("unapproved-box").hidden = !d || d.approved;
+  const allowed = d && (d.approved || $("export-unapproved").checked);
   document.querySelectorAll(".exports a").forEach((a) => {
-    if (d) { a.href = `/api/export/${a.dataset.format}?version=${d.version}`; a.removeAttribute("aria-disabled"); }
-    else { a.removeAttribute("href"); a.setAttribute("aria-disabled", "true"); }
+    if (allowed) {
+      a.href = `/api/export/${a.dataset.format}?version=${d.version}${d.approved ? "" : "&unapproved=1"}`;
+      a.removeAttribute("aria-disabled"); a.title = d.approved ? `approved by ${d.approved_by}` : `version ${d.version} is not approved: marked as such`;
+    } else {
+      a.removeAttribute("href"); a.setAttribute("aria-disabled", "true");
+      a.title = d ? `version ${d.version} is not approved: approve it, or tick “unapproved copy”` : "no mission yet";
+    }
   });
 }
 
 function applyDraft(d, confidence) {
+  if (d === null) { clearDraft(); return; }
+  if (state.draft && d.store_id !== state.draft.store_id) {
+    // the planner started on another database: its numbering is the truth now, not "late"
+    clearDraft(); loadHistory();
+  }
   const fresh = !state.draft || state.draft.tokens !== d.tokens;
-  state.history.set(d.version, d);
+  state.history.set(d.version, { ...d, plan: null });  // the history needs no plans: only the current one is kept
   if (state.draft && d.version < state.draft.version) { renderHistory(); return; }
   state.draft = d;
   try {
-    if (document.activeElement !== $("tokens")) $("tokens").value = d.tokens;
+    if (state.editBase === null) $("tokens").value = d.tokens;  // never over what the operator is typing
+    else if (!state.conflict && d.version !== state.editBase) {
+      $("token-stale").textContent = `${d.author} changed the draft to v${d.version} while you were editing `
+        + `(${describeChange(state.editBaseTokens, d.tokens)}); Enter will ask what to do.`;
+      $("token-stale").hidden = false;
+    }
     renderChips(d, confidence);
     drawMission(d);
     renderChecks(d.plan); renderStats(d.plan); renderProfile(d.plan); renderHistory(); updateButtons();
@@ -290,27 +378,98 @@ function applyDraft(d, confidence) {
   } catch (e) { showError(`could not draw version ${d.version}: ${e.message}`); }
 }
 
+function clearDraft() {
+  state.draft = null; state.history.clear(); state.more = false;
+  clearMission(); $("chips").replaceChildren();
+  if (state.editBase === null) $("tokens").value = "";
+  $("checks").replaceChildren(); $("check-count").textContent = "";
+  renderStats(null); renderProfile(null); renderHistory(); updateButtons();
+}
+
 // ---------------------------------------------------------------- actions --------------
+function currentVersion() { return state.draft ? state.draft.version : 0; }
+
 async function translate() {
   const text = $("text").value.trim();
   if (!text) { showError("type a mission first, e.g. “Start at 38.7969 N, 75.1538 W … end at …”"); return; }
   $("translate").disabled = true; $("banner").hidden = true;
+  const base = currentVersion(), baseTokens = state.draft ? state.draft.tokens : "";
   try {
-    const r = await api("POST", "/api/translate", { text, author: author(), translator: $("translator").value || null });
+    const r = await api("POST", "/api/translate", { text, author: author(), translator: $("translator").value || null,
+                                                     base_version: base });
     applyDraft(r.draft, r.confidence);
     showInfo(`translated by ${r.translator} into version ${r.draft.version}`);
-  } catch (e) { showError(`translation failed: ${e.message}`); }
-  finally { $("translate").disabled = false; }
+  } catch (e) {
+    if (e.status === 409) showConflict({ kind: "translate", baseTokens, mine: e.data.tokens, text, body: e.data });
+    else showError(`translation failed: ${e.message}`);
+  } finally { $("translate").disabled = false; }
+}
+
+function startEdit() {
+  if (state.editBase !== null) return;
+  state.editBase = currentVersion(); state.editBaseTokens = state.draft ? state.draft.tokens : "";
+}
+function endEdit() {
+  state.editBase = null; state.editBaseTokens = null; $("token-stale").hidden = true;
+  if (state.draft) $("tokens").value = state.draft.tokens;
 }
 
 async function replan() {
   const tokens = $("tokens").value.trim();
   $("token-error").hidden = true;
-  if (state.draft && tokens === state.draft.tokens) return;
+  if (state.draft && tokens === state.draft.tokens) { endEdit(); return; }
+  // this line was already refused and is waiting for the operator's choice (Enter, then blur: two events)
+  if (state.conflict && state.conflict.mine === tokens) return;
+  const base = state.editBase ?? currentVersion(), baseTokens = state.editBaseTokens ?? (state.draft ? state.draft.tokens : "");
   try {
-    const d = await api("POST", "/api/plan", { tokens, author: author() });
-    applyDraft(d);
-  } catch (e) { $("token-error").textContent = e.message; $("token-error").hidden = false; }
+    const d = await api("POST", "/api/plan", { tokens, author: author(), base_version: base });
+    endEdit(); applyDraft(d);
+  } catch (e) {
+    if (e.status === 409) showConflict({ kind: "edit", baseTokens, mine: tokens, body: e.data });
+    else { $("token-error").textContent = e.message; $("token-error").hidden = false; }
+  }
+}
+
+// ---------------------------------------------------------------- conflicts ------------
+// Someone changed the draft after the version this page's change was made on: nothing was
+// saved. Say who changed what, and offer to drop ours or to apply it on top of theirs.
+function showConflict(c) {
+  const b = c.body, cur = b.current;
+  state.conflict = c;
+  $("token-stale").hidden = true;
+  if (cur) applyDraft(cur);
+  const who = (b.authors && b.authors.length ? b.authors : [b.changed_by || "someone"]).join(", ");
+  const what = cur ? describeChange(c.baseTokens, cur.tokens) : "cleared it";
+  const doing = { edit: "editing", translate: "translating", undo: "about to undo", redo: "about to redo" }[c.kind];
+  let text = `${who} changed the draft while you were ${doing} (now v${b.current_version}${cur ? `, ${label(cur)}` : ""}): ${what}. `
+    + `Your ${c.kind === "edit" ? "edit" : c.kind} was not saved.`;
+  if (c.mine !== null && c.mine !== undefined) {
+    const m = merge3(c.baseTokens, c.mine, cur ? cur.tokens : "");
+    c.merged = m.tokens;
+    if (m.conflicts) text += ` You both changed the same command${m.conflicts > 1 ? "s" : ""}: re-applying keeps yours there.`;
+  }
+  $("conflict-text").textContent = text;
+  $("conflict").hidden = false;
+}
+
+function hideConflict() { state.conflict = null; $("conflict").hidden = true; }
+
+function reloadTheirs() { hideConflict(); endEdit(); }
+
+async function reapplyMine() {
+  const c = state.conflict;
+  if (!c) return;
+  const base = c.body.current_version;
+  hideConflict();
+  try {
+    const d = c.kind === "undo" || c.kind === "redo"
+      ? await api("POST", `/api/${c.kind}`, { author: author(), base_version: base })
+      : await api("POST", "/api/plan", { tokens: c.merged, author: author(), text: c.text || null, base_version: base });
+    endEdit(); applyDraft(d);
+  } catch (e) {
+    if (e.status === 409) showConflict({ ...c, baseTokens: c.body.current ? c.body.current.tokens : "", mine: c.merged ?? null, body: e.data });
+    else showError(`not saved: ${e.message}`);
+  }
 }
 
 function confirmAction(text) {
@@ -345,12 +504,15 @@ function showUpload(s) {
   if (s.state === "failed") showError(`upload failed: ${s.message}`);
 }
 
-async function undo() {
+// Undo and redo are shared: each makes a new version for everyone (the planner keeps the path).
+async function step(kind) {
   const d = state.draft;
-  const prev = d && state.history.get(d.version - 1);
-  if (!prev) return;
-  try { applyDraft(await api("POST", "/api/plan", { tokens: prev.tokens, author: author(), text: `undo to version ${prev.version}` })); }
-  catch (e) { showError(`undo failed: ${e.message}`); }
+  if (!d || (kind === "undo" ? d.undo_to : d.redo_to) == null) return;
+  try { applyDraft(await api("POST", `/api/${kind}`, { author: author(), base_version: d.version })); }
+  catch (e) {
+    if (e.status === 409) showConflict({ kind, baseTokens: d.tokens, mine: null, body: e.data });
+    else showError(`${kind} failed: ${e.message}`);
+  }
 }
 
 // ---------------------------------------------------------------- speech ---------------
@@ -381,12 +543,24 @@ function sendAudio(id, seq, f32, rate, final) {
   for (let i = 0; i < f32.length; i++) pcm[i] = Math.max(-32768, Math.min(32767, f32[i] * 32768));
   let bin = ""; const bytes = new Uint8Array(pcm.buffer);
   for (let i = 0; i < bytes.length; i++) bin += String.fromCharCode(bytes[i]);
-  state.ws.send(JSON.stringify({ type: "audio", stream_id: id, seq, sample_rate_hz: Math.round(rate), pcm_b64: btoa(bin), final }));
+  state.ws.send(JSON.stringify({ type: "audio", operator: author(), stream_id: id, seq, sample_rate_hz: Math.round(rate), pcm_b64: btoa(bin), final }));
 }
 
 // ---------------------------------------------------------------- live link ------------
+// Another operator's speech: who is speaking, never their words in this page's text box.
+function showSpeaking(s) {
+  if (s.final) state.speaking.delete(s.stream_id); else state.speaking.set(s.stream_id, s.operator || "someone");
+  const names = [...new Set(state.speaking.values())];
+  $("others-speaking").textContent = names.map((n) => `${n} is speaking…`).join(" ");
+  $("others-speaking").hidden = !names.length;
+}
+
 function renderServices(list) {
   state.services = list;
+  const plannerUp = list.some((s) => s.service === "planner");
+  // a planner that comes back may have restarted: read its state again rather than trust ours
+  if (plannerUp && state.plannerUp === false) loadHistory();
+  state.plannerUp = plannerUp;
   const box = $("services"); box.replaceChildren();
   for (const s of list) {
     if (s.service === "ui") continue;
@@ -457,19 +631,34 @@ function connect() {
     else if (ev.type === "services") renderServices(ev.data);
     else if (ev.type === "upload") showUpload(ev.data);
     else if (ev.type === "transcript") { $("speech").textContent = ev.data.text; if (ev.data.final) $("text").value = ev.data.text; }
+    else if (ev.type === "speaking") showSpeaking(ev.data);
     else if (ev.type === "position") { L.circleMarker([ev.data.lat, ev.data.lon], { radius: 6, color: "#ff4081" }).addTo(state.decor || map).bindTooltip("vehicle"); }
     else if (ev.type === "error") showError(ev.detail);
   };
 }
 
+// The current draft and the newest versions, two requests at once; the page draws on their answer.
 async function loadHistory() {
   try {
-    const cur = await api("GET", "/api/draft");
-    for (let v = Math.max(1, cur.version - 30); v < cur.version; v++) {
-      try { state.history.set(v, await api("GET", `/api/draft?version=${v}`)); } catch (e) { /* a gap is fine */ }
-    }
-    applyDraft(cur);
-  } catch (e) { if (e.status !== 404) showError(`no draft loaded: ${e.message}`); }
+    const [cur, page] = await Promise.all([
+      api("GET", "/api/draft").catch((e) => { if (e.status === 404) return null; throw e; }),
+      api("GET", "/api/history?limit=50")]);
+    const held = state.draft;
+    if (held && cur && held.store_id === cur.store_id && held.version > cur.version) return;  // a newer one came meanwhile
+    state.draft = null; state.history.clear();
+    for (const v of page.versions) state.history.set(v.version, v);
+    state.more = page.more;
+    if (cur) applyDraft(cur); else clearDraft();
+  } catch (e) { showError(`no draft loaded: ${e.message}`); }
+}
+
+async function loadOlder() {
+  const oldest = Math.min(...state.history.keys());
+  try {
+    const page = await api("GET", `/api/history?before=${oldest}&limit=50`);
+    for (const v of page.versions) state.history.set(v.version, v);
+    state.more = page.more; renderHistory();
+  } catch (e) { showError(`older versions not loaded: ${e.message}`); }
 }
 
 // ---------------------------------------------------------------- wiring ---------------
@@ -478,16 +667,23 @@ $("operator").addEventListener("change", () => { state.operator = $("operator").
 $("translate").addEventListener("click", translate);
 $("text").addEventListener("keydown", (e) => { if (e.key === "Enter" && !e.shiftKey) { e.preventDefault(); translate(); } });
 $("tokens").addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); replan(); } });
+$("tokens").addEventListener("input", startEdit);
 $("tokens").addEventListener("change", replan);
+$("conflict-reload").addEventListener("click", reloadTheirs);
+$("conflict-reapply").addEventListener("click", reapplyMine);
 $("approve").addEventListener("click", approve);
 $("upload").addEventListener("click", upload);
-$("undo").addEventListener("click", undo);
+$("undo").addEventListener("click", () => step("undo"));
+$("redo").addEventListener("click", () => step("redo"));
+$("history-more").addEventListener("click", loadOlder);
+$("export-unapproved").addEventListener("change", updateButtons);
 $("mic").addEventListener("click", toggleMic);
 $("theme").addEventListener("click", () => document.body.classList.toggle("dark"));
 $("help").addEventListener("click", () => $("shortcuts").showModal());
 document.addEventListener("keydown", (e) => {
   const typing = ["INPUT", "TEXTAREA", "SELECT"].includes(document.activeElement.tagName);
-  if (e.key === "z" && (e.ctrlKey || e.metaKey) && !typing) { e.preventDefault(); undo(); return; }
+  // in a text field Ctrl+Z is the field's own undo; elsewhere it is the shared draft's
+  if (e.key.toLowerCase() === "z" && (e.ctrlKey || e.metaKey) && !typing) { e.preventDefault(); step(e.shiftKey ? "redo" : "undo"); return; }
   if (typing || e.ctrlKey || e.metaKey || e.altKey) return;
   const keys = { "/": () => $("text").focus(), t: () => $("tokens").focus(), a: approve, u: upload, f: fitMission,
                  d: () => document.body.classList.toggle("dark"), "?": () => $("shortcuts").showModal() };
