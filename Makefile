@@ -48,6 +48,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/plan_bench.py
 	$(PY) benchmarks/translate_bench.py
 	$(PY) benchmarks/bus_bench.py
+	$(PY) benchmarks/draft_bench.py
 
 train: $(STAMP)
 	$(VENV)/bin/w2w train

@@ -55,6 +55,12 @@ services:
     <<: *w2w
     profiles: ["local", "vessel"]
     command: ["planner"]
+    environment:
+      <<: *w2w-env
+      W2W_STATE_DIR: /app/state
+    volumes:
+      - state:/app/state  # the draft databases: every version and approval, kept across restarts
+      - ./deploy/certs:/certs:ro
     healthcheck:
       test: ["CMD", "w2w", "alive", "planner", "default"]
       interval: 10s
@@ -111,3 +117,4 @@ services:
 volumes:
   recordings: {}
   models: {}
+  state: {}

@@ -33,8 +33,10 @@ def test_services_and_commands_match_the_launcher(compose):
 
 
 def test_volumes_and_ports(compose):
-    assert {"recordings", "models"} <= set(compose["volumes"])
+    assert {"recordings", "models", "state"} <= set(compose["volumes"])
     assert "recordings:/app/recordings" in compose["services"]["recorder"]["volumes"]
+    assert "state:/app/state" in compose["services"]["planner"]["volumes"]
+    assert compose["services"]["planner"]["environment"]["W2W_STATE_DIR"] == "/app/state"
     assert "8000:8000" in compose["services"]["ui"]["ports"]
 
 

@@ -13,6 +13,7 @@ import os
 import sqlite3
 import time
 import uuid
+from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -132,7 +133,8 @@ def _migrate(conn: sqlite3.Connection, path: Path, user_version: int, vessel: st
         conn.execute(f"PRAGMA user_version = {len(migrations)}")
         conn.execute("COMMIT")
     except sqlite3.Error as exc:
-        conn.execute("ROLLBACK")
+        if conn.in_transaction:
+            conn.execute("ROLLBACK")
         raise StateError(f"{path}: migrating the schema from version {user_version} failed ({exc}); "
                          "nothing was changed") from None
 
@@ -156,17 +158,15 @@ def open_draft_db(state_dir: Path, vessel: str, migrations: tuple[str, ...] = MI
     except OSError as exc:
         raise StateError(f"cannot create the state folder {state_dir}: {exc.strerror}") from None
     path = db_path(state_dir, vessel)
-    lock_fd = _take_lock(path)
-    try:
+    with ExitStack() as undo_on_failure:
+        lock_fd = _take_lock(path)
+        undo_on_failure.callback(os.close, lock_fd)
+        # autocommit (isolation_level None): transactions are begun and committed explicitly;
+        # the store serialises its use of the one connection across the bus's threads
         conn = sqlite3.connect(path, isolation_level=None, check_same_thread=False, timeout=10.0)
-        try:
-            store_id = _open_checked(conn, path, vessel, migrations)
-        except BaseException:
-            conn.close()
-            raise
-    except BaseException:
-        os.close(lock_fd)
-        raise
+        undo_on_failure.callback(conn.close)
+        store_id = _open_checked(conn, path, vessel, migrations)
+        undo_on_failure.pop_all()
     return DraftDB(path=path, conn=conn, store_id=store_id, _lock_fd=lock_fd)
 
 

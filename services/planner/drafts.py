@@ -88,6 +88,10 @@ class DraftStore:
     def current(self) -> Draft | None:
         return self._current
 
+    @property
+    def location(self) -> str:
+        return str(self.db.path)
+
     def get(self, version: int | None = None) -> Draft | None:
         if version is None:
             return self._current
@@ -129,12 +133,14 @@ class DraftStore:
     @contextmanager
     def _transaction(self) -> Iterator[sqlite3.Connection]:
         conn = self.db.conn
+        # IMMEDIATE: take the write lock at the start, so a commit cannot fail on a busy upgrade
         conn.execute("BEGIN IMMEDIATE")
         try:
             yield conn
             conn.execute("COMMIT")
-        except BaseException:
-            conn.execute("ROLLBACK")
+        except BaseException:  # whatever stopped it (even Ctrl-C), the transaction must not stay open
+            if conn.in_transaction:  # a failed COMMIT (disk full, I/O) may have rolled back already
+                conn.execute("ROLLBACK")
             raise
 
     def _refuse_stale(self, base_version: int | None) -> None:

@@ -126,7 +126,7 @@ def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatu
     bus.serve(bus.keys.history, HistoryQuery, on_history)
     cur = store.current
     return ServiceStatus(service="planner", name=settings.name, state="ready",
-                         detail=f"vehicle: {store.profile.name}; drafts: {store.db.path} "
+                         detail=f"vehicle: {store.profile.name}; drafts: {store.location} "
                                 f"({f'version {cur.version}' if cur else 'empty'})")
 
 
