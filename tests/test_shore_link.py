@@ -77,7 +77,7 @@ class Host:
         self.up = threading.Event()
         self.proc = subprocess.Popen(
             ["ip", "netns", "exec", NS[host], sys.executable, "-m", "services.cli", "run", "--profile", profile,
-             "--recordings", str(recordings)],
+             "--recordings", str(recordings), "--state", str(recordings.parent / f"{host}-state")],
             cwd=ROOT, env={**os.environ, **env, "PYTHONUNBUFFERED": "1"}, stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT, text=True)
         threading.Thread(target=self._read, daemon=True).start()
