@@ -175,7 +175,7 @@ def test_launcher_stops_everything_on_sigint(tmp_path):
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     port, ui = free_port(), free_port()
     proc = subprocess.Popen([sys.executable, "-m", "services.cli", "run", "--endpoint", f"tcp/127.0.0.1:{port}",
-                             "--port", str(ui), "--recordings", str(tmp_path / "rec")],
+                             "--port", str(ui), "--recordings", str(tmp_path / "rec"), "--state", str(tmp_path / "st")],
                             cwd=os.path.dirname(os.path.dirname(__file__)), env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     try:
@@ -192,3 +192,4 @@ def test_launcher_stops_everything_on_sigint(tmp_path):
     assert not processes_with_env(f"W2W_CONNECT=tcp/127.0.0.1:{port}"), "a service outlived the launcher"
     (mcap,) = list((tmp_path / "rec").glob("*.mcap"))
     assert read_recording(mcap).complete
+    assert (tmp_path / "st" / "local.sqlite3").is_file()  # the planner was given the state folder
