@@ -123,15 +123,15 @@ def test_history_pages_newest_first_without_plans(open_store):
 def test_approval_is_bound_to_the_content_it_was_given_for(open_store, tmp_path):
     store = open_store()
     store.propose(PAPER_1, "ana")
-    assert store.upload_refusal(1) == "version 1 is not approved: approve it first"
+    assert store.upload_refusal(store.current, 1) == "version 1 is not approved: approve it first"
     assert store.approve(1, "sue")[0].approved
-    assert store.upload_refusal(1) is None
+    assert store.upload_refusal(store.current, 1) is None
     # the planner restarts with another vehicle: the approved content is no longer what was checked
     other = load_profile().model_copy(update={"max_depth_m": 50.0})
     store.db.close()
     store = open_store(profile=other)
     assert store.current.approved
-    assert "not what was approved" in store.upload_refusal(1)
+    assert "not what was approved" in store.upload_refusal(store.current, 1)
     store.propose(A, "ana")
     reply, _ = store.approve(1, "sue")
     assert not reply.approved and "not the current draft" in reply.error

@@ -31,6 +31,7 @@ from .draftdb import DraftDB, StateError
 from .geofence import Geofence
 from .pipeline import plan_and_check
 from .profile import VehicleProfile
+from .upload import refuse_reason
 
 
 class StaleBase(W2WError):
@@ -238,12 +239,10 @@ class DraftStore:
             self._current = self._read(version)
             return ApproveReply(approved=True, version=version), self._current
 
-    def upload_refusal(self, version: int) -> str | None:
-        """Why ``version`` may not be uploaded, or None. Beyond being the approved current version,
-        its content must still be what was approved (the same tokens, vehicle and geofence)."""
-        from .upload import refuse_reason
-
-        cur = self._current
+    def upload_refusal(self, cur: Draft | None, version: int) -> str | None:
+        """Why ``version`` may not be uploaded when ``cur`` is the current draft (the one the
+        caller will upload), or None. Beyond being the approved current version, its content must
+        still be what was approved (the same tokens, vehicle and geofence)."""
         reason = refuse_reason(cur, version)
         if reason is not None:
             return reason

@@ -92,7 +92,7 @@ def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatu
 
         draft = store.get()
         to = req.to or settings.vehicle_url
-        refusal = store.upload_refusal(req.version) or (None if to else "no vehicle address: set W2W_VEHICLE_URL")
+        refusal = store.upload_refusal(draft, req.version) or (None if to else "no vehicle address: set W2W_VEHICLE_URL")
         if refusal is None:
             try:
                 vehicle = MAVLinkVehicle(to)
