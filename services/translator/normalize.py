@@ -279,6 +279,10 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(?:minus|negative)\s+(?=\d)", "-", t)
     t = re.sub(r"\b\d+(?:st|nd|rd|th)\b", " ", t)  # ordinals ("first", "2nd leg") are not values
     t = re.sub(r"\b(\d+) and a half\b", r"\1.5", t)
+    # "a knot and a half", "a quarter of a nautical mile", "three quarters of a mile"
+    t = re.sub(r"\ba (knot|meter|metre|kilometer|kilometre|nautical mile|foot|yard) and a half\b", r"1.5 \1s", t)
+    t = re.sub(r"\b(?:a|one) quarter(?: of)?(?: an?)? (?=[a-z])", "0.25 ", t)
+    t = re.sub(r"\b3 quarters(?: of)?(?: an?)? (?=[a-z])", "0.75 ", t)
     t = re.sub(r"\b(?:a |one )?half an? (?=[a-z])", "0.5 ", t)
     # "134 point 5", "38 point 7 9 6 9": the integer part came from a spoken hundreds form
     # (text2num may have joined "zero zero three" into 003: a group led by a zero is still digits)

@@ -208,8 +208,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 cur.head = kind  # "go and circle"
             elif cur.head == kind and not cur.values and not cur.dirs:
                 pass  # "circle, loiter …": one command said twice
-            elif cur.head is None and cur.verb and kind == "Az":
-                cur.head = kind
+            elif cur.head is None and cur.verb and kind in ("Az", "Poly") and not cur.compass:
+                cur.head = kind  # "go down to 5 m", "run a 200 m square": the verb's values are the shape's
             else:
                 close(False)
                 cur.head = kind
@@ -235,6 +235,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         if _is(w, "<w"):
             slot = norm.slots[int(w[2:-1])]
+            if slot in COMPASS_DEG and i + 1 < len(words) and words[i + 1] == "of":
+                cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
+                i += 1
+                continue
             if slot in COMPASS_DEG:
                 if cur.compass or cur.head == "Poly" or (cur.head not in (None, "Az") and not cur.verb) or any(
                         v for v in cur.values if norm.units[v.index] == "deg"):
