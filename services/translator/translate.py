@@ -150,10 +150,11 @@ class Translator:
         return [t for t in self.backend.vocabulary if t in _TARGETS and t not in allowed]
 
     def translate(self, text: object) -> Translation:
-        """Both readings of the text, compared: where they agree the mission is taken as it is;
-        where they differ, the rule reading is taken (it wins on text unlike the generator's,
-        measured on the independent sets) and every command that differs is marked uncertain, as
-        is any command either reading doubts. Refused only when neither reading is a mission."""
+        """Both readings of the text, compared. Where they agree the mission is taken, with the rule
+        reader's guesses marked unless the model is sure too; where they differ, the rule reading
+        is taken (it wins on text unlike the generator's, measured on the independent sets) unless
+        it guessed and the model is sure, and every command that differs is marked uncertain.
+        Refused only when neither reading is a mission."""
         norm = prepare(text)
         try:
             model = self.read_model(norm)
@@ -189,7 +190,8 @@ class Translator:
             return Translation(tokens=print_mission(reading.mission), mission=reading.mission, confidence=[],
                                compact=[], rank=-1, rejected=[model_error], uncertain=doubts, reader="rules")
         if missions_match(reading.mission, model.mission):
-            model.uncertain = _merge_doubts(doubts, _low_confidence(model))
+            sure = min(model.confidence, default=0) >= SURE
+            model.uncertain = _merge_doubts([] if sure else doubts, _low_confidence(model))
             return model
         # They differ. A rule reading with no doubt of its own is right far more often than the model
         # on text unlike the generator's; one that had to guess loses to a model that is sure.
