@@ -49,7 +49,7 @@ STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subseque
 REPEAT_WORDS = {"repeat", "again", "redo", "another"}
 # a shape said before its legs: its speed, depth and side length belong to the legs that follow
 POLYGONS = {"square", "rectangle", "triangle", "diamond", "pentagon", "hexagon", "heptagon", "octagon", "polygon",
-            "box", "trapezoid", "parallelogram", "rhombus", "star", "zigzag_legs"}
+            "box", "trapezoid", "parallelogram", "rhombus", "star"}
 DISTRIBUTIVE = {"each", "all", "both", "every", "throughout", "apiece", "them", "alike"}
 RETURN_WORDS = {"return", "returning", "returns", "back", "home", "started", "began", "launched", "origin"}
 
@@ -87,8 +87,6 @@ UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
 COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides"}
-LIST_OPENERS = {"radii", "radiuses", "spacings", "depths", "altitudes", "distances", "of", "at", "legs", "lengths",
-                "both", "bearings", "headings", "courses", "are", "be"}
 
 
 @dataclass
@@ -97,7 +95,6 @@ class Value:
     pos: int  # word position
     end: int  # position of the last word of the number (its unit, if any)
     role: str = ""
-    cued: bool = False
     cue: str = ""  # the word that gave the role
 
 
@@ -113,7 +110,6 @@ class Segment:
     words: list[str] = field(default_factory=list)
     strong_before: bool = True  # a sentence boundary before it
     strong_after: bool = True
-    start: int = 0
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -130,7 +126,6 @@ class Reading:
 class Cmd:
     kind: str
     values: dict[str, float] = field(default_factory=dict)
-    word: str | None = None  # compass point, side or direction
     direction: str | None = None
     side: str | None = None
     compass: str | None = None
@@ -148,7 +143,6 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     segs: list[Segment] = []
     positions: list[int] = []
     cur = Segment()
-    strong = True
 
     def close(next_strong: bool) -> None:
         nonlocal cur
@@ -213,7 +207,6 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             else:
                 close(False)
                 cur.head = kind
-            cur.start = cur.start or i
             cur.words.append(w)
             i += 1
             continue
@@ -377,7 +370,7 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         if own_post and choices and choices[0] in own_post[1]:
             claimed.add(own_post[0])
         if choices:
-            v.role, v.cued, v.cue = choices[0], True, cue_word
+            v.role, v.cue = choices[0], cue_word
         elif not unit and _count_noun(words, v.end + 1):
             v.role, v.cue = "count", _count_noun(words, v.end + 1)  # "6 legs", "3 clockwise circles"
     # a list shares its cue: "bearings 000, 060 and 120", "radii 10, 20 and 30 m"
@@ -385,7 +378,7 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
         if joined and not any(sentence_break(j) for j in range(a.end + 1, b.pos + 1)):
             if a.role and not b.role and norm.units[a.index] == norm.units[b.index]:
-                b.role, b.cued, b.cue = a.role, a.cued, a.cue
+                b.role, b.cue = a.role, a.cue
 
 
 def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
