@@ -58,9 +58,23 @@ def read(text: str) -> str:
      "[Mv: 205, 120, 1, n, n] [Cr: 1, 10, cw, n, n]"),
     (f"{START} Spiral out clockwise, 3 turns to a 30 m radius, then move north 120 m and do the same spiral "
      f"again. {END}", "[Sp: 3, 30, cw, n, n] [Mv: 0, 120, 1, n, n] [Sp: 3, 30, cw, n, n]"),
+    # a turn direction said with a leg belongs to the circle or spiral that follows
+    (f"{START} Go north 150 m and finish with a counter-clockwise spiral, 3 turns out to 30 m. {END}",
+     "[Mv: 0, 150, 1, n, n] [Sp: 3, 30, ccw, n, n]"),
+    # "the lines" refers back to the survey; it is not another one
+    (f"{START} Go south 200 m, run a lawnmower to the right, lines 20 m apart over 100 m. After the lines, "
+     f"come down to 3 m above the seabed. {END}",
+     "[Mv: 180, 200, 1, n, n] [Tr: right, 20, 100, n, n] [Az: a, 3]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
+
+
+def test_words_before_the_start_are_context_and_said_to_be():
+    r = rules.read(normalize(f"We need two identical spiral searches for the lost mooring. {START} "
+                             f"Spiral out clockwise, 3 turns to a 30 m radius. {END}"))
+    assert print_mission(r.mission) == f"{S} [Sp: 3, 30, cw, n, n] {E}"
+    assert "context" in r.doubts[0]
 
 
 def test_defaults_it_assumed_are_doubts():

@@ -110,6 +110,7 @@ class Segment:
     words: list[str] = field(default_factory=list)
     strong_before: bool = True  # a sentence boundary before it
     strong_after: bool = True
+    before_start: bool = False  # said before the start position: context ("the team wants one long run")
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -147,6 +148,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     def close(next_strong: bool) -> None:
         nonlocal cur
         cur.strong_after = next_strong
+        cur.before_start = not positions
         if not cur.empty():
             segs.append(cur)
         cur = Segment(strong_before=next_strong)
@@ -177,6 +179,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             kind = None  # "survey the area" heads nothing; "survey lines" is a lawnmower
         if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
             kind = None
+        if w in ("lines", "lanes", "passes", "tracks", "legs") and i > 0 and words[i - 1] in ("the", "those", "these"):
+            kind = None  # "after the lines, come down to 3 m": the survey already said, not a new one
         if w in ("keep", "stay", "hold", "maintain", "holding", "keeping", "staying", "maintaining") and cur.empty() \
                 and not cur.verb:
             kind = "Az"  # "keep 5 m off the bottom", "hold a depth of 74 m" said on their own
@@ -240,8 +244,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             elif slot in ("left", "right"):
                 cur.sides.append(slot)
             else:
-                if cur.dirs and (cur.values or cur.head):
-                    close(False)
+                if (cur.dirs and (cur.values or cur.head)) or (cur.head in (None, "Mv") and _is_leg(cur, norm)):
+                    close(False)  # "… go north 150 m and finish with a ccw spiral": the spiral's direction
                 cur.dirs.append(slot)
             i += 1
             continue
@@ -508,6 +512,10 @@ def _read(norm: Normalized) -> Reading:
     segs, positions = _segments(norm)
     if not positions:
         raise TranslationError("no start position")
+    # what is said before the start position is the story around the mission ("we need two
+    # identical spiral searches for the lost mooring"): read as context, and said to be so
+    context = [seg for seg in segs if seg.before_start]
+    segs = [seg for seg in segs if not seg.before_start]
     cmds: list[Cmd] = []
     used: set[int] = set()
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
@@ -620,7 +628,12 @@ def _read(norm: Normalized) -> Reading:
         if cmds and _fits(cmds[-1], p, norm):
             _merge(cmds[-1], p, norm)
     _distribute(cmds)
-    return _build(cmds, positions, norm, used)
+    for seg in context:
+        used.update(v.index for v in seg.values)
+    reading = _build(cmds, positions, norm, used)
+    if any(seg.values or seg.head or seg.compass for seg in context):
+        reading.doubts[0] = "words before the start position were read as context, not as commands"
+    return reading
 
 
 def _fits(cmd: Cmd, seg: Segment, norm: Normalized) -> bool:
