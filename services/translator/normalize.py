@@ -41,6 +41,7 @@ _UNITS: tuple[tuple[str, str, float], ...] = (
     (r"nautical miles?|nmi|nm", "m", 1852.0),
     (r"kilometers?|kilometres?|kms?", "m", 1000.0),
     (r"feet|foot|ft", "m", 0.3048),
+    (r"kiloyards?|kyds?", "m", 914.4),
     (r"yards?|yds?|yd", "m", 0.9144),
     (r"meters?|metres?|mtrs?|m", "m", 1.0),
     (r"°|degrees?|degs?|deg", "deg", 1.0),
@@ -161,7 +162,7 @@ class Normalized:
 
 # A step marker at the start of a line ("Step 4:", "3)", "2.", "- ", "* ", "•"): its number is
 # not a value. "2. Move" is a step; "2.5 m" is not (a digit follows the point).
-_STEP_MARK = re.compile(r"^\s*(?:(?:step|item|leg|phase|wp)\s*#?\d+\s*[:.)/\-]?|#\s*\d+\s*[:.)/\-]?"
+_STEP_MARK = re.compile(r"^\s*(?:(?:step|item|leg|phase|wp|serial|task|stage|no\.?|nr\.?)\s*#?\d+\s*[:.)/\-]?|#\s*\d+\s*[:.)/\-]?"
                         r"|\(?\d+\s*(?:[:.)/](?!\d)|-(?=\s))|[-*•·>]+)\s*", re.IGNORECASE)
 # Control-room shorthand, as a watch officer writes it, to the words the readers know. Applied to
 # whole words after lower-casing; "sp" and "r" depend on what follows, so they are handled apart.
@@ -172,7 +173,9 @@ _SHORTHAND = {
     "dep": "depth", "alt": "altitude", "spd": "speed", "ext": "extent", "rad": "radius", "dia": "diameter",
     "diam": "diameter", "lm": "lawnmower", "circ": "circle", "loit": "loiter", "ltr": "loiter", "orb": "orbit", "spir": "spiral",
     "trk": "track", "mv": "move", "lt": "left", "rt": "right", "stbd": "right", "port": "left",
-    "starboard": "right", "ea": "each",
+    "starboard": "right", "ea": "each", "spc": "spacing", "btm": "bottom", "bot": "bottom", "sprl": "spiral",
+    "spirl": "spiral", "hex": "hexagon", "pent": "pentagon", "oct": "octagon", "tri": "triangle", "lnch": "launch at",
+    "rcvr": "recover at", "clk": "clockwise", "cclk": "counterclockwise", "anticlk": "counterclockwise",
     "mtr": "m", "mtrs": "m", "kt": "kn", "kts": "kn", "knt": "kn", "knts": "kn",
 }
 _SHORTHAND_RE = re.compile(r"\b(" + "|".join(sorted(map(re.escape, _SHORTHAND), key=len, reverse=True)) + r")\b\.?")
@@ -184,12 +187,22 @@ def _structure(text: str) -> str:
     return " ; ".join(line.strip() for line in lines if line.strip())
 
 
+def _capital_letters(t: str) -> str:
+    """Before lower-casing: a capital A or D glued to a number is an altitude or a depth (A1.5, D10),
+    a T after one is its turns (3T), and a four-digit Zulu time (1340Z) is no value."""
+    t = re.sub(r"(?<![\w.])A(\d+(?:\.\d+)?)\b", r"altitude \1", t)
+    t = re.sub(r"(?<![\w.])D(\d+(?:\.\d+)?)\b", r"depth \1", t)
+    t = re.sub(r"(?<![\w.])(\d+)\s?T\b", r"\1 turns", t)
+    return re.sub(r"(?<![\w.])\d{4}\s?Z\b", " ", t)
+
+
 def _shorthand(t: str) -> str:
+    t = re.sub(r"\banti[\s-]?clk\b", "counterclockwise", t)
     t = re.sub(r"(?<=\d)(?=[a-z°])", " ", t)  # units glued to numbers: 900ft, 2.5kts, 20m
-    t = re.sub(r"\b(ext|rad|dpt|dpth|dep|alt|hdg|brg|crs|spd|dia|diam|depth|radius|heading|bearing|course|x)(?=\d)",
+    t = re.sub(r"\b(ext|rad|dpt|dpth|dep|alt|hdg|brg|crs|spd|spc|dia|diam|depth|radius|heading|bearing|course|x)(?=\d)",
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
     t = re.sub(r"\b(sp|r)\s*(?=\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)
-    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow)\s+(l|r)\b",
+    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
     t = t.replace("@", " at ")
@@ -243,6 +256,7 @@ def _prepare(text: str) -> str:
     t = t.translate(str.maketrans({"’": "'", "‘": "'", "′": "'", "″": '"', "“": '"', "”": '"',
                                    "º": "°", "˚": "°", "–": "-", "—": "-", "−": "-"}))
     t = _structure(t)
+    t = _capital_letters(t)
     t = t.lower()
     t = re.sub(r"->|=>|→|\|", " ; ", t)
     t = re.sub(r"\bm\s*/\s*s(?:ec)?\b", " mps ", t)
@@ -331,7 +345,7 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
 _LIST_UNIT = re.compile(
     rf"(?P<lead>\b[a-z]+\s+)?(?P<items>(?:{_NUM}(?:\s*,\s*(?:and\s+|or\s+)?|\s+(?:and|or)\s+))+){_NUM}\s*(?P<unit>{_UNIT_RE})(?![a-z])")
 _LIST_LEADS = {"radii", "radiuses", "spacings", "depths", "altitudes", "distances", "of", "at", "legs", "lengths",
-               "both", "bearings", "headings", "courses", "are", "be", "between"}
+               "both", "are", "be", "between"}
 
 
 def _list_units(t: str) -> str:
@@ -340,7 +354,10 @@ def _list_units(t: str) -> str:
     20 m", not "heading 045 and 100 m")."""
     def repl(m: re.Match) -> str:
         nums = re.findall(_NUM, m.group("items"))
-        if len(nums) < 2 and (m.group("lead") or "").strip() not in _LIST_LEADS:
+        lead = (m.group("lead") or "").strip() in _LIST_LEADS
+        last_joint = re.split(_NUM, m.group("items"))[-1]
+        # "steer 030, 090 and 150, 50 m on each": a list ends with "and" before its last number
+        if not lead and (len(nums) < 2 or not re.search(r"\b(?:and|or)\b", last_joint)):
             return m.group(0)
         unit = m.group("unit")
         items = re.sub(rf"(?<![\w.])({_NUM})(?![\w.])", lambda x: f"{x.group(1)} {unit}", m.group("items"))

@@ -41,8 +41,8 @@ KIND_OF_HEAD = {w: k for k, ws in HEADS.items() for w in ws}
 MOVE_VERBS = {"move", "moves", "moving", "go", "goes", "going", "head", "heads", "transit", "transits", "transiting",
               "proceed", "proceeds", "proceeding", "travel", "travels", "traveling", "travelling", "cruise", "cruising",
               "steer", "steers", "drive", "drives", "driving", "run", "runs", "navigate", "continue", "continues",
-              "swim", "fly", "sail", "advance", "push", "traverse", "motor", "steam", "leg", "legs", "come",
-              "shift", "translate", "jog", "step", "press", "carry", "cross", "follow", "nudge", "hop", "dash",
+              "swim", "fly", "sail", "advance", "push", "traverse", "motor", "steam", "leg", "come",
+              "shift", "translate", "jog", "step", "press", "carry", "cross", "nudge", "hop", "dash",
               "drift", "glide", "creep", "mv", "reposition", "relocate", "displace"}
 STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subsequently", "followed", "later",
                  "thereafter", "lastly"}
@@ -111,6 +111,7 @@ class Segment:
     strong_before: bool = True  # a sentence boundary before it
     strong_after: bool = True
     before_start: bool = False  # said before the start position: context ("the team wants one long run")
+    head_word: str = ""
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -159,7 +160,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         brk = breaks[i] if i < len(breaks) else ""
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
-        elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")):
+        elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
+                and w not in DISTRIBUTIVE:  # "a box at 2 m altitude, all legs at 1.2 m/s: …" is still the shape
             close(False)  # "a 200 m square at 1 m/s: north …": the shape's words end at the break
         elif brk == ",":
             cur.strong_after = False
@@ -201,11 +203,14 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
             if cur.head is None and not cur.verb:
-                cur.head = kind
+                cur.head, cur.head_word = kind, w
             elif cur.head is None and cur.verb and not (cur.compass or cur.values):
                 cur.head = kind  # "go and circle"
             elif cur.head == kind and not cur.values and not cur.dirs:
                 pass  # "circle, loiter …": one command said twice
+            elif cur.head == "Cr" and kind == "Cr" and cur.head_word in ("ripple", "ripples") and not (
+                    cur.dirs or any(v for v in cur.values if norm.units[v.index] != "m")):
+                cur.head_word = w  # "a ripple: a 40 m diameter circle clockwise, then …": the first circle
             elif cur.head is None and cur.verb and kind in ("Az", "Poly") and not cur.compass:
                 cur.head = kind  # "go down to 5 m", "run a 200 m square": the verb's values are the shape's
             else:
@@ -258,6 +263,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
                     and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
+            if (not norm.units[k] and cur.head is None and _is_leg(cur, norm) and _has_distance(cur, norm)
+                    and _distance_follows(words, end, norm)):
+                close(False)  # "060 for 120 m, 150 for 80 m": the next bearing starts the next leg
             if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head is None and _has_distance(cur, norm) and not (
                     _cued(words, i, end)):
                 close(False)  # "SE 60 m, 60 m SW": a second distance starts the next leg
@@ -297,6 +305,13 @@ def _cued(words: list[str], pos: int, end: int) -> bool:
     return after in Z_CUES or after in ("of", "the") or (j >= 0 and words[j] in CUE_ROLES)
 
 
+def _distance_follows(words: list[str], end: int, norm: Normalized) -> bool:
+    j = end + 1
+    while j < len(words) and words[j] in ("for", "of", "over", "a", "about"):
+        j += 1
+    return j < len(words) and _is(words[j], "<n") and norm.units[int(words[j][2:-1])] == "m"
+
+
 def _has_distance(seg: Segment, norm: Normalized) -> bool:
     return any(norm.units[v.index] == "m" and not _cued(norm.words, v.pos, v.end) for v in seg.values)
 
@@ -304,8 +319,16 @@ def _has_distance(seg: Segment, norm: Normalized) -> bool:
 def _is_leg(seg: Segment, norm: Normalized) -> bool:
     """A headless segment that already says a leg: a compass point or a bearing, and a number."""
     bearing = seg.compass or any(norm.units[v.index] == "deg" for v in seg.values) or (
-        set(seg.words) & {"heading", "bearing", "course", "azimuth"} and seg.values)
+        set(seg.words) & {"heading", "bearing", "course", "azimuth"} and seg.values) or _bare_bearing(seg, norm)
     return bool(bearing)
+
+
+def _bare_bearing(seg: Segment, norm: Normalized) -> bool:
+    """ "060 for 120 m", "/ 045 300m /": a number without a unit, a bearing's size, just before a distance."""
+    vals, words = seg.values, norm.words
+    return any(not norm.units[a.index] and 0 <= norm.numbers[a.index] < 360 and norm.units[b.index] == "m"
+               and all(words[j] in ("for", "over", "a", "about", "of") for j in range(a.end + 1, b.pos))
+               for a, b in zip(vals, vals[1:]))
 
 
 def _core_move(seg: Segment, norm: Normalized) -> bool:
@@ -397,9 +420,14 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
     if seg.dirs and prev is not None and prev.kind in ("Cr", "Sp"):
         return prev.kind
     vals = [v for v in seg.values if v.role != "count"]
-    if (len(vals) == 2 and not vals[0].role and not norm.units[vals[0].index] and norm.units[vals[1].index] == "m"
+    for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
+        if (not v.role and not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0
+                and norm.words[v.pos - 1] == "on" and any(norm.units[x.index] == "m" for x in vals)):
+            v.role = "bear"
+            return "Mv"
+    if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and norm.units[vals[1].index] == "m"
             and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides):
-        vals[0].role = "bear"  # "/ 072 60m /": a leg in shorthand, bearing then distance
+        vals[0].role = "bear"  # "/ 072 60m alt5 /", "060 for 120 m": a leg, bearing then distance
         return "Mv"
     roles = {v.role for v in seg.values if v.role}
     if seg.verb and not roles - {"depth", "alt"} and roles:
