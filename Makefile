@@ -10,9 +10,10 @@ JS := tests/js
 
 .PHONY: run test bench train web debian clean-venv
 
-$(STAMP): requirements.txt requirements-runtime.txt pyproject.toml
+$(STAMP): requirements.txt requirements-runtime.txt requirements-torch.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements-torch.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
