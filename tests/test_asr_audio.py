@@ -29,9 +29,32 @@ def test_resampling_keeps_the_pitch_and_the_length(rate):
     assert abs(peak_hz(y, RATE_HZ) - 440) < 2
 
 
+def level_db(x: np.ndarray, rate: int, freq_hz: float, amp: float = 8000.0) -> float:
+    """Amplitude at one frequency (Blackman-windowed projection), in dB relative to ``amp``; the
+    first and last 0.1 s (the filter's run-in) left out."""
+    x = x[rate // 10: -rate // 10]
+    w, t = np.blackman(len(x)), np.arange(len(x)) / rate
+    a = np.abs(np.sum(x * w * np.exp(-2j * np.pi * freq_hz * t))) * 2 / w.sum()
+    return 20 * math.log10(max(a, 1e-30) / amp)
+
+
 def test_resampling_down_filters_what_16k_cannot_hold():
-    y = resample(tone(11000, 1.0, 48000), 48000)  # above 8 kHz: would fold to 5 kHz unfiltered
-    assert np.sqrt(np.mean(y ** 2)) < 0.05 * 8000 / math.sqrt(2)
+    y = resample(tone(11000, 2.0, 48000), 48000)  # above 8 kHz: would fold to 5 kHz unfiltered
+    assert level_db(y, RATE_HZ, 5000) < -120  # measured -156 dB (the hand-written filter: -55)
+
+
+def test_resampling_keeps_the_top_of_the_speech_band():
+    y = resample(tone(7000, 2.0, 48000), 48000)
+    assert abs(level_db(y, RATE_HZ, 7000)) < 0.1  # measured 0.00 dB (the hand-written filter: -3.9)
+    y = resample(tone(7500, 2.0, 48000), 48000)
+    assert level_db(y, RATE_HZ, 7500) > -1  # measured -0.43 dB (the hand-written filter: -10.5)
+
+
+def test_resampling_up_makes_no_mirror_image():
+    """8 kHz telephone audio to 16 kHz: a 3 kHz tone must not gain a twin at 8 - 3 = 5 kHz."""
+    y = resample(tone(3000, 2.0, 8000), 8000)
+    assert abs(level_db(y, RATE_HZ, 3000)) < 0.1  # measured 0.00 dB (hand-written: -3.2)
+    assert level_db(y, RATE_HZ, 5000) < -120  # measured -144 dB (hand-written: -10.2)
 
 
 def test_streaming_resampler_matches_the_whole_file_and_loses_nothing():
@@ -43,6 +66,16 @@ def test_streaming_resampler_matches_the_whole_file_and_loses_nothing():
     assert abs(len(y) - len(whole)) <= 1
     n = min(len(y), len(whole)) - 200
     assert np.abs(y[200:n] - whole[200:n]).max() < 2  # pcm16 rounding only
+
+
+def test_a_stream_goes_on_after_a_final_chunk():
+    """The chunk that ends an utterance drains the filter; the next utterance starts afresh."""
+    x = tone(440, 1.0, 8000)
+    r = Resampler(8000, 1)
+    first = np.concatenate([r.push(to_pcm16(x[:4000])), r.push(to_pcm16(x[4000:]), flush=True)])
+    second = np.concatenate([r.push(to_pcm16(x[:4000])), r.push(to_pcm16(x[4000:]), flush=True)])
+    assert abs(len(first) - RATE_HZ) <= 1 and len(second) == len(first)
+    assert np.abs(first - second).max() < 1e-3
 
 
 def test_stereo_is_mixed_and_odd_bytes_are_refused():

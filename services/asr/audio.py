@@ -1,8 +1,10 @@
 """Audio in the recognisers' form: 16 kHz mono signed 16-bit, from whatever came in.
 
-Stereo is mixed down; other rates are resampled with a windowed-sinc low-pass (so 48 kHz
-speech does not fold its upper band into the recogniser's range) and interpolation. WAV files
-are read with the standard library: 8, 16, 24 or 32-bit integer PCM.
+Stereo is mixed down; other rates are resampled by libsoxr (python-soxr), whose filters keep
+what 16 kHz can hold, reject what it cannot (48 kHz speech does not fold its upper band into
+the recogniser's range, 8 kHz speech gains no mirror image above 4 kHz) and keep their state
+from chunk to chunk when streaming. WAV files are read with the standard library: 8, 16, 24
+or 32-bit integer PCM.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ import wave
 from pathlib import Path
 
 import numpy as np
+import soxr
 
 from shared.language import W2WError
 
@@ -30,21 +33,17 @@ def pcm16_to_mono(data: bytes, channels: int) -> np.ndarray:
     return x.astype(np.float32)
 
 
-def _lowpass(x: np.ndarray, cutoff: float, taps: int = 63) -> np.ndarray:
-    """``cutoff`` as a fraction of the sample rate (0 < cutoff < 0.5)."""
-    n = np.arange(taps) - (taps - 1) / 2
-    h = 2 * cutoff * np.sinc(2 * cutoff * n) * np.hamming(taps)
-    return np.convolve(x, h / h.sum(), mode="same")
+# libsoxr's "high quality" recipe. Measured to 16 kHz (tests/test_asr_audio.py): flat within
+# 0.02 dB up to 7.4 kHz (-3 dB at 7.6 kHz), more than the recognisers use; what 16 kHz cannot
+# hold, and the mirror image upsampling makes, below -140 dB.
+QUALITY = "HQ"
 
 
 def resample(x: np.ndarray, from_hz: int, to_hz: int = RATE_HZ) -> np.ndarray:
+    """A whole signal at another rate (mono float samples)."""
     if from_hz == to_hz or not len(x):
         return x
-    if to_hz < from_hz:
-        x = _lowpass(x, 0.45 * to_hz / from_hz)
-    n_out = int(round(len(x) * to_hz / from_hz))
-    t = np.arange(n_out) * (from_hz / to_hz)
-    return np.interp(t, np.arange(len(x)), x).astype(np.float32)
+    return soxr.resample(np.asarray(x, dtype=np.float32), from_hz, to_hz, quality=QUALITY)
 
 
 def to_pcm16(x: np.ndarray) -> bytes:
@@ -52,31 +51,23 @@ def to_pcm16(x: np.ndarray) -> bytes:
 
 
 class Resampler:
-    """Chunk by chunk, for a stream: each output sample is made once, when the input around it
-    (half the filter on either side) has arrived, so chunk edges leave no seam."""
-
-    HALF = 32  # half the low-pass filter's length, in input samples
+    """Chunk by chunk, for a stream: libsoxr's streaming resampler keeps its filter's state
+    between chunks, so chunk edges leave no seam and the stream comes out as the whole would.
+    ``flush`` (the chunk that ends an utterance) drains what the filter still holds and starts
+    afresh, so the same stream can go on with another utterance."""
 
     def __init__(self, from_hz: int, channels: int, to_hz: int = RATE_HZ) -> None:
         self.from_hz, self.channels, self.to_hz = from_hz, channels, to_hz
-        self._ratio = from_hz / to_hz
-        self._buf = np.zeros(0, dtype=np.float32)
-        self._buf_start = 0  # input index of _buf[0]
-        self._next = 0  # the next output sample's index
+        self._stream = (None if from_hz == to_hz else
+                        soxr.ResampleStream(from_hz, to_hz, 1, dtype="float32", quality=QUALITY))
 
     def push(self, data: bytes, flush: bool = False) -> np.ndarray:
         x = pcm16_to_mono(data, self.channels)
-        if self.from_hz == self.to_hz:
+        if self._stream is None:
             return x
-        self._buf = np.concatenate([self._buf, x])
-        filtered = _lowpass(self._buf, 0.45 / self._ratio) if self._ratio > 1 else self._buf
-        limit = self._buf_start + len(self._buf) - (0 if flush else self.HALF)
-        last = int(np.floor((limit - 1) / self._ratio)) if limit > 0 else -1
-        ks = np.arange(self._next, last + 1)
-        out = np.interp(ks * self._ratio - self._buf_start, np.arange(len(self._buf)), filtered).astype(np.float32)
-        self._next += len(ks)
-        drop = max(0, int(self._next * self._ratio) - self._buf_start - 2 * self.HALF)
-        self._buf, self._buf_start = self._buf[drop:], self._buf_start + drop
+        out = self._stream.resample_chunk(x, last=flush)
+        if flush:
+            self._stream.clear()
         return out
 
 
