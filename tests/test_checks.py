@@ -1,10 +1,12 @@
 """Every check fires on a crafted bad mission and stays quiet on good ones."""
 
 import json
+import re
 
 import pytest
+from pyproj import Geod
 
-from services.planner.geofence import load_geofence
+from services.planner.geofence import Geofence, load_geofence
 from services.planner.pipeline import plan_and_check
 from services.planner.profile import ProfileError, load_profile
 from tests.conftest import PAPER_1, PAPER_2
@@ -96,6 +98,75 @@ def test_geofence(tmp_path):
     tight = [[-75.16, 38.796], [-75.15, 38.796], [-75.15, 38.80], [-75.16, 38.80], [-75.16, 38.796]]
     out = codes(PAPER_1, geofence=_fence(tmp_path, tight, kind="Polygon"))
     assert out["GEOFENCE_OUTSIDE"].level == "error" and out["GEOFENCE_OUTSIDE"].command is not None
+
+
+GEOD = Geod(ellps="WGS84")
+ORIGIN = (38.8, -75.1)  # lat, lon of the local grid's (0, 0)
+
+
+def at(east_m: float, north_m: float) -> tuple[float, float]:
+    """(lon, lat) of a point east and north of ORIGIN, as a GeoJSON ring writes it."""
+    lon, lat, _ = GEOD.fwd(ORIGIN[1], ORIGIN[0], 90, east_m)
+    lon, lat, _ = GEOD.fwd(lon, lat, 0, north_m)
+    return lon, lat
+
+
+def outside_m(check) -> float:
+    return float(re.search(r"goes ([0-9.]+) m outside", check.message).group(1))
+
+
+# A U open to the north: arms 300 m wide with a 1,000 m gap between them, on a 300 m base.
+U_AREA = [at(*p) for p in [(0, 0), (1600, 0), (1600, 1500), (1300, 1500), (1300, 300), (300, 300),
+                           (300, 1500), (0, 1500), (0, 0)]]
+
+
+def test_a_leg_across_the_gap_of_a_u_shaped_area_is_outside_though_its_ends_are_in():
+    fence = Geofence([[U_AREA]])
+    (lon0, lat0), (lon1, lat1) = at(150, 1300), at(1450, 1300)
+    _, _, leg = GEOD.inv(lon0, lat0, lon1, lat1)
+    tokens = f"[S: {lat0:.7f}, {lon0:.7f}] [Mv: 90, {leg:.1f}, 1, n, n] [E: {lat1:.7f}, {lon1:.7f}]"
+    found = codes(tokens, geofence=fence)
+    check = found["GEOFENCE_OUTSIDE"]
+    assert check.level == "error" and check.command == 1 and check.message.startswith("command 2 [Mv: 90, 1299.8")
+    # the gap's middle is 500 m from either arm (and 1,000 m from the base); the gap is 1,000 m wide
+    assert abs(outside_m(check) - 500) < 1, check.message
+    assert abs(float(re.search(r"; ([0-9.]+) m of it outside", check.message).group(1)) - 1000) < 1
+    # the waypoints alone are all inside: the old per-waypoint check passed this mission
+    assert all(fence.contains(w.lat, w.lon) for w in plan_and_check(tokens).waypoints)
+
+
+def test_a_leg_along_the_base_of_the_u_stays_inside():
+    (lon0, lat0), (lon1, lat1) = at(150, 150), at(1450, 150)
+    _, _, leg = GEOD.inv(lon0, lat0, lon1, lat1)
+    tokens = f"[S: {lat0:.7f}, {lon0:.7f}] [Mv: 90, {leg:.1f}, 1, n, n] [E: {lat1:.7f}, {lon1:.7f}]"
+    assert "GEOFENCE_OUTSIDE" not in codes(tokens, geofence=Geofence([[U_AREA]]))
+
+
+def test_legs_are_geodesics_not_straight_lines_in_lon_lat():
+    """At 70° N a 5 km leg due east between two points of one parallel bows about 1.35 m north of
+    it: an area whose north edge is that parallel plus 0.5 m holds both ends, not the leg."""
+    lat = 70.0
+    lon1, lat1, _ = GEOD.fwd(20.0, lat, 90, 5000)  # a geodesic heading east ends a little south
+    lat1 = lat  # the same parallel, so the straight lon/lat line between them is the parallel
+    mid_lon, mid_lat = GEOD.npts(20.0, lat, lon1, lat1, 1)[0]
+    _, _, bulge = GEOD.inv(mid_lon, lat, mid_lon, mid_lat)
+    north = GEOD.fwd(20.0, lat, 0, 0.5)[1]
+    box = [(19.9, 69.9), (lon1 + 0.1, 69.9), (lon1 + 0.1, north), (19.9, north), (19.9, 69.9)]
+    fence = Geofence([[box]])
+    assert fence.contains(lat, 20.0) and fence.contains(lat1, lon1)
+    out = fence.excursion([lat, lat1], [20.0, lon1])
+    assert out is not None and abs(out.outside_m - (bulge - 0.5)) < 0.05, (out, bulge)
+
+
+def test_holes_and_invalid_areas(tmp_path):
+    outer = [at(*p) for p in [(0, 0), (1000, 0), (1000, 1000), (0, 1000), (0, 0)]]
+    hole = [at(*p) for p in [(400, 400), (600, 400), (600, 600), (400, 600), (400, 400)]]
+    fence = Geofence([[outer, hole]])
+    assert fence.excursion(*zip(*[(lat, lon) for lon, lat in (at(100, 500), at(900, 500))])).outside_m == \
+        pytest.approx(100, abs=1)  # through the hole: 100 m from its edge at its middle
+    bow_tie = [at(*p) for p in [(0, 0), (100, 100), (100, 0), (0, 100), (0, 0)]]
+    with pytest.raises(ProfileError, match="not a valid area.*Self-intersection"):
+        Geofence([[bow_tie]], "tie.geojson")
 
 
 @pytest.mark.parametrize("content, fragment", [

@@ -15,6 +15,7 @@ from shared.language.validate import Issue, Level, issue
 from shared.plan import Plan
 
 from .geofence import Geofence
+from .geometry import command_paths
 from .profile import VehicleProfile
 
 _GEOD = Geod(ellps="WGS84")
@@ -81,12 +82,15 @@ def _endurance(plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
 
 
 def _geofence(mission: Mission, plan: Plan, fence: Geofence) -> Iterator[Issue]:
-    reported: set[int] = set()
-    for w in plan.waypoints:
-        if w.command not in reported and not fence.contains(w.lat, w.lon):
-            reported.add(w.command)
-            yield issue(Level.ERROR, "GEOFENCE_OUTSIDE", w.command, mission.commands[w.command],
-                        f"waypoint {w.lat:.6f}, {w.lon:.6f} is outside the operating area")
+    """Every command's path (the leg into it and its own legs) must stay inside the area."""
+    for index, points in enumerate(command_paths(mission, plan)):
+        if not points:
+            continue
+        out = fence.excursion([w.lat for w in points], [w.lon for w in points])
+        if out is not None:
+            yield issue(Level.ERROR, "GEOFENCE_OUTSIDE", index, mission.commands[index],
+                        f"its path goes {_fmt(out.outside_m)} m outside the operating area "
+                        f"(farthest at {out.lat:.6f}, {out.lon:.6f}; {_fmt(out.length_outside_m)} m of it outside)")
 
 
 def run_checks(mission: Mission, plan: Plan, profile: VehicleProfile,

@@ -176,3 +176,19 @@ def plan_mission(mission: Mission) -> Plan:
         positions.append(None if state.lat is None else (state.lat, state.lon))
     return Plan(tokens=print_mission(mission), waypoints=tuple(state.waypoints),
                 positions=tuple(positions), stats=_stats(state.waypoints), checks=tuple(issues))
+
+
+def command_paths(mission: Mission, plan: Plan) -> list[list[Waypoint]]:
+    """For each command, the waypoint it starts from (the previous one) and its own waypoints,
+    so that a map drawing one command's layer draws the leg it travels."""
+    own: list[list[Waypoint]] = [[] for _ in mission.commands]
+    for w in plan.waypoints:
+        own[w.command].append(w)
+    paths: list[list[Waypoint]] = []
+    previous: Waypoint | None = None
+    for points in own:
+        lead = [previous] if previous is not None and points else []
+        paths.append(lead + points)
+        if points:
+            previous = points[-1]
+    return paths

@@ -7,7 +7,8 @@ import json
 from shared.language import Mission
 from shared.plan import Plan
 
-from .common import command_paths, command_properties
+from ..geometry import command_paths
+from .common import command_properties
 
 
 def _geometry(points) -> dict | None:

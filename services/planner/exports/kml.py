@@ -8,7 +8,8 @@ from shared.language import Mission
 from shared.plan import Plan
 
 from ..mission_items import z_of
-from .common import command_paths, command_properties
+from ..geometry import command_paths
+from .common import command_properties
 
 NS = "http://www.opengis.net/kml/2.2"
 
