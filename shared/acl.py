@@ -54,7 +54,7 @@ def grants(vessel: str) -> dict[str, list[Grant]]:
     return {
         "translator": _announce(k, "translator") + _serves(k, k.translate("*")),
         "planner": _announce(k, "planner") + _serves(k, k.plan, k.approve, k.upload, k.draft_query) + [
-            Grant(("put",), "ingress", (k.draft, k.upload_status, k.vehicle_position)),
+            Grant(("put",), "ingress", (k.draft, k.draft_map, k.upload_status, k.vehicle_position)),
         ],
         "asr": _announce(k, "asr") + [
             Grant(("declare_subscriber",), "ingress", (k.audio(),)),

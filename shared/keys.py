@@ -37,6 +37,10 @@ class Keys:
         return f"{self.base}/planner/draft/current"
 
     @property
+    def draft_map(self) -> str:
+        return f"{self.base}/planner/draft/map"
+
+    @property
     def upload_status(self) -> str:
         return f"{self.base}/vehicle/upload/status"
 

@@ -32,7 +32,8 @@ class AudioChunk(Message):
     seq: int = Field(ge=0)
     sample_rate_hz: int = Field(gt=0, le=192_000)
     channels: int = Field(default=1, ge=1, le=8)
-    pcm_b64: str = Field(description="signed 16-bit little-endian PCM, base64")
+    pcm_b64: str = Field(description="signed 16-bit little-endian PCM, base64",
+                         json_schema_extra={"contentEncoding": "base64"})
     final: bool = Field(default=False, description="the operator stopped talking: flush a final transcript")
 
 
@@ -129,12 +130,51 @@ class UploadStatus(Message):
     to: str = ""
 
 
+class Time(BaseModel):
+    """A time as Foxglove's schemas write it: whole seconds and nanoseconds since the epoch."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    sec: int = Field(ge=0)
+    nsec: int = Field(ge=0, le=999_999_999)
+
+    @classmethod
+    def of(cls, t_s: float) -> "Time":
+        ns = round(t_s * 1e9)
+        return cls(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
+
+
 class VehiclePosition(Message):
-    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/VehiclePosition"
-    lat: float
-    lon: float
-    depth_m: float | None = None
-    at_s: float = Field(default_factory=now_s)
+    """Where the vehicle is, as Foxglove's ``foxglove.LocationFix`` (so its Map panel shows it):
+    the field names are Foxglove's; latitude and longitude in degrees, altitude in metres above
+    the sea surface (minus the depth)."""
+
+    SCHEMA: ClassVar[str] = "foxglove.LocationFix"
+    timestamp: Time
+    frame_id: str = "vehicle"
+    latitude: float
+    longitude: float
+    altitude: float
+    position_covariance: list[float] = Field(default_factory=lambda: [0.0] * 9, min_length=9, max_length=9,
+                                             description="m², east-north-up, row-major; unknown here")
+    position_covariance_type: int = Field(default=0, ge=0, le=3, description="0: unknown")
+
+    @classmethod
+    def at(cls, lat_deg: float, lon_deg: float, depth_m: float, at_s: float | None = None) -> "VehiclePosition":
+        return cls(timestamp=Time.of(now_s() if at_s is None else at_s), latitude=lat_deg, longitude=lon_deg,
+                   altitude=-depth_m)
+
+    @property
+    def depth_m(self) -> float:
+        return -self.altitude
+
+
+class DraftMap(Message):
+    """The current draft's plan as GeoJSON (the planner's GeoJSON export), as Foxglove's
+    ``foxglove.GeoJSON``: published with every draft so a recording shows the mission on
+    Foxglove's Map panel."""
+
+    SCHEMA: ClassVar[str] = "foxglove.GeoJSON"
+    geojson: str
 
 
 class ServiceStatus(Message):
@@ -159,6 +199,6 @@ class StatusQuery(Message):
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
     for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, Draft, PlanReply,
-                ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus, VehiclePosition,
+                ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus, VehiclePosition, DraftMap,
                 ServiceStatus, StatusQuery)
 }

@@ -40,17 +40,34 @@ class PlanStats(BaseModel):
     bbox: BoundingBox | None = None
 
 
+class Position(BaseModel):
+    """Where the planner stands after a command: for a circle or spiral, its centre."""
+
+    model_config = ConfigDict(frozen=True)
+
+    command: int
+    lat: float
+    lon: float
+
+
 class Plan(BaseModel):
-    """A planned mission. ``positions[i]`` is the planner's position after command i (the
-    centre for circles and spirals), or None where the command could not be placed."""
+    """A planned mission. ``positions`` holds the planner's position after each command that
+    could be placed, in command order (`position_after` looks one up)."""
 
     model_config = ConfigDict(frozen=True)
 
     tokens: str
     waypoints: tuple[Waypoint, ...]
-    positions: tuple[tuple[float, float] | None, ...]
+    positions: tuple[Position, ...]
     stats: PlanStats
     checks: tuple[Issue, ...] = ()
+
+    def position_after(self, command: int) -> tuple[float, float] | None:
+        """(lat, lon) after that command, or None where it could not be placed."""
+        for p in self.positions:
+            if p.command == command:
+                return p.lat, p.lon
+        return None
 
     @property
     def has_errors(self) -> bool:

@@ -9,11 +9,29 @@ from shared.keys import BadKeyName, Keys
 from shared.messages import MESSAGE_TYPES, Draft, ServiceStatus, TranslateRequest, TranslateResult
 
 
+# The fields Foxglove's own schemas require (@foxglove/schemas 2.1.0, jsonschema), for the two
+# messages that take Foxglove's well-known shapes so that its Map panel draws them.
+FOXGLOVE_REQUIRED = {
+    "foxglove.LocationFix": {"timestamp", "frame_id", "latitude", "longitude", "altitude", "position_covariance",
+                             "position_covariance_type"},
+    "foxglove.GeoJSON": {"geojson"},
+}
+
+
 def test_every_message_has_a_versioned_schema_and_json_schema():
     for name, cls in MESSAGE_TYPES.items():
+        assert json_schema(cls)["title"] == name
+        if name in FOXGLOVE_REQUIRED:
+            assert set(cls.model_fields) >= FOXGLOVE_REQUIRED[name]
+            continue
         parts = name.split("/")
         assert parts[0] == "w2w" and parts[2].startswith("v") and parts[3] == cls.__name__
-        assert json_schema(cls)["title"] == name
+
+
+def test_unset_optional_fields_are_left_out_on_the_wire():
+    data, _ = encode(TranslateResult(translator="a", model="m", tokens="[S: 1, 2] [E: 1, 2]"))
+    assert b"error" not in data and b"null" not in data
+    assert decode_any(data, "application/json;w2w/translate/v1/TranslateResult").error is None
 
 
 def test_round_trip_and_wrong_type():

@@ -59,7 +59,7 @@ def test_qgc_plan(tokens):
     for it, (i, c) in zip(loiters, circles):
         turns, _, radius, _, lat, lon, _ = it["params"]
         assert turns == c.turns and radius == (c.radius_m if c.direction == "cw" else -c.radius_m)
-        assert (lat, lon) == plan.positions[i]
+        assert (lat, lon) == plan.position_after(i)
     # every non-circle waypoint appears, in order, with depth as negative altitude in frame 3
     expected = []
     for w in plan.waypoints:

@@ -14,7 +14,7 @@ import pytest
 
 from services.translator.translate import DEFAULT_CHECKPOINT
 from shared.bus import ZenohBus
-from shared.codec import decode_any
+from shared.codec import decode_any, encode
 from shared.messages import Draft
 from shared.recording import read_recording
 from shared.replay import replay
@@ -126,6 +126,8 @@ def test_session_is_in_the_recording_and_replays(tmp_path):
     assert set(result.schemas) >= {"w2w/plan/v1/Draft", "w2w/translate/v1/TranslateResult"}
     recorded = [m.data for m in result.messages if m.topic == f"{base}/planner/draft/current"]
     assert len(recorded) == 2  # the new draft, then the approved one
+    maps = [m for m in result.messages if m.topic == f"{base}/planner/draft/map"]
+    assert len(maps) == 2 and {m.schema for m in maps} == {"foxglove.GeoJSON"}  # the plan, for Foxglove's map
 
     # replay onto a fresh router: the same plan messages come out
     import zenoh
@@ -153,7 +155,7 @@ def test_session_is_in_the_recording_and_replays(tmp_path):
         player.close()
         listener.close()
         router.close()
-    assert [d.model_dump_json().encode() for d in got] == recorded
+    assert [encode(d)[0] for d in got] == recorded
 
 
 def processes_with_env(entry: str) -> list[int]:

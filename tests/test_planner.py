@@ -115,7 +115,7 @@ def test_ripple_circles_are_concentric_and_sampled_within_half_a_metre():
             mlon, mlat, _ = G.fwd(a.lon, a.lat, az, d / 2)
             _, _, from_centre = G.inv(centre.lon, centre.lat, mlon, mlat)
             assert radius - from_centre <= MAX_CHORD_DEVIATION_M
-    assert plan.positions[1] == plan.positions[2] == (26.7, -80)
+    assert plan.position_after(1) == plan.position_after(2) == (26.7, -80)
     ccw = wp[2]
     step = (inv(centre, ccw[1])[0] - inv(centre, ccw[0])[0]) % 360
     assert step > 180  # counter-clockwise: azimuth decreases

@@ -1,5 +1,6 @@
-"""MCAP recordings: round trip in memory and on disk, JSON Schema per channel, truncation read
-up to the damage by this project's reader and by @mcap/core's stream reader (npm)."""
+"""MCAP recordings: round trip in memory and on disk, JSON Schema per channel that Foxglove's rules
+decode (a fresh recording of a planner session), truncation read up to the damage by this
+project's reader and by @mcap/core's stream reader (npm)."""
 
 import io
 import json
@@ -15,6 +16,7 @@ from shared.bus import RawSample
 from shared.codec import decode_any, encode
 from shared.messages import ServiceStatus, TranslateRequest
 from shared.recording import Recorder, RecordingError, iter_recording, read_recording, ReadResult, summarise
+from tests.foxglove_rules import FoxgloveSchemaError, decode, parse_json_schema
 
 JS = Path(__file__).parent / "js"
 
@@ -58,6 +60,107 @@ def test_info_and_bad_files(tmp_path):
     junk.write_bytes(b"hello world, not mcap")
     with pytest.raises(RecordingError, match="not an MCAP file"):
         read_recording(junk)
+
+
+def record_planner_session(path):
+    """A fresh recording of a session on an in-memory bus: the real planner wiring, a draft
+    planned and approved, and one message of every other type on its own key."""
+    import base64
+
+    from services.planner.node import PlannerSettings, wire
+    from shared.bus import MemoryBus, MemoryHub
+    from shared.messages import (ApproveReply, ApproveRequest, AudioChunk, DraftQuery, PlanReply, PlanRequest,
+                                 StatusQuery, Transcript, TranslateResult, UploadRequest, UploadStatus,
+                                 VehiclePosition)
+
+    rec = Recorder(path)
+    hub = MemoryHub()
+    planner, client = MemoryBus("v", hub), MemoryBus("v", hub)
+    client.subscribe_raw("w2w/**", make_sink(rec, {}))
+    wire(planner, PlannerSettings(vessel="v"))
+    tokens = "[S: 38.7969, -75.1538] [Mv: 180, 60, 1.5, d, 5] [Cr: 1, 10, cw, a, 2] [Az: d, 3] [E: 38.7968, -75.1535]"
+    draft = client.request_one(client.keys.plan, PlanRequest(tokens=tokens, text="a test"), PlanReply).draft
+    client.request_one(client.keys.approve, ApproveRequest(version=draft.version, author="sup"), ApproveReply)
+    client.request_one(client.keys.draft_query, DraftQuery(), PlanReply)
+    k = client.keys
+    for key, msg in [
+        (k.audio("s1"), AudioChunk(stream_id="s1", seq=0, sample_rate_hz=16000,
+                                   pcm_b64=base64.b64encode(b"\0\1" * 160).decode())),
+        (k.transcript("s1"), Transcript(stream_id="s1", text="start at", final=False)),
+        (k.trace(k.translate("a"), "request"), TranslateRequest(text="start at 38.8 N 75.1 W", request_id="r1")),
+        (k.trace(k.translate("a"), "reply"), TranslateResult(request_id="r1", translator="a", model="m",
+                                                            error="no end position")),
+        (k.trace(k.upload, "request"), UploadRequest(version=draft.version)),
+        (k.upload_status, UploadStatus(version=draft.version, state="failed", result="NO_VEHICLE")),
+        (k.vehicle_position, VehiclePosition.at(38.79685, -75.1537, 4.5)),
+        (k.status("planner", "default"), ServiceStatus(service="planner", name="default", state="ready")),
+        (k.trace(k.status("*", "*"), "request"), StatusQuery()),
+    ]:
+        client.publish(key, msg)
+    planner.close()
+    client.close()
+    rec.close()
+    return draft
+
+
+def test_a_fresh_recording_decodes_in_foxglove_and_shows_the_mission_on_its_map(tmp_path):
+    from jsonschema import Draft202012Validator
+
+    from shared.messages import MESSAGE_TYPES, Draft
+
+    path = tmp_path / "session.mcap"
+    record_planner_session(path)
+    result = read_recording(path)
+    assert result.complete
+    assert set(result.schemas) == set(MESSAGE_TYPES)  # every message type, each with its schema
+    by_schema: dict[str, list] = {}
+    for m in result.messages:
+        by_schema.setdefault(m.schema, []).append(m)
+    for name, schema in result.schemas.items():
+        try:
+            datatypes = parse_json_schema(schema, name)
+        except FoxgloveSchemaError as exc:
+            pytest.fail(f"Foxglove cannot decode channels of {name}: {exc}")
+        validator = Draft202012Validator(schema)
+        for m in by_schema[name]:
+            decode(datatypes, name, m.data)  # what the app does to each message
+            problems = [e.message for e in validator.iter_errors(json.loads(m.data))]
+            assert not problems, (name, problems)  # and the schema says what the messages hold
+    # the draft's fields, as Raw Messages lists them
+    draft_type = parse_json_schema(result.schemas[Draft.SCHEMA], Draft.SCHEMA)
+    assert {"plan", "tokens", "version", "approved"} <= {f["name"] for f in draft_type[Draft.SCHEMA]}
+    assert {"waypoints", "checks", "stats"} <= {f["name"] for f in draft_type[f"{Draft.SCHEMA}.plan"]}
+    # the Map panel: the plan as foxglove.GeoJSON with every draft, the vehicle as foxglove.LocationFix
+    drafts = [Draft.model_validate_json(m.data) for m in by_schema[Draft.SCHEMA] if m.topic == "w2w/v/planner/draft/current"]
+    maps = by_schema["foxglove.GeoJSON"]
+    assert len(drafts) == 2 and len(maps) == 2 and {m.topic for m in maps} == {"w2w/v/planner/draft/map"}
+    for d, m in zip(drafts, maps):
+        collection = json.loads(json.loads(m.data)["geojson"])
+        path_feature = collection["features"][-1]
+        assert path_feature["properties"]["tokens"] == d.tokens
+        assert path_feature["geometry"]["coordinates"] == [[w.lon, w.lat] for w in d.plan.waypoints]
+    (fix,) = [json.loads(m.data) for m in by_schema["foxglove.LocationFix"]]
+    assert (fix["latitude"], fix["longitude"], fix["altitude"]) == (38.79685, -75.1537, -4.5)
+    assert set(fix["timestamp"]) == {"sec", "nsec"} and len(fix["position_covariance"]) == 9
+
+
+def test_a_message_shape_foxglove_cannot_read_is_caught_where_it_is_defined():
+    from pydantic import Field
+
+    from shared.codec import SchemaShapeError, json_schema
+    from shared.messages import Message
+
+    class Both(Message):
+        SCHEMA = "w2w/test/v1/Both"
+        value: int | str = 0
+
+    class Grid(Message):
+        SCHEMA = "w2w/test/v1/Grid"
+        rows: list[list[float]] = Field(default_factory=list)
+
+    for cls in (Both, Grid):
+        with pytest.raises(SchemaShapeError, match=cls.SCHEMA):
+            json_schema(cls)
 
 
 def test_flushes_while_running(tmp_path):

@@ -57,9 +57,10 @@ def _vehicle(mission: Mission, p: VehicleProfile) -> Iterator[Issue]:
 def _end(mission: Mission, plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
     last = len(mission.commands) - 1
     end = mission.commands[last]
-    if end.kind != "E" or last < 1 or plan.positions[last] is None or plan.positions[last - 1] is None:
+    previous, end_at = (plan.position_after(last - 1), plan.position_after(last)) if last >= 1 else (None, None)
+    if end.kind != "E" or previous is None or end_at is None:
         return
-    (lat0, lon0), (lat1, lon1) = plan.positions[last - 1], plan.positions[last]
+    (lat0, lon0), (lat1, lon1) = previous, end_at
     before = [w for w in plan.waypoints if w.command < last]
     if before:  # the vehicle leaves from its last waypoint, which after a circle is the exit point
         lat0, lon0 = before[-1].lat, before[-1].lon

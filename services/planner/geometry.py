@@ -13,7 +13,7 @@ import numpy as np
 from pyproj import Geod
 
 from shared.language import DEFAULT_SPEED_MPS, Command, Mission, print_mission, validate_mission
-from shared.plan import BoundingBox, Plan, PlanStats, Waypoint
+from shared.plan import BoundingBox, Plan, PlanStats, Position, Waypoint
 
 GEOD = Geod(ellps="WGS84")
 MAX_CHORD_DEVIATION_M = 0.5
@@ -166,14 +166,15 @@ def plan_mission(mission: Mission) -> Plan:
     issues = validate_mission(mission)
     unplaceable = {i.command for i in issues if i.code.startswith("RANGE_") and i.command is not None}
     state = _State()
-    positions: list[tuple[float, float] | None] = []
+    positions: list[Position] = []
     for index, command in enumerate(mission.commands):
         if index in unplaceable:
             if command.kind == "S":
                 state.lat = state.lon = None
         else:
             _step(state, command, index)
-        positions.append(None if state.lat is None else (state.lat, state.lon))
+        if state.lat is not None:
+            positions.append(Position(command=index, lat=state.lat, lon=state.lon))
     return Plan(tokens=print_mission(mission), waypoints=tuple(state.waypoints),
                 positions=tuple(positions), stats=_stats(state.waypoints), checks=tuple(issues))
 

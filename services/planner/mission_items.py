@@ -68,7 +68,7 @@ def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
             continue
         if c.kind == "Cr":
             waypoint(points[0])  # reach the entry point on the current bearing first
-            lat, lon = plan.positions[index]
+            lat, lon = plan.position_after(index)
             radius = c.radius_m if c.direction == "cw" else -c.radius_m
             speed_for(points[0])
             items.append(MissionItem(MAV_CMD_NAV_LOITER_TURNS, frame_of(points[0]), (c.turns, 0, radius, 0),

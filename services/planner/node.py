@@ -2,20 +2,20 @@
 
 from __future__ import annotations
 
+import threading
 from pathlib import Path
 
 from pydantic import Field
 
 from shared.bus import Bus
 from shared.language import ParseError
-import threading
-
-from shared.messages import (ApproveRequest, DraftQuery, PlanReply, PlanRequest, ServiceStatus, UploadRequest,
+from shared.messages import (ApproveRequest, Draft, DraftQuery, PlanReply, PlanRequest, ServiceStatus, UploadRequest,
                              UploadStatus)
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
 from .drafts import DraftStore
+from .exports.geojson import draft_map
 from .geofence import load_geofence
 from .profile import load_profile
 
@@ -31,18 +31,23 @@ def wire(bus: Bus, settings: PlannerSettings) -> ServiceStatus:
     fence = load_geofence(settings.geofence) if settings.geofence else None
     store = DraftStore(settings.vessel, profile, fence)
 
+    def publish(draft: Draft) -> None:
+        """Every change of the draft: the draft itself, then its plan for map tools (Foxglove)."""
+        bus.publish(bus.keys.draft, draft)
+        bus.publish(bus.keys.draft_map, draft_map(draft))
+
     def on_plan(_key, req: PlanRequest) -> PlanReply:
         try:
             draft = store.propose(req.tokens, req.author, req.text)
         except ParseError as exc:
             return PlanReply(error=f"the tokens do not parse: {exc}")
-        bus.publish(bus.keys.draft, draft)
+        publish(draft)
         return PlanReply(draft=draft)
 
     def on_approve(_key, req: ApproveRequest):
         reply, draft = store.approve(req.version, req.author)
         if draft is not None:
-            bus.publish(bus.keys.draft, draft)
+            publish(draft)
         return reply
 
     def on_draft(_key, req: DraftQuery) -> PlanReply:

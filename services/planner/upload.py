@@ -46,8 +46,8 @@ def upload_draft(draft: Draft, vehicle: Vehicle, report: Callable[[UploadStatus]
 
         result = vehicle.upload(items, on_progress)
         vs = vehicle.status()
-        if position and vs.lat is not None:
-            position(VehiclePosition(lat=vs.lat, lon=vs.lon, depth_m=vs.depth_m))
+        if position and vs.lat is not None and vs.depth_m is not None:
+            position(VehiclePosition.at(vs.lat, vs.lon, vs.depth_m))
         final = UploadStatus(**base, state="done" if result.ok else "failed", progress=1.0 if result.ok else 0.0,
                              result=result.result, message=result.message, mismatches=result.mismatches[:20])
         report(final)

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import json
 
-from shared.language import Mission
+from shared.language import Mission, parse_mission
+from shared.messages import Draft, DraftMap
 from shared.plan import Plan
 
 from ..geometry import command_paths
@@ -33,3 +34,10 @@ def to_geojson(mission: Mission, plan: Plan) -> str:
         "properties": {"role": "path", "tokens": plan.tokens, "stats": plan.stats.model_dump()},
     })
     return json.dumps({"type": "FeatureCollection", "features": features}, indent=1)
+
+
+def draft_map(draft: Draft) -> DraftMap:
+    """The draft's plan for Foxglove's Map panel (``foxglove.GeoJSON``): this export, as a message."""
+    if draft.plan is None:
+        return DraftMap(geojson=json.dumps({"type": "FeatureCollection", "features": []}))
+    return DraftMap(geojson=to_geojson(parse_mission(draft.tokens), draft.plan))

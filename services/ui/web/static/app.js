@@ -457,7 +457,7 @@ function connect() {
     else if (ev.type === "services") renderServices(ev.data);
     else if (ev.type === "upload") showUpload(ev.data);
     else if (ev.type === "transcript") { $("speech").textContent = ev.data.text; if (ev.data.final) $("text").value = ev.data.text; }
-    else if (ev.type === "position") { L.circleMarker([ev.data.lat, ev.data.lon], { radius: 6, color: "#ff4081" }).addTo(state.decor || map).bindTooltip("vehicle"); }
+    else if (ev.type === "position") { L.circleMarker([ev.data.latitude, ev.data.longitude], { radius: 6, color: "#ff4081" }).addTo(state.decor || map).bindTooltip("vehicle"); }
     else if (ev.type === "error") showError(ev.detail);
   };
 }
