@@ -1,9 +1,10 @@
 """A plan as MAVLink mission items for ArduSub: the one encoding both the ``.plan`` export and
 the uploader use.
 
-Depth is negative altitude in the relative-altitude frame; altitude above the seabed uses the
-terrain frame. Circles become LOITER_TURNS at their centre (radius positive clockwise), speed
-changes become DO_CHANGE_SPEED, tracks and spirals are their sampled waypoints.
+Depth is negative altitude in the relative-altitude frame (relative to home, which ArduSub
+sets at the surface); altitude above the seabed uses the terrain frame. Circles become
+LOITER_TURNS at their centre (radius positive clockwise), speed changes become DO_CHANGE_SPEED,
+tracks and spirals are their sampled waypoints.
 """
 
 from __future__ import annotations
@@ -33,11 +34,25 @@ class MissionItem:
     alt: float
 
 
+# ArduSub keeps a waypoint's altitude in whole centimetres and reads 0 as "keep the current
+# depth" (Sub::do_nav_wp), so a waypoint at the surface or on the seabed is sent 1 cm off it:
+# the shallowest depth, the lowest altitude it can be told.
+NONZERO_ALT_M = 0.01
+
+
 def z_of(w: Waypoint) -> float:
-    """Altitude in the MAVLink sense: depth as a negative number, altitude above seabed positive."""
+    """Depth as a negative number, altitude above the seabed positive (what the maps draw)."""
     if w.depth_m is not None:
         return -w.depth_m
     return w.altitude_m if w.altitude_m is not None else 0.0
+
+
+def item_alt(w: Waypoint) -> float:
+    """``z_of`` as the vehicle must be told it: never 0 (the surface is -1 cm)."""
+    z = z_of(w)
+    if z == 0:
+        return NONZERO_ALT_M if w.altitude_m is not None else -NONZERO_ALT_M
+    return z
 
 
 def frame_of(w: Waypoint) -> int:
@@ -57,7 +72,7 @@ def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
 
     def waypoint(w: Waypoint) -> None:
         speed_for(w)
-        items.append(MissionItem(MAV_CMD_NAV_WAYPOINT, frame_of(w), (0, 0, 0, 0), w.lat, w.lon, z_of(w)))
+        items.append(MissionItem(MAV_CMD_NAV_WAYPOINT, frame_of(w), (0, 0, 0, 0), w.lat, w.lon, item_alt(w)))
 
     by_command: dict[int, list[Waypoint]] = {}
     for w in plan.waypoints:
@@ -72,7 +87,7 @@ def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
             radius = c.radius_m if c.direction == "cw" else -c.radius_m
             speed_for(points[0])
             items.append(MissionItem(MAV_CMD_NAV_LOITER_TURNS, frame_of(points[0]), (c.turns, 0, radius, 0),
-                                     lat, lon, z_of(points[0])))
+                                     lat, lon, item_alt(points[0])))
         else:
             for w in points:
                 waypoint(w)
