@@ -28,7 +28,7 @@ def plan_json(plan) -> str:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    from services.planner.exports import EXPORTERS
+    from services.planner.exports import FORMATS
     from services.planner.geofence import load_geofence
     from services.planner.pipeline import plan_and_check
     from services.planner.profile import load_profile
@@ -38,12 +38,21 @@ def cmd_plan(args: argparse.Namespace) -> int:
     profile = load_profile(args.vehicle)
     fence = load_geofence(args.geofence) if args.geofence else None
     plan = plan_and_check(mission, profile, fence)
-    text = plan_json(plan) if args.format == "json" else EXPORTERS[args.format](mission, plan)
+    text = plan_json(plan) if args.format == "json" else FORMATS[args.format].write(mission, plan)
     _write(text, args.output)
     if args.format != "json":  # the checks still reach the operator when the output is a file format
         for c in plan.checks:
             print(f"{c.level.value}: {c.code}: {c.message}", file=sys.stderr)
     return 1 if plan.has_errors else 0
+
+
+def cmd_import(args: argparse.Namespace) -> int:
+    """A .plan, .waypoints or GeoJSON file back into W2W tokens (exit 2 saying where it does not map)."""
+    from services.planner.exports import import_file
+    from shared.language import print_mission
+
+    print(print_mission(import_file(args.file, args.format)))
+    return 0
 
 
 def _translator(args: argparse.Namespace):
@@ -359,6 +368,8 @@ def cmd_upload(args: argparse.Namespace) -> int:
 
 
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    from services.planner.exports import FORMATS, READABLE
+
     parser = argparse.ArgumentParser(prog="w2w", description="Word2Wave: plain English to AUV missions.")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -366,9 +377,14 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--tokens", required=True, help="canonical W2W tokens, e.g. '[S: 38.8, -75.1] [E: 38.8, -75.1]'")
     p.add_argument("--vehicle", help="vehicle profile TOML (default: NemoSens-class profile)")
     p.add_argument("--geofence", help="operating area, GeoJSON Polygon/MultiPolygon")
-    p.add_argument("--format", choices=["json", "geojson", "qgc", "kml", "csv"], default="json")
+    p.add_argument("--format", choices=["json", *FORMATS], default="json")
     p.add_argument("-o", "--output", help="write to this file instead of standard output")
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("import", help="a mission file (QGroundControl .plan, .waypoints, GeoJSON) back into W2W tokens")
+    p.add_argument("file")
+    p.add_argument("--format", choices=READABLE, help="the file's format (default: from its suffix)")
+    p.set_defaults(func=cmd_import)
 
     def model_flags(p: argparse.ArgumentParser) -> None:
         p.add_argument("--backend", choices=["ctranslate2", "transformers"], default="ctranslate2")

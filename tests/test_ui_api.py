@@ -109,6 +109,18 @@ def test_plan_draft_approve_and_websocket(system):
     assert client.get("/api/draft", params={"version": 9}).status_code == 404
 
 
+def test_exports_from_the_registry(system):
+    from services.planner.exports import FORMATS
+
+    client, _ = system
+    client.post("/api/plan", json={"tokens": PAPER_1, "author": "bo"})
+    for name, f in FORMATS.items():
+        r = client.get(f"/api/export/{name}", params={"version": 1})
+        assert r.status_code == 200 and r.headers["content-type"].startswith(f.media_type)
+        assert r.headers["content-disposition"] == f'attachment; filename="mission-v1{f.suffix}"'
+    assert client.get("/api/export/shp").status_code == 404
+
+
 def test_bad_tokens_and_bodies(system):
     client, _ = system
     r = client.post("/api/plan", json={"tokens": "[S: 1"})

@@ -208,6 +208,7 @@ def test_exports_download(ana, stack):
     ana.wait_version(current(stack)["version"])
     for fmt, check in (("geojson", lambda t: json.loads(t)["type"] == "FeatureCollection"),
                        ("qgc", lambda t: json.loads(t)["mission"]["vehicleType"] == 12),
+                       ("waypoints", lambda t: t.startswith("QGC WPL 110\n")),
                        ("kml", lambda t: "<kml" in t), ("csv", lambda t: t.startswith("seq,"))):
         with ana.page.expect_download() as info:
             ana.page.click(f".exports a[data-format='{fmt}']")

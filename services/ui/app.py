@@ -281,17 +281,16 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     def export(fmt: str, b: BusDep, version: int | None = None, user: User = viewer):
         from fastapi.responses import Response
 
-        from services.planner.exports import EXPORTERS, FILE_SUFFIX
+        from services.planner.exports import FORMATS
         from shared.language import parse_mission
 
-        if fmt not in EXPORTERS:
-            raise HTTPException(404, f"no export format {fmt!r}: choose one of {', '.join(EXPORTERS)}")
+        if fmt not in FORMATS:
+            raise HTTPException(404, f"no export format {fmt!r}: choose one of {', '.join(FORMATS)}")
         d = draft(b, version, user)
-        text = EXPORTERS[fmt](parse_mission(d.tokens), d.plan)
-        media = {"geojson": "application/geo+json", "qgc": "application/json", "kml": "application/vnd.google-earth.kml+xml",
-                 "csv": "text/csv"}[fmt]
-        name = f"mission-v{d.version}{FILE_SUFFIX[fmt]}"
-        return Response(text, media_type=media, headers={"content-disposition": f'attachment; filename="{name}"'})
+        f = FORMATS[fmt]
+        text = f.write(parse_mission(d.tokens), d.plan)
+        name = f"mission-v{d.version}{f.suffix}"
+        return Response(text, media_type=f.media_type, headers={"content-disposition": f'attachment; filename="{name}"'})
 
     @app.websocket("/api/ws")
     async def events(ws: WebSocket) -> None:
