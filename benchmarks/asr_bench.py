@@ -1,6 +1,6 @@
 """Speech recognition speed: real-time factor and end-of-speech-to-final latency.
 
-espeak-ng speaks the spoken cases of shared/eval/dev.jsonl; each is streamed in 100 ms chunks
+espeak-ng speaks the spoken cases of tests/data/dev.jsonl; each is streamed in 100 ms chunks
 through a StreamRecognizer, followed by silence, as a microphone would send it. The baseline is
 the same engine with its general model, measured in the same run.
 
@@ -32,7 +32,7 @@ from services.asr.vocabulary import LM_FILE  # noqa: E402
 
 
 def speak_all(n: int, folder: Path) -> list[np.ndarray]:
-    rows = [json.loads(ln) for ln in (ROOT.parent / "shared" / "eval" / "dev.jsonl").read_text().splitlines() if ln]
+    rows = [json.loads(ln) for ln in (ROOT / "tests" / "data" / "dev.jsonl").read_text().splitlines() if ln]
     out = []
     for i, r in enumerate([r for r in rows if r["style"] == "spoken"][:n]):
         wav = folder / f"{i}.wav"

@@ -10,4 +10,7 @@ PAPER_1 = ("[S: 38.7969, -75.1538] [Cr: 1, 10, cw, a, 1] [Mv: 180, 30, 1, n, n] 
 PAPER_2 = ("[S: 38.867, -75.1356] [Mv: 180, 30, 1, n, n] [Az: d, 7.5] [Mv: 180, 30, 1, n, n] "
            "[Mv: 90, 120, 1, n, n] [Tr: right, 100, 100, n, n] [Mv: 0, 100, 1, n, n] "
            "[Tr: right, 120, 120, n, n] [Mv: 180, 20, 1, n, n] [Az: d, 2] [E: 38.867, -75.1642]")
-SHARED = ROOT.parent / "shared"
+DATA = ROOT / "tests" / "data"
+# The hand-written evaluation cases the tests use: the project's own copy of the shared set
+# (shared/eval/dev.jsonl), so that a clone of the repository alone runs every test.
+DEV_CASES = DATA / "dev.jsonl"

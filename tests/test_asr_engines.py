@@ -1,6 +1,6 @@
 """The ASR service over a real Zenoh router: espeak-ng speaks, the service hears.
 
-- PocketSphinx (bundled English model) on the spoken cases of shared/eval/dev.jsonl, with the
+- PocketSphinx (bundled English model) on the spoken cases of tests/data/dev.jsonl, with the
   mission vocabulary and with its general English model: word error rate per setting (jiwer),
   and the vocabulary must do better.
 - Vosk with the one real model installable here (Korean, from PyPI): it loads, streams partials
@@ -23,7 +23,7 @@ from services.asr.node import ASRSettings, wire
 from shared.bus import MemoryBus, MemoryHub, ZenohBus, zenoh_config
 from shared.messages import AudioChunk, ServiceStatus, StatusQuery, Transcript
 from shared.service import announce
-from tests.conftest import SHARED
+from tests.conftest import DEV_CASES
 from tests.stack import free_port
 
 ARTIFACTS = Path(__file__).with_name("artifacts")
@@ -36,7 +36,7 @@ def speak(text: str, path: Path, voice: str = "en-us") -> Path:
 
 
 def spoken_cases() -> list[dict]:
-    rows = [json.loads(ln) for ln in (SHARED / "eval" / "dev.jsonl").read_text().splitlines() if ln.strip()]
+    rows = [json.loads(ln) for ln in DEV_CASES.read_text().splitlines() if ln.strip()]
     return [r for r in rows if r["style"] == "spoken"]
 
 

@@ -10,9 +10,9 @@ from services.translator.corpus import generate, to_case
 from services.translator.errors import TranslationError
 from services.translator.evaluate import Report
 from services.translator.translate import DEFAULT_CHECKPOINT, Translator
-from tests.conftest import SHARED
+from tests.conftest import DEV_CASES
 
-DEV = SHARED / "eval" / "dev.jsonl"
+DEV = DEV_CASES
 # Written by hand in a development session, in words the generator's templates do not use: the
 # first 40 guided its compositional phrasings, the last 40 were written before the model that
 # they judge was trained. Not a substitute for the held-out set; a guard against regressions.
@@ -43,7 +43,6 @@ def run(translator, cases):
     return report, outputs
 
 
-@pytest.mark.skipif(not DEV.exists(), reason=f"{DEV} is not here")
 def test_dev_set_answers_are_valid_missions_or_errors(fast):
     """Whatever the accuracy, every answer is a mission the language core accepts, or a refusal."""
     cases = [json.loads(line) for line in DEV.read_text().splitlines() if line.strip()]
@@ -51,7 +50,6 @@ def test_dev_set_answers_are_valid_missions_or_errors(fast):
     assert report.invalid_outputs == 0
 
 
-@pytest.mark.skipif(not DEV.exists(), reason=f"{DEV} is not here")
 def test_dev_set(fast):
     cases = [json.loads(line) for line in DEV.read_text().splitlines() if line.strip()]
     report, _ = run(fast, cases)
@@ -88,8 +86,7 @@ def test_both_paths_give_the_same_tokens(reference):
     exact = Translator(backend=CT2Backend(DEFAULT_CHECKPOINT, "cpu", compute_type="float32"))
     int8 = Translator(backend="ctranslate2", device="cpu")
     texts = [ex.text for ex in generate(40, seed=99, reject_rate=0.1)]
-    if DEV.exists():
-        texts += [json.loads(line)["text"] for line in DEV.read_text().splitlines() if line.strip()]
+    texts += [json.loads(line)["text"] for line in DEV.read_text().splitlines() if line.strip()]
     def answer(tr, text):
         try:
             return tr.translate(text).tokens
