@@ -278,7 +278,7 @@ def cmd_models(args: argparse.Namespace) -> int:
 
         rows.append(("pocketsphinx", "installed", f"{get_model_path()}/en-us (bundled English acoustic model)"))
     except ImportError:
-        rows.append(("pocketsphinx", "missing", "pip install pocketsphinx==5.1.1"))
+        rows.append(("pocketsphinx", "missing", "pip install 'word2wave[speech]'"))
     rows.append(("mission LM", "installed" if LM_FILE.is_file() else "missing",
                  str(LM_FILE) if LM_FILE.is_file() else "run `w2w asr-lm`"))
     from services.translator.translate import DEFAULT_CHECKPOINT

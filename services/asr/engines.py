@@ -135,7 +135,7 @@ class PocketSphinxEngine:
         try:
             from pocketsphinx import Config, get_model_path
         except ImportError:
-            raise EngineError("the pocketsphinx package is not installed: pip install pocketsphinx==5.1.1") from None
+            raise EngineError("the pocketsphinx package is not installed: pip install 'word2wave[speech]'") from None
         if lm is not None and not Path(lm).is_file():
             raise EngineError(f"no language model at {lm}: build it with `w2w asr-lm`")
         self._config = Config(loglevel="FATAL", **({"lm": str(lm)} if lm else {}))

@@ -31,5 +31,5 @@ def vosk_model_state(path: Path | None) -> ModelState:
     try:
         import vosk  # noqa: F401
     except ImportError:
-        return ModelState(False, "the vosk package is not installed: pip install vosk==0.3.45")
+        return ModelState(False, "the vosk package is not installed: pip install 'word2wave[speech]'")
     return ModelState(True, f"Vosk model at {path}")
