@@ -270,6 +270,9 @@ EAST_20M = GEOD.fwd(-75.1, 38.801, 90, 20)[0]  # 20 m east of (38.801, -75.1)
                                                                   "params": [1, 0, 20, 0, 38.801, -75.1, -0.01]}],
      "item 3 .* entered on bearing 90° from its centre, the leg before it arrives on 0°"),
     ([wp(38.8, -75.1), {**wp(38.8, -75.1), "AltitudeMode": 3}], "calculated above terrain"),
+    ([wp(38.8, -75.1), wp(None, None)], "no position"),
+    ([wp(38.8, -75.1), wp(38.801, -75.1, alt=None)], "no altitude"),
+    ([wp(38.8, -75.1)], "no waypoint after its start"),
 ])
 def test_plans_that_do_not_map_onto_w2w_are_refused_saying_why(items, fragment):
     with pytest.raises(NotW2W, match=fragment):

@@ -130,6 +130,8 @@ def _z(it: MissionItem, where: str) -> tuple[str, float]:
     """(z-mode, z m) of a navigation item: frame 3 is relative to home at the surface, frame 10
     to the seabed; within NONZERO_ALT_M of either is on it."""
     frame = SAME_FRAME.get(it.frame, it.frame)
+    if math.isnan(it.alt):
+        raise NotW2W(f"{where}: no altitude (NaN: 'keep the current one')")
     if frame == MAV_FRAME_GLOBAL_RELATIVE_ALT:
         if it.alt > NONZERO_ALT_M:
             raise NotW2W(f"{where}: {format_number(it.alt)} m above the surface (frame 3, relative to home)")
@@ -221,8 +223,8 @@ def mission_from_items(items: list[MissionItem], item: str = "item",
             continue
         if it.command not in (MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_LOITER_TURNS):
             raise NotW2W(f"{where(i)} has no W2W command")
-        if it.lat == 0 and it.lon == 0:
-            raise NotW2W(f"{where(i)}: no position (0, 0 is 'where the vehicle is' to ArduPilot)")
+        if (it.lat == 0 and it.lon == 0) or math.isnan(it.lat) or math.isnan(it.lon):
+            raise NotW2W(f"{where(i)}: no position (0, 0 or NaN: 'where the vehicle is' to ArduPilot)")
         if it.command == MAV_CMD_NAV_WAYPOINT and not math.isnan(it.params[0]) and it.params[0] != 0:
             raise NotW2W(f"{where(i)}: a hold of {format_number(it.params[0])} s has no W2W command")
         here = _z(it, where(i))
@@ -289,4 +291,6 @@ def mission_from_items(items: list[MissionItem], item: str = "item",
         i += 1
     if at is None:
         raise NotW2W("the mission has no waypoint to start from")
+    if commands[-1].kind != "E":
+        raise NotW2W("the mission has no waypoint after its start to end at")
     return Mission(commands=tuple(commands))
