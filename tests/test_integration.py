@@ -101,6 +101,12 @@ def test_killed_translator_is_reported_gone_and_can_come_back(stack):
         assert back.wait(60), "the restarted translator did not come back"
     finally:
         bus.close()
+    # the UI's own session may see the token a moment after this test's does (under load, after a
+    # translate request sent at once): wait until the UI lists it
+    t2 = time.monotonic()
+    while "alpha" not in stack.call("GET", "/api/translators")[1]:
+        assert time.monotonic() - t2 < 5.0, "the UI does not list the restarted translator after 5 s"
+        time.sleep(0.05)
     code, body = stack.call("POST", "/api/translate", {"text": TEXT, "translator": "alpha"})
     assert code == 200 and body["translator"] == "alpha"
     print(f"translator reported gone {gone_after:.3f} s after SIGKILL")
