@@ -14,7 +14,7 @@ import pytest
 
 from services.translator.translate import DEFAULT_CHECKPOINT
 from shared.bus import ZenohBus
-from shared.codec import decode_any
+from shared.codec import decode_any, encode
 from shared.messages import Draft
 from shared.recording import read_recording
 from shared.replay import replay
@@ -101,6 +101,12 @@ def test_killed_translator_is_reported_gone_and_can_come_back(stack):
         assert back.wait(60), "the restarted translator did not come back"
     finally:
         bus.close()
+    # the UI's own session may see the token a moment after this test's does (under load, after a
+    # translate request sent at once): wait until the UI lists it
+    t2 = time.monotonic()
+    while "alpha" not in stack.call("GET", "/api/translators")[1]:
+        assert time.monotonic() - t2 < 5.0, "the UI does not list the restarted translator after 5 s"
+        time.sleep(0.05)
     code, body = stack.call("POST", "/api/translate", {"text": TEXT, "translator": "alpha"})
     assert code == 200 and body["translator"] == "alpha"
     print(f"translator reported gone {gone_after:.3f} s after SIGKILL")
@@ -126,6 +132,8 @@ def test_session_is_in_the_recording_and_replays(tmp_path):
     assert set(result.schemas) >= {"w2w/plan/v1/Draft", "w2w/translate/v1/TranslateResult"}
     recorded = [m.data for m in result.messages if m.topic == f"{base}/planner/draft/current"]
     assert len(recorded) == 2  # the new draft, then the approved one
+    maps = [m for m in result.messages if m.topic == f"{base}/planner/draft/map"]
+    assert len(maps) == 2 and {m.schema for m in maps} == {"foxglove.GeoJSON"}  # the plan, for Foxglove's map
 
     # replay onto a fresh router: the same plan messages come out
     import zenoh
@@ -153,7 +161,7 @@ def test_session_is_in_the_recording_and_replays(tmp_path):
         player.close()
         listener.close()
         router.close()
-    assert [d.model_dump_json().encode() for d in got] == recorded
+    assert [encode(d)[0] for d in got] == recorded
 
 
 def processes_with_env(entry: str) -> list[int]:

@@ -220,6 +220,7 @@ def test_exports_download_and_name_their_approval(ana, stack):
     checks = (("geojson", lambda t: {f["properties"]["approval_status"] for f in json.loads(t)["features"]} == {"unapproved"}),
               ("qgc", lambda t: json.loads(t)["mission"]["vehicleType"] == 12
                and json.loads(t)["w2w"]["approval_status"] == "unapproved"),
+              ("waypoints", lambda t: t.startswith("QGC WPL 110\n")),
               ("kml", lambda t: "<kml" in t), ("csv", lambda t: t.startswith("seq,")))
     for fmt, check in checks:
         with p.expect_download() as info:

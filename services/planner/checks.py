@@ -15,6 +15,7 @@ from shared.language.validate import Issue, Level, issue
 from shared.plan import Plan
 
 from .geofence import Geofence
+from .geometry import command_paths
 from .profile import VehicleProfile
 
 _GEOD = Geod(ellps="WGS84")
@@ -56,9 +57,10 @@ def _vehicle(mission: Mission, p: VehicleProfile) -> Iterator[Issue]:
 def _end(mission: Mission, plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
     last = len(mission.commands) - 1
     end = mission.commands[last]
-    if end.kind != "E" or last < 1 or plan.positions[last] is None or plan.positions[last - 1] is None:
+    previous, end_at = (plan.position_after(last - 1), plan.position_after(last)) if last >= 1 else (None, None)
+    if end.kind != "E" or previous is None or end_at is None:
         return
-    (lat0, lon0), (lat1, lon1) = plan.positions[last - 1], plan.positions[last]
+    (lat0, lon0), (lat1, lon1) = previous, end_at
     before = [w for w in plan.waypoints if w.command < last]
     if before:  # the vehicle leaves from its last waypoint, which after a circle is the exit point
         lat0, lon0 = before[-1].lat, before[-1].lon
@@ -81,12 +83,15 @@ def _endurance(plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
 
 
 def _geofence(mission: Mission, plan: Plan, fence: Geofence) -> Iterator[Issue]:
-    reported: set[int] = set()
-    for w in plan.waypoints:
-        if w.command not in reported and not fence.contains(w.lat, w.lon):
-            reported.add(w.command)
-            yield issue(Level.ERROR, "GEOFENCE_OUTSIDE", w.command, mission.commands[w.command],
-                        f"waypoint {w.lat:.6f}, {w.lon:.6f} is outside the operating area")
+    """Every command's path (the leg into it and its own legs) must stay inside the area."""
+    for index, points in enumerate(command_paths(mission, plan)):
+        if not points:
+            continue
+        out = fence.excursion([w.lat for w in points], [w.lon for w in points])
+        if out is not None:
+            yield issue(Level.ERROR, "GEOFENCE_OUTSIDE", index, mission.commands[index],
+                        f"its path goes {_fmt(out.outside_m)} m outside the operating area "
+                        f"(farthest at {out.lat:.6f}, {out.lon:.6f}; {_fmt(out.length_outside_m)} m of it outside)")
 
 
 def run_checks(mission: Mission, plan: Plan, profile: VehicleProfile,

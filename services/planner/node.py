@@ -10,13 +10,14 @@ from pydantic import Field, field_validator
 
 from shared.bus import Bus
 from shared.language import ParseError
-from shared.messages import (ApproveRequest, DraftQuery, HistoryQuery, HistoryReply, PlanReply, PlanRequest,
+from shared.messages import (ApproveRequest, Draft, DraftQuery, HistoryQuery, HistoryReply, PlanReply, PlanRequest,
                              ServiceStatus, StepRequest, UploadRequest, UploadStatus)
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
 from .draftdb import open_draft_db
 from .drafts import DraftStore, NothingToStep, StaleBase
+from .exports.geojson import draft_map
 from .geofence import load_geofence
 from .profile import load_profile
 
@@ -44,8 +45,13 @@ def open_store(settings: PlannerSettings) -> DraftStore:
 
 
 def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatus:
-    def changed(draft) -> PlanReply:
+    def publish(draft: Draft) -> None:
+        """Every change of the draft: the draft itself, then its plan for map tools (Foxglove)."""
         bus.publish(bus.keys.draft, draft)
+        bus.publish(bus.keys.draft_map, draft_map(draft))
+
+    def changed(draft: Draft) -> PlanReply:
+        publish(draft)
         return PlanReply(draft=draft)
 
     def on_plan(_key, req: PlanRequest) -> PlanReply:
@@ -74,7 +80,7 @@ def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatu
     def on_approve(_key, req: ApproveRequest):
         reply, draft = store.approve(req.version, req.author)
         if draft is not None:
-            bus.publish(bus.keys.draft, draft)
+            publish(draft)
         return reply
 
     def on_draft(_key, req: DraftQuery) -> PlanReply:

@@ -346,20 +346,19 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         file name then ends in ``-unapproved`` and the GeoJSON and .plan say so inside."""
         from fastapi.responses import Response
 
-        from services.planner.exports import EXPORTERS
+        from services.planner.exports import FORMATS
         from services.planner.exports.status import export_refusal, export_status, file_name, mark
         from shared.language import parse_mission
 
-        if fmt not in EXPORTERS:
-            raise HTTPException(404, f"no export format {fmt!r}: choose one of {', '.join(EXPORTERS)}")
+        if fmt not in FORMATS:
+            raise HTTPException(404, f"no export format {fmt!r}: choose one of {', '.join(FORMATS)}")
         d = draft(b, version, user)
         refusal = export_refusal(d, unapproved)
         if refusal is not None:
             raise HTTPException(409, refusal)
-        text = mark(fmt, EXPORTERS[fmt](parse_mission(d.tokens), d.plan), export_status(d))
-        media = {"geojson": "application/geo+json", "qgc": "application/json", "kml": "application/vnd.google-earth.kml+xml",
-                 "csv": "text/csv"}[fmt]
-        return Response(text, media_type=media,
+        f = FORMATS[fmt]
+        text = mark(fmt, f.write(parse_mission(d.tokens), d.plan), export_status(d))
+        return Response(text, media_type=f.media_type,
                         headers={"content-disposition": f'attachment; filename="{file_name(d, fmt)}"'})
 
     @app.websocket("/api/ws")

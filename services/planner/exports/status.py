@@ -9,7 +9,7 @@ import json
 
 from shared.messages import Draft
 
-from . import FILE_SUFFIX
+from . import FORMATS
 
 
 def export_status(draft: Draft) -> dict:
@@ -29,7 +29,7 @@ def export_refusal(draft: Draft, unapproved_ok: bool) -> str | None:
 
 
 def file_name(draft: Draft, fmt: str) -> str:
-    return f"mission-v{draft.version}{'' if draft.approved else '-unapproved'}{FILE_SUFFIX[fmt]}"
+    return f"mission-v{draft.version}{'' if draft.approved else '-unapproved'}{FORMATS[fmt].suffix}"
 
 
 def mark(fmt: str, text: str, status: dict) -> str:
