@@ -263,6 +263,7 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bkm\s*/\s*h(?:r)?\b", " kph ", t)
     t = _shorthand(t)
     t = re.sub(r"(?<=[a-z])'(?=[a-z])", "", t)  # "let's" -> "lets": a lone "s" would read as south
+    t = re.sub(r"\b(north|south)-(east|west)\b", r"\1\2", t)  # "north-east" is one point, even in a list
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)
     t = re.sub(r"(?<=\d)-(?=[a-z])", " ", t)
     t = re.sub(r"\b(\d{1,3}(?:,\d{3})+)(?![\d.])", lambda m: m.group(1).replace(",", ""), t)

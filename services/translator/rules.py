@@ -46,7 +46,10 @@ MOVE_VERBS = {"move", "moves", "moving", "go", "goes", "going", "head", "heads",
               "drift", "glide", "creep", "mv", "reposition", "relocate", "displace"}
 STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subsequently", "followed", "later",
                  "thereafter", "lastly"}
-REPEAT_WORDS = {"repeat", "again", "redo", "another"}
+REPEAT_WORDS = {"repeat", "repeats", "repeated", "repeating", "again", "redo", "another", "same"}
+# after a compass word, a word that makes it a place: "north-west of the dock", "the west coast"
+PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner",
+               "slope", "rim", "entrance", "breakwater", "quay", "pier", "harbour", "harbor", "mole"}
 # a shape said before its legs: its speed, depth and side length belong to the legs that follow
 POLYGONS = {"square", "rectangle", "triangle", "diamond", "pentagon", "hexagon", "heptagon", "octagon", "polygon",
             "box", "trapezoid", "parallelogram", "rhombus", "star"}
@@ -183,9 +186,6 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             kind = None
         if w in ("lines", "lanes", "passes", "tracks", "legs") and i > 0 and words[i - 1] in ("the", "those", "these"):
             kind = None  # "after the lines, come down to 3 m": the survey already said, not a new one
-        if w in ("keep", "stay", "hold", "maintain", "holding", "keeping", "staying", "maintaining") and cur.empty() \
-                and not cur.verb:
-            kind = "Az"  # "keep 5 m off the bottom", "hold a depth of 74 m" said on their own
         if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
                 "depth", "altitude", "the", "to"):
             kind = "Az"  # "change altitude to 3 m", "set depth 10"
@@ -219,7 +219,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             cur.words.append(w)
             i += 1
             continue
-        if w in MOVE_VERBS and not (w in ("make", "come", "run", "follow", "carry", "step", "leg", "legs")
+        if w in MOVE_VERBS and i > 0 and words[i - 1] in ("without", "no", "any", "not", "never"):
+            w = ""  # "without any transit": no leg
+        if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
                                     and cur.head is not None):
             if cur.head is not None or cur.compass or any(v for v in cur.values):
                 if cur.head is not None or cur.compass or _core_move(cur, norm):
@@ -228,7 +230,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             cur.words.append(w)
             i += 1
             continue
-        if w in REPEAT_WORDS and (w != "another" or (i + 1 < len(words) and words[i + 1] in KIND_OF_HEAD)):
+        nxt_word = words[i + 1] if i + 1 < len(words) else ""
+        if w == "same" and not (i > 0 and words[i - 1] == "the" and (
+                nxt_word in ("there", "again", "here", "thing", "pattern", "") or (i + 1 < len(breaks) and breaks[i + 1]))):
+            w = ""  # "the same speed", "of the same kind": a reference to a value, not a repeat
+        if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values):
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
             cur.repeat = w != "another"
@@ -237,7 +243,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         if _is(w, "<w"):
             slot = norm.slots[int(w[2:-1])]
-            if slot in COMPASS_DEG and i + 1 < len(words) and words[i + 1] == "of":
+            if slot in COMPASS_DEG and i + 1 < len(words) and words[i + 1] in PLACE_NOUNS:
                 cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
                 i += 1
                 continue
@@ -285,6 +291,8 @@ COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "comple
 def _count_noun(words: list[str], j: int) -> str:
     while j < len(words) and (_is(words[j], "<w") or words[j] in COUNT_ADJECTIVES):
         j += 1
+    if j + 1 < len(words) and _is(words[j], "<n") and words[j + 1] in ("m", "mps"):
+        j += 2  # "three 150 m legs"
     return words[j] if j < len(words) and words[j] in COUNT_NOUNS | {"circles", "orbits", "loops", "spirals"} else ""
 
 
@@ -556,15 +564,19 @@ def _read(norm: Normalized) -> Reading:
             # "do the same spiral again": the last command of that kind; else the one before
             prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev) if seg.head else prev
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
-                       direction=prev.direction, doubts=["a repeat of an earlier command"])
+                       direction=seg.dirs[-1] if seg.dirs else prev.direction,
+                       doubts=["a repeat of an earlier command"])
+            z_mode, z_m = _z_in_force(cmds)
             for v in seg.values:
                 used.add(v.index)
                 word = norm.words[v.pos + 2] if v.pos + 2 < len(norm.words) else ""
                 delta = norm.numbers[v.index]
-                if word in ("deeper", "lower") and prev.values.get("depth") is not None:
-                    copy.values["depth"] = prev.values["depth"] + delta
-                elif word in ("shallower", "higher") and prev.values.get("depth") is not None:
-                    copy.values["depth"] = prev.values["depth"] - delta
+                if word in ("deeper", "lower", "shallower", "higher") and z_mode == "depth":
+                    copy.values.pop("alt", None)
+                    copy.values["depth"] = z_m + delta if word in ("deeper", "lower") else z_m - delta
+                elif word in ("deeper", "lower", "shallower", "higher") and z_mode == "alt":
+                    copy.values.pop("depth", None)
+                    copy.values["alt"] = z_m - delta if word in ("deeper", "lower") else z_m + delta
                 elif word in ("wider", "larger", "bigger", "further", "out") and "radius" in prev.values:
                     copy.values["radius"] = prev.values["radius"] + delta
                 elif v.role and v.role in ROLES_OF.get(prev.kind, ()):
@@ -625,6 +637,9 @@ def _read(norm: Normalized) -> Reading:
         pending = []
         new, placed = _assign(kind, seg, norm)
         used |= placed
+        if "same" in seg.words and "speed" in seg.words and prev is not None and "speed" in prev.values:
+            for c in new:
+                c.values.setdefault("speed", prev.values["speed"])  # "at the same speed"
         for c in new if like is not None else ():
             c.direction = c.direction or like.direction
             c.side = c.side or like.side
@@ -662,6 +677,15 @@ def _read(norm: Normalized) -> Reading:
     if any(seg.values or seg.head or seg.compass for seg in context):
         reading.doubts[0] = "words before the start position were read as context, not as commands"
     return reading
+
+
+def _z_in_force(cmds: list[Cmd]) -> tuple[str, float]:
+    """The depth or altitude the vehicle holds after these commands (it starts at the surface)."""
+    for c in reversed(cmds):
+        for role in ("depth", "alt"):
+            if role in c.values:
+                return role, c.values[role]
+    return "depth", 0.0
 
 
 def _fits(cmd: Cmd, seg: Segment, norm: Normalized) -> bool:
