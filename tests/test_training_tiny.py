@@ -9,15 +9,16 @@ from services.translator.train import train
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
     out = tmp_path_factory.mktemp("ckpt")
-    cfg = TrainConfig(examples=600, minutes=0.3, seed=1, d_model=64, d_ff=128, layers=1, heads=2, batch_size=16,
-                      lr=3e-3, warmup_steps=10, threads=1, eval_examples=0)
+    # a step budget, not minutes: on a loaded machine a timed run made too few steps for its loss to fall
+    cfg = TrainConfig(examples=600, minutes=5, steps=150, seed=1, d_model=64, d_ff=128, layers=1, heads=2,
+                      batch_size=16, lr=3e-3, warmup_steps=10, threads=1, eval_examples=0)
     info = train(cfg, out, log=lambda *_: None)
     return out, info
 
 
 def test_loss_falls(tiny):
     _, info = tiny
-    assert info["steps"] >= 20
+    assert info["steps"] == 150
     assert info["final_loss"] < 0.7 * info["initial_loss"]
 
 
