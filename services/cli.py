@@ -18,6 +18,17 @@ def _write(text: str, output: str | None) -> None:
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
 
 
+def _waypoint_limit(text: str) -> int:
+    """argparse type: a waypoint limit the planner accepts (a bad one is a usage error, exit 2)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 1 <= value <= 1_000_000:
+        raise argparse.ArgumentTypeError(f"{value} is not in 1..1,000,000")
+    return value
+
+
 def plan_json(plan) -> str:
     return json.dumps({
         "tokens": plan.tokens,
@@ -30,6 +41,7 @@ def plan_json(plan) -> str:
 def cmd_plan(args: argparse.Namespace) -> int:
     from services.planner.exports import EXPORTERS
     from services.planner.geofence import load_geofence
+    from services.planner.limits import PlanLimits
     from services.planner.pipeline import plan_and_check
     from services.planner.profile import load_profile
     from shared.language import parse_mission
@@ -37,7 +49,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     mission = parse_mission(args.tokens)
     profile = load_profile(args.vehicle)
     fence = load_geofence(args.geofence) if args.geofence else None
-    plan = plan_and_check(mission, profile, fence)
+    plan = plan_and_check(mission, profile, fence, PlanLimits.from_profile(profile, args.max_waypoints))
     text = plan_json(plan) if args.format == "json" else EXPORTERS[args.format](mission, plan)
     _write(text, args.output)
     if args.format != "json":  # the checks still reach the operator when the output is a file format
@@ -375,6 +387,8 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--geofence", help="operating area, GeoJSON Polygon/MultiPolygon")
     p.add_argument("--format", choices=["json", "geojson", "qgc", "kml", "csv"], default="json")
     p.add_argument("-o", "--output", help="write to this file instead of standard output")
+    p.add_argument("--max-waypoints", type=_waypoint_limit, default=20_000,
+                   help="refuse (unplanned) a mission that would need more waypoints than this")
     p.set_defaults(func=cmd_plan)
 
     def model_flags(p: argparse.ArgumentParser) -> None:

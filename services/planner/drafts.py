@@ -29,6 +29,7 @@ from shared.plan import Plan
 
 from .draftdb import DraftDB, StateError
 from .geofence import Geofence
+from .limits import PlanLimits
 from .pipeline import plan_and_check
 from .profile import VehicleProfile
 from .upload import refuse_reason
@@ -73,11 +74,12 @@ _COLUMNS = """v.version, v.tokens, v.text, v.author, v.changed_at_s, v.action, v
 
 class DraftStore:
     def __init__(self, db: DraftDB, vessel: str, profile: VehicleProfile, geofence: Geofence | None = None,
-                 clock: Callable[[], float] = time.time) -> None:
+                 clock: Callable[[], float] = time.time, limits: PlanLimits | None = None) -> None:
         self.db = db
         self.vessel = vessel
         self.profile = profile
         self.geofence = geofence
+        self.limits = limits or PlanLimits.from_profile(profile)
         self.clock = clock
         # One connection, used under this lock: writes are serialised here, and the check of a
         # base version and the insert that follows it are one atomic step.
@@ -174,7 +176,7 @@ class DraftStore:
         StaleBase when ``base_version`` is given and is not the current version."""
         mission = parse_mission(tokens)
         # planning is the slow part and needs no lock; the version check is made under it
-        plan = plan_and_check(mission, self.profile, self.geofence)
+        plan = plan_and_check(mission, self.profile, self.geofence, self.limits)
         blob = zlib.compress(plan.model_dump_json().encode())
         chash = content_hash(plan.tokens, self.profile, self.geofence)
         with self._lock:

@@ -13,7 +13,10 @@ import numpy as np
 from pyproj import Geod
 
 from shared.language import DEFAULT_SPEED_MPS, Command, Mission, print_mission, validate_mission
+from shared.language.validate import Issue
 from shared.plan import BoundingBox, Plan, PlanStats, Waypoint
+
+from .limits import PlanLimits, limit_issues
 
 GEOD = Geod(ellps="WGS84")
 MAX_CHORD_DEVIATION_M = 0.5
@@ -87,14 +90,20 @@ def _track(state: _State, c, index: int) -> None:
     shift_az = state.bearing_deg + (-90.0 if c.side == "left" else 90.0)
     line_az = state.bearing_deg
     lat, lon = state.lat, state.lon
+    points: list[tuple[float, float]] = []
+    # Each line starts where the last one ended, so this walk is sequential; pyproj's scalar
+    # call costs about 1 µs against 40 µs for a one-element array, which keeps a track at the
+    # waypoint limit well inside the planner's time budget.
     for _ in range(lines):
-        lats, lons = _forward(lat, lon, [shift_az], c.spacing_m)
-        state.add(lats, lons, DEFAULT_SPEED_MPS, index)
+        lon, lat, _ = GEOD.fwd(lon, lat, shift_az, c.spacing_m)
+        points.append((lat, lon))
         line_az = (line_az + 180.0) % 360.0
-        lats, lons = _forward(float(lats[0]), float(lons[0]), [line_az], state.last_leg_m)
-        lat, lon = float(lats[0]), float(lons[0])
+        lon, lat, _ = GEOD.fwd(lon, lat, line_az, state.last_leg_m)
+        points.append((lat, lon))
+    if points:
+        lats, lons = zip(*points)
         state.add(lats, lons, DEFAULT_SPEED_MPS, index)
-    state.lat, state.lon, state.bearing_deg = lat, lon, line_az
+    state.lat, state.lon, state.bearing_deg = float(lat), float(lon), line_az
 
 
 def _step(state: _State, c: Command, index: int) -> None:
@@ -160,11 +169,23 @@ def _stats(waypoints: list[Waypoint]) -> PlanStats:
     )
 
 
-def plan_mission(mission: Mission) -> Plan:
+def plan_mission(mission: Mission, limits: PlanLimits | None = None) -> Plan:
     """Waypoints and statistics for a mission. Commands with language errors are not placed
-    (their errors are in ``checks``); everything that can be placed is."""
-    issues = validate_mission(mission)
+    (their errors are in ``checks``); everything that can be placed is.
+
+    Before any waypoint is made the mission's size is worked out in closed form
+    (`limits.py`): a command beyond the limits is not placed, and a mission that would need
+    more waypoints than the limit places nothing. Either way a ``LIMIT_*`` error says why, so
+    the work done here is bounded by ``limits.max_waypoints`` whatever the numbers are."""
+    limits = limits or PlanLimits()
+    issues: list[Issue] = validate_mission(mission)
     unplaceable = {i.command for i in issues if i.code.startswith("RANGE_") and i.command is not None}
+    found, refuse_all = limit_issues(mission, limits, unplaceable)
+    issues += found
+    unplaceable |= {i.command for i in found if i.command is not None}
+    if refuse_all:
+        return Plan(tokens=print_mission(mission), waypoints=(), positions=(None,) * len(mission.commands),
+                    stats=_stats([]), checks=tuple(issues))
     state = _State()
     positions: list[tuple[float, float] | None] = []
     for index, command in enumerate(mission.commands):

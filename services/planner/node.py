@@ -18,6 +18,7 @@ from shared.settings import ServiceSettings
 from .draftdb import open_draft_db
 from .drafts import DraftStore, NothingToStep, StaleBase
 from .geofence import load_geofence
+from .limits import DEFAULT_MAX_WAYPOINTS, PlanLimits
 from .profile import load_profile
 
 
@@ -27,6 +28,8 @@ class PlannerSettings(ServiceSettings):
     vehicle_url: str | None = Field(default=None, description="MAVLink address of the vehicle, e.g. tcp:10.0.0.2:5760")
     state_dir: Path = Field(default=Path("state"), json_schema_extra={"flag": "state"},
                             description="folder of the draft databases, one SQLite file per vessel")
+    max_waypoints: int = Field(default=DEFAULT_MAX_WAYPOINTS, ge=1, le=1_000_000,
+                               description="most waypoints a mission may have; a bigger one is refused unplanned")
 
     @field_validator("state_dir")
     @classmethod
@@ -40,7 +43,8 @@ def open_store(settings: PlannerSettings) -> DraftStore:
     """The vessel's draft store, from its database file; StateError or ProfileError when unusable."""
     profile = load_profile(settings.vehicle)
     fence = load_geofence(settings.geofence) if settings.geofence else None
-    return DraftStore(open_draft_db(settings.state_dir, settings.vessel), settings.vessel, profile, fence)
+    return DraftStore(open_draft_db(settings.state_dir, settings.vessel), settings.vessel, profile, fence,
+                      limits=PlanLimits.from_profile(profile, settings.max_waypoints))
 
 
 def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatus:
