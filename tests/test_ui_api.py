@@ -76,7 +76,8 @@ def test_translate_errors(system):
     r = client.post("/api/translate", json={"text": "hello there"})
     assert r.status_code == 422 and "no start position" in r.json()["detail"]
     r = client.post("/api/translate", json={"text": TEXT, "translator": "beta"})
-    assert r.status_code == 503 and "'beta' is not running (running: alpha)" in r.json()["detail"]
+    # a name never seen is the client's mistake (404); one that went down is the system's (503)
+    assert r.status_code == 404 and r.json()["detail"] == "there is no translator 'beta' (running: alpha)"
     r = client.post("/api/translate", json={"text": TEXT, "translator": "../x"})
     assert r.status_code == 422
     r = client.post("/api/translate", json={"txt": TEXT})

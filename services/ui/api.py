@@ -2,44 +2,65 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from shared.messages import BASE_VERSION_HELP, Doubt, Draft
 from shared.plan import Plan
 
 
+# JSON integers stay exact up to 2^53; a version beyond it is no version the planner could hold,
+# and SQLite's 64-bit integers would overflow on some of them.
+MAX_VERSION = 2 ** 53
+
+
+def utf8_text(value):
+    """Refuse strings that are not Unicode text: JSON's escapes can carry a lone surrogate
+    (``"\\ud800"``), which Python keeps but no UTF-8 encoder (the bus, SQLite) can write."""
+    if isinstance(value, str):
+        try:
+            value.encode("utf-8")
+        except UnicodeEncodeError as exc:
+            raise ValueError(f"not Unicode text: {exc.reason} at character {exc.start}") from None
+    return value
+
+
 class _Body(BaseModel):
     model_config = ConfigDict(extra="forbid")
+
+    @field_validator("*")
+    @classmethod
+    def _text(cls, v):
+        return utf8_text(v)
 
 
 class TranslateBody(_Body):
     text: str = Field(min_length=1, max_length=4000)
     translator: str | None = Field(default=None, description="a translator's name; any live one when absent")
     author: str = Field(default="operator", min_length=1, max_length=100)
-    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
+    base_version: int | None = Field(default=None, ge=0, le=MAX_VERSION, description=BASE_VERSION_HELP)
 
 
 class PlanBody(_Body):
     tokens: str = Field(min_length=1, max_length=20_000)
     author: str = Field(default="operator", min_length=1, max_length=100)
     text: str | None = Field(default=None, max_length=4000)
-    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
+    base_version: int | None = Field(default=None, ge=0, le=MAX_VERSION, description=BASE_VERSION_HELP)
 
 
 class StepBody(_Body):
     """Undo or redo."""
 
     author: str = Field(default="operator", min_length=1, max_length=100)
-    base_version: int | None = Field(default=None, ge=0, description=BASE_VERSION_HELP)
+    base_version: int | None = Field(default=None, ge=0, le=MAX_VERSION, description=BASE_VERSION_HELP)
 
 
 class ApproveBody(_Body):
-    version: int = Field(ge=1)
+    version: int = Field(ge=1, le=MAX_VERSION)
     author: str = Field(default="operator", min_length=1, max_length=100)
 
 
 class UploadBody(_Body):
-    version: int = Field(ge=1)
+    version: int = Field(ge=1, le=MAX_VERSION)
     author: str = Field(default="operator", min_length=1, max_length=100)
     to: str | None = Field(default=None, max_length=200, description="vehicle address; the planner's default when absent")
 

@@ -10,7 +10,8 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Annotated
 
-from fastapi import Depends, FastAPI, HTTPException, Request, WebSocket
+from fastapi import Depends, FastAPI, HTTPException, Query, Request, WebSocket
+from fastapi.exceptions import RequestValidationError
 from pydantic import Field, ValidationError
 
 from shared.bus import Bus, BusError, NoReplier, ZenohBus
@@ -21,7 +22,7 @@ from shared.messages import (ApproveReply, AudioChunk, ApproveRequest, Draft, Dr
                              UploadRequest, UploadStatus)
 from shared.settings import ServiceSettings
 
-from .api import (ApproveBody, ConflictBody, ErrorBody, Health, LoginBody, Me, PlanBody, StepBody, TranslateBody,
+from .api import (MAX_VERSION, ApproveBody, ConflictBody, ErrorBody, Health, LoginBody, Me, PlanBody, StepBody, TranslateBody,
                   TranslateResponse, UploadBody)
 from .auth import COOKIE, Session, SessionStore, User, UserStore
 from .state import LiveState, attach
@@ -89,7 +90,28 @@ def get_bus(request: Request) -> Bus:
 
 
 BusDep = Annotated[Bus, Depends(get_bus)]
-ERRORS = {422: {"model": ErrorBody}, 503: {"model": ErrorBody}, 504: {"model": ErrorBody}}
+ERRORS = {422: {"model": ErrorBody, "description": "the request is not valid: the detail says which part and why"},
+          502: {"model": ErrorBody, "description": "the service answered with an error of its own"},
+          503: {"model": ErrorBody, "description": "the service that would answer is not running"},
+          504: {"model": ErrorBody, "description": "the service is running but did not answer in time"}}
+VersionQuery = Annotated[int | None, Query(ge=1, le=MAX_VERSION)]
+
+
+def validation_detail(errors) -> str:
+    """FastAPI's list of validation errors as the one string ``{"detail": …}`` documents. The
+    list itself may hold the offending input (NaN, a lone surrogate) that JSON cannot carry."""
+    parts = []
+    for e in list(errors)[:3]:
+        where = ".".join(str(p) for p in e.get("loc", ()) if p != "body") or "body"
+        parts.append(f"{where}: {e.get('msg', 'invalid')}")
+    more = len(errors) - len(parts)
+    return "; ".join(parts) + (f" (and {more} more)" if more > 0 else "")
+
+
+async def on_validation_error(_request: Request, exc: RequestValidationError):
+    from fastapi.responses import JSONResponse
+
+    return JSONResponse(status_code=422, content={"detail": validation_detail(exc.errors())})
 CHANGES = {409: {"model": ConflictBody}, **ERRORS}
 
 
@@ -176,6 +198,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     app.state.live = live
     app.state.settings = settings
     app.state.auth = auth
+    app.add_exception_handler(RequestValidationError, on_validation_error)
     mount_web(app)
 
     @app.post("/api/login", response_model=Me, responses={401: {"model": ErrorBody}})
@@ -210,11 +233,15 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         session = auth.session(request.cookies.get(COOKIE))
         return Me(name=session.user.name, role=session.user.role, expires_at_s=session.expires_at, sign_in=True)
 
-    def ask(b: Bus, key: str, msg, reply_cls, timeout_s: float, who: str):
+    def ask(b: Bus, key: str, msg, reply_cls, timeout_s: float, who: str, service: str = "planner"):
+        # A service whose liveliness token is gone is answered at once (503), instead of after the
+        # whole timeout; one that holds its token but does not answer in time is a 504.
+        if not live.alive_names(service):
+            raise HTTPException(503, f"no {who} is running")
         try:
             return b.request_one(key, msg, reply_cls, timeout_s)
         except NoReplier:
-            raise HTTPException(503, f"no {who} is running") from None
+            raise HTTPException(504, f"the {who} did not answer within {timeout_s:g} s") from None
         except BusError as exc:
             raise HTTPException(502, f"the {who} failed: {exc}") from None
 
@@ -238,17 +265,20 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
                 raise HTTPException(422, str(exc)) from None
             if name not in alive:
                 listed = ", ".join(alive) or "none"
-                raise HTTPException(503, f"translator {name!r} is not running (running: {listed})")
+                if ("translator", name) in live.seen:
+                    raise HTTPException(503, f"translator {name!r} is not running (running: {listed})")
+                raise HTTPException(404, f"there is no translator {name!r} (running: {listed})")
             return name
         if not alive:
             raise HTTPException(503, "no translator is running")
         return alive[0]
 
-    @app.post("/api/translate", response_model=TranslateResponse, responses=CHANGES)
+    @app.post("/api/translate", response_model=TranslateResponse,
+              responses={404: {"model": ErrorBody, "description": "no translator of that name"}, **CHANGES})
     def translate(body: TranslateBody, b: BusDep, user: User = operator):
         name = pick_translator(body.translator)
         result: TranslateResult = ask(b, b.keys.translate(name), TranslateRequest(text=body.text), TranslateResult,
-                                      settings.translate_timeout_s, f"translator {name!r}")
+                                      settings.translate_timeout_s, f"translator {name!r}", service="translator")
         if result.error or not result.tokens:
             raise HTTPException(422, result.error or "the translator returned nothing")
         reply = propose(b, result.tokens, author(user, body.author), body.text, body.base_version)
@@ -281,7 +311,8 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         return step(b, b.keys.redo, body, user)
 
     @app.get("/api/history", response_model=HistoryReply, responses=ERRORS)
-    def history(b: BusDep, before: int | None = None, limit: int = 30, _user: User = viewer) -> HistoryReply:
+    def history(b: BusDep, before: VersionQuery = None, limit: Annotated[int, Query(ge=1, le=500)] = 30,
+                _user: User = viewer) -> HistoryReply:
         """Versions newest first (without their plans), in one request."""
         try:
             query = HistoryQuery(before=before, limit=limit)
@@ -291,7 +322,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         return ask(b, b.keys.history, query, HistoryReply, settings.plan_timeout_s, "planner")
 
     @app.get("/api/draft", responses={404: {"model": ErrorBody}, **ERRORS})
-    def draft(b: BusDep, version: int | None = None, _user: User = viewer):
+    def draft(b: BusDep, version: VersionQuery = None, _user: User = viewer):
         if version is not None and version < 1:
             raise HTTPException(422, "version must be 1 or more")
         reply: PlanReply = ask(b, b.keys.draft_query, DraftQuery(version=version), PlanReply, settings.plan_timeout_s,
@@ -341,7 +372,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         return live.alive_names("translator")
 
     @app.get("/api/export/{fmt}", responses={404: {"model": ErrorBody}, 409: {"model": ErrorBody}, **ERRORS})
-    def export(fmt: str, b: BusDep, version: int | None = None, unapproved: bool = False, user: User = viewer):
+    def export(fmt: str, b: BusDep, version: VersionQuery = None, unapproved: bool = False, user: User = viewer):
         """A version as a file. One that is not approved is refused unless ``unapproved=1``; its
         file name then ends in ``-unapproved`` and the GeoJSON and .plan say so inside."""
         from fastapi.responses import Response

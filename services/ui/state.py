@@ -32,6 +32,9 @@ def newer(held: Draft | None, incoming: Draft) -> bool:
 class LiveState:
     def __init__(self) -> None:
         self.alive: dict[tuple[str, str], bool] = {}
+        # every service instance that was ever alive: a name asked for that is in here but not
+        # alive is a service that went down (503), one never seen a client's mistake (404)
+        self.seen: set[tuple[str, str]] = set()
         self.statuses: dict[tuple[str, str], ServiceStatus] = {}
         self.draft: Draft | None = None
         self._lock = threading.Lock()
@@ -47,6 +50,7 @@ class LiveState:
         with self._lock:
             if alive:
                 self.alive[(service, name)] = True
+                self.seen.add((service, name))
             else:
                 self.alive.pop((service, name), None)
         self.broadcast({"type": "services", "data": self.services()})
