@@ -36,7 +36,7 @@ def two_uis(tmp_path):
         for _ in range(2):
             bus = MemoryBus("v", hub)
             stack.callback(bus.close)
-            clients.append(stack.enter_context(TestClient(create_app(UISettings(vessel="v"), bus=bus))))
+            clients.append(stack.enter_context(TestClient(create_app(UISettings(vessel="v"), bus=bus), base_url="http://127.0.0.1:8000")))
         yield clients
 
 
@@ -159,7 +159,7 @@ def test_a_transcript_reaches_only_the_page_that_spoke(tmp_path):
 
         asr.subscribe(asr.keys.audio(), AudioChunk, recognise)
         try:
-            with client.websocket_connect("/api/ws") as alice, client.websocket_connect("/api/ws") as bob:
+            with client.websocket_connect("ws://127.0.0.1:8000/api/ws") as alice, client.websocket_connect("ws://127.0.0.1:8000/api/ws") as bob:
                 for ws in (alice, bob):
                     assert ws.receive_json()["type"] == "services"
                 alice.send_text(json.dumps({"type": "audio", "operator": "alice", "stream_id": "mic-1", "seq": 0,
@@ -209,7 +209,7 @@ def test_the_ui_follows_a_planner_that_restarts(tmp_path):
     held is dropped and the new numbering is taken, never ignored as 'late'."""
     hub = MemoryHub()
     ui_bus = MemoryBus("v", hub)
-    with TestClient(create_app(UISettings(vessel="v"), bus=ui_bus)) as client:
+    with TestClient(create_app(UISettings(vessel="v"), bus=ui_bus), base_url="http://127.0.0.1:8000") as client:
         planner = MemoryBus("v", hub)
         with planner_on(planner, tmp_path / "a"):
             for n in range(3):
@@ -217,7 +217,7 @@ def test_the_ui_follows_a_planner_that_restarts(tmp_path):
             before = client.get("/api/history").json()
         planner.close()
         assert client.get("/api/draft").status_code == 503
-        with client.websocket_connect("/api/ws") as page:
+        with client.websocket_connect("ws://127.0.0.1:8000/api/ws") as page:
             planner = MemoryBus("v", hub)
             with planner_on(planner, tmp_path / "a"):  # restarted on the same file
                 event = until(page, "draft")

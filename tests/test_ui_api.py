@@ -32,7 +32,7 @@ class OneAnswer:
 
 
 @contextmanager
-def running_ui(settings: UISettings, clock=None, state_dir: Path | None = None):
+def running_ui(settings: UISettings, clock=None, state_dir: Path | None = None, throttle=None):
     """The UI app on an in-memory bus with the real planner (its database in ``state_dir``, a
     fresh folder when None) and a scripted translator 'alpha'."""
     hub = MemoryHub()
@@ -45,9 +45,9 @@ def running_ui(settings: UISettings, clock=None, state_dir: Path | None = None):
     translator_bus.serve(translator_bus.keys.translate("alpha"), TranslateRequest,
                          lambda k, r: handle_translate(translator, "alpha", r))
     token = translator_bus.declare_alive(translator_bus.keys.alive("translator", "alpha"))
-    app = create_app(settings, bus=ui_bus, clock=clock)
+    app = create_app(settings, bus=ui_bus, clock=clock, throttle=throttle)
     try:
-        with TestClient(app) as client:
+        with TestClient(app, base_url="http://127.0.0.1:8000") as client:
             yield client, token, hub
     finally:
         for b in (planner_bus, translator_bus, ui_bus):
@@ -89,7 +89,7 @@ def test_translate_errors(system):
 
 def test_plan_draft_approve_and_websocket(system):
     client, _ = system
-    with client.websocket_connect("/api/ws") as ws:
+    with client.websocket_connect("ws://127.0.0.1:8000/api/ws") as ws:
         first = ws.receive_json()
         assert first["type"] == "services"
         assert {(s["service"], s["name"]) for s in first["data"]} >= {("planner", "default"), ("translator", "alpha")}

@@ -41,9 +41,9 @@ def sign_in(client, name: str) -> None:
     assert "httponly" in r.headers["set-cookie"].lower() and "samesite=strict" in r.headers["set-cookie"].lower()
 
 
-def test_passwords_are_salted_scrypt_and_checked_in_constant_form():
+def test_passwords_are_salted_argon2id_and_checked_in_constant_form():
     a, b = hash_password("correct horse"), hash_password("correct horse")
-    assert a != b and a.startswith("scrypt$") and "correct" not in a
+    assert a != b and a.startswith("$argon2id$") and "correct" not in a
     assert verify_password("correct horse", a) and not verify_password("wrong horse", a)
     assert not verify_password("x", "md5$abc") and not verify_password("x", "scrypt$broken")
 
@@ -73,7 +73,7 @@ def test_without_a_session_every_data_request_is_401(ui):
     health = client.get("/api/health").json()
     assert health["services"] == []  # alive, but not what runs
     with pytest.raises(Exception):
-        with client.websocket_connect("/api/ws") as ws:
+        with client.websocket_connect("ws://127.0.0.1:8000/api/ws") as ws:
             ws.receive_json()
 
 
@@ -92,7 +92,7 @@ def test_viewer_watches_but_cannot_edit(ui):
     assert client.get("/api/translators").json() == ["alpha"]
     r = client.post("/api/plan", json={"tokens": PAPER_1})
     assert r.status_code == 403 and "vic is a viewer" in r.json()["detail"]
-    with client.websocket_connect("/api/ws") as ws:
+    with client.websocket_connect("ws://127.0.0.1:8000/api/ws") as ws:
         assert ws.receive_json()["type"] == "services"
         ws.send_text('{"type": "audio", "stream_id": "m", "seq": 0, "sample_rate_hz": 16000, "pcm_b64": ""}')
         event = ws.receive_json()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
+import re
 import secrets
 from contextlib import asynccontextmanager
 from pathlib import Path
@@ -12,7 +13,8 @@ from typing import Annotated
 
 from fastapi import Depends, FastAPI, HTTPException, Query, Request, WebSocket
 from fastapi.exceptions import RequestValidationError
-from pydantic import Field, ValidationError
+from pydantic import Field, ValidationError, field_validator
+from pydantic_settings import NoDecode
 
 from shared.bus import Bus, BusError, NoReplier, ZenohBus
 from shared.keys import BadKeyName, check_name
@@ -24,7 +26,7 @@ from shared.settings import ServiceSettings
 
 from .api import (MAX_VERSION, ApproveBody, ConflictBody, ErrorBody, Health, LoginBody, Me, PlanBody, StepBody, TranslateBody,
                   TranslateResponse, UploadBody)
-from .auth import COOKIE, Session, SessionStore, User, UserStore
+from .auth import COOKIE, Session, SessionStore, SignInThrottle, User, UserStore, retry_after_header
 from .state import LiveState, attach
 
 log = logging.getLogger("w2w.ui")
@@ -41,6 +43,57 @@ class UISettings(ServiceSettings):
                                "without it the page is open to anyone who reaches it")
     session_ttl_s: float = Field(default=8 * 3600, ge=60, le=7 * 24 * 3600, description="how long a sign-in lasts")
     secure_cookie: bool = Field(default=False, description="mark the session cookie Secure (behind HTTPS)")
+    allowed_origins: Annotated[list[str], NoDecode] = Field(
+        default_factory=list, description="origins besides the page's own that may change state or open the "
+        "WebSocket, comma-separated (a reverse proxy's https://ops.example.org)")
+
+    @field_validator("allowed_origins", mode="before")
+    @classmethod
+    def _origins(cls, v):
+        if isinstance(v, str):
+            v = [p.strip() for p in v.split(",") if p.strip()]
+        for origin in v:
+            if not re.match(r"^https?://[^/\s]+$", origin):
+                raise ValueError(f"{origin!r} is not an origin such as https://ops.example.org (no path)")
+        return [o.rstrip("/").lower() for o in v]
+
+
+LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1")
+STATE_CHANGING = ("POST", "PUT", "PATCH", "DELETE")
+
+
+def host_name(host_header: str) -> str:
+    """The name part of a Host header: ``[::1]:8000`` -> ``::1``, ``localhost:8000`` -> ``localhost``."""
+    h = host_header.strip().lower()
+    if h.startswith("["):
+        return h[1:h.find("]")] if "]" in h else h
+    return h.rsplit(":", 1)[0] if h.count(":") == 1 else h
+
+
+def request_refusal(settings: "UISettings", method: str, headers) -> str | None:
+    """Why a request (or a WebSocket handshake, ``method`` "WS") must be refused, or None.
+
+    On a loopback listener only loopback names may appear in Host: a page that rebinds its own
+    DNS name to 127.0.0.1 still sends its name, so it is refused. A browser names the page that
+    made a request in Origin; a state change or a WebSocket from another page is refused (a
+    script without Origin, such as curl, is not a page in someone's browser)."""
+    host = headers.get("host", "")
+    allowed_hosts = {*LOOPBACK_HOSTS, *(host_name(o.split("://", 1)[1]) for o in settings.allowed_origins)}
+    if settings.host in LOOPBACK_HOSTS and host_name(host) not in allowed_hosts:
+        return f"unexpected Host {host!r}: this UI answers to {', '.join(sorted(allowed_hosts))} only"
+    if method not in (*STATE_CHANGING, "WS"):
+        return None
+    origin = headers.get("origin")
+    if origin is None:
+        if headers.get("sec-fetch-site") == "cross-site":
+            return "a request from another site may not change anything here"
+        return None
+    origin = origin.rstrip("/").lower()
+    own = {f"{scheme}://{host.lower()}" for scheme in ("http", "https")}
+    if origin in own or origin in settings.allowed_origins:
+        return None
+    return f"origin {origin!r} may not change anything here (allowed: this page's own" + \
+        (f", {', '.join(settings.allowed_origins)})" if settings.allowed_origins else ")")
 
 
 def audio_event(text: str) -> tuple[AudioChunk, str | None] | str:
@@ -94,6 +147,9 @@ ERRORS = {422: {"model": ErrorBody, "description": "the request is not valid: th
           502: {"model": ErrorBody, "description": "the service answered with an error of its own"},
           503: {"model": ErrorBody, "description": "the service that would answer is not running"},
           504: {"model": ErrorBody, "description": "the service is running but did not answer in time"}}
+FORBIDDEN = {403: {"model": ErrorBody, "description": "another page's origin, an unexpected Host, or a role "
+                                                    "below the one needed"}}
+ERRORS.update(FORBIDDEN)
 VersionQuery = Annotated[int | None, Query(ge=1, le=MAX_VERSION)]
 
 
@@ -143,9 +199,10 @@ class Auth:
     """Who is asking. Without a user file everyone is a supervisor named by the page, as on a
     single-operator laptop; with one, a valid session cookie is needed and names the author."""
 
-    def __init__(self, settings: UISettings, clock=None) -> None:
+    def __init__(self, settings: UISettings, clock=None, throttle: SignInThrottle | None = None) -> None:
         self.users = UserStore.load(settings.users) if settings.users else None
         self.sessions = SessionStore(settings.session_ttl_s, **({"clock": clock} if clock else {}))
+        self.throttle = throttle or SignInThrottle()
 
     def session(self, token: str | None) -> Session:
         found = self.sessions.get(token)
@@ -166,10 +223,11 @@ class Auth:
         return dep
 
 
-def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock=None) -> FastAPI:
+def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock=None,
+               throttle: SignInThrottle | None = None) -> FastAPI:
     settings = settings or UISettings()
     live = LiveState()
-    auth = Auth(settings, clock)
+    auth = Auth(settings, clock, throttle)
     # plain defaults, not Annotated aliases: these are local names, which FastAPI cannot
     # resolve from this module's postponed annotations
     viewer, operator, supervisor = (Depends(auth.need(r)) for r in ("viewer", "operator", "supervisor"))
@@ -199,17 +257,39 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     app.state.settings = settings
     app.state.auth = auth
     app.add_exception_handler(RequestValidationError, on_validation_error)
+
+    @app.middleware("http")
+    async def same_origin_only(request: Request, call_next):
+        from fastapi.responses import JSONResponse
+
+        refusal = request_refusal(settings, request.method, request.headers)
+        if refusal is not None:
+            log.warning("refused %s %s: %s", request.method, request.url.path, refusal)
+            return JSONResponse(status_code=403, content={"detail": refusal})
+        return await call_next(request)
+
     mount_web(app)
 
-    @app.post("/api/login", response_model=Me, responses={401: {"model": ErrorBody}})
-    def login(body: LoginBody):
+    @app.post("/api/login", response_model=Me,
+              responses={401: {"model": ErrorBody}, 404: {"model": ErrorBody, "description": "sign-in is off"},
+                         429: {"model": ErrorBody, "description": "too many failed sign-ins: wait Retry-After seconds"},
+                         **FORBIDDEN})
+    def login(body: LoginBody, request: Request):
         from fastapi.responses import JSONResponse
 
         if auth.users is None:
             raise HTTPException(404, "sign-in is off: this UI has no user file (W2W_USERS)")
+        address = request.client.host if request.client else "unknown"
+        wait_s = auth.throttle.retry_after_s(body.name, address)
+        if wait_s > 0:
+            raise HTTPException(429, f"too many failed sign-ins: try again in {retry_after_header(wait_s)} s",
+                                headers={"Retry-After": retry_after_header(wait_s)})
         user = auth.users.check(body.name, body.password)
         if user is None:
+            auth.throttle.failed(body.name, address)
+            log.warning("failed sign-in for %r from %s", body.name, address)
             raise HTTPException(401, "wrong name or password")
+        auth.throttle.succeeded(body.name, address)
         token, session = auth.sessions.open(user)
         me = Me(name=user.name, role=user.role, expires_at_s=session.expires_at, sign_in=True)
         resp = JSONResponse(json.loads(me.model_dump_json()))
@@ -397,6 +477,11 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     async def events(ws: WebSocket) -> None:
         """Server → browser: every change (draft, services, transcripts, upload, position).
         Browser → server: audio chunks for the ASR service (an operator's, not a viewer's)."""
+        refusal = request_refusal(settings, "WS", ws.headers)
+        if refusal is not None:
+            log.warning("refused a WebSocket: %s", refusal)
+            await ws.close(code=4403, reason=refusal[:120])
+            return
         try:
             user = auth.user(ws.cookies.get(COOKIE))
         except HTTPException as exc:
