@@ -212,8 +212,18 @@ def cmd_alive(args: argparse.Namespace) -> int:
     from shared.bus import ZenohBus
     from shared.settings import ServiceSettings
 
-    settings = ServiceSettings(**({"connect": args.connect} if args.connect else {}))
-    bus = ZenohBus.open(settings.vessel, settings.connect)
+    from pydantic import ValidationError
+
+    from shared.language import first_problem
+
+    try:
+        # W2W_VESSEL, W2W_CONNECT and W2W_CERTS as the service itself reads them: in a secure
+        # profile the check dials TLS with the service's own certificate and password
+        settings = ServiceSettings(**({"connect": args.connect} if args.connect else {}))
+    except ValidationError as exc:
+        where, what = first_problem(exc)
+        raise W2WError(f"bad setting {where} (env W2W_{where.upper()}): {what}") from None
+    bus = ZenohBus.open(settings.vessel, settings.connect, identity=settings.identity(args.service))
     try:
         found = bus.alive(bus.keys.alive(args.service, args.name))
     finally:

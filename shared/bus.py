@@ -212,7 +212,15 @@ class ZenohBus(Bus):
              identity: Identity | None = None) -> "ZenohBus":
         import zenoh
 
-        return cls(vessel, zenoh.open(zenoh_config(mode, connect, listen, identity=identity)))
+        try:
+            session = zenoh.open(zenoh_config(mode, connect, listen, identity=identity))
+        except zenoh.ZError as exc:
+            # Zenoh's message spans many lines of its internals; the operator needs the first one
+            # and the endpoint it was trying
+            first = next((ln.strip() for ln in str(exc).splitlines() if ln.strip()), "no reason given")
+            first = first.split("  at /", 1)[0]  # and not the Rust source line it came from
+            raise BusError(f"cannot open a Zenoh session to {', '.join(connect) or 'no endpoint'}: {first}") from None
+        return cls(vessel, session)
 
     def _keep(self, entity):
         with self._lock:

@@ -80,6 +80,18 @@ def _endpoints(value, where: str, secure: bool) -> tuple[str, ...]:
     return out
 
 
+def dial_endpoint(listen: str, usual: str) -> str:
+    """Where this machine's services dial a router that listens on ``listen``: that endpoint,
+    with a wildcard address (0.0.0.0, [::]) replaced by the host they usually dial (for TLS,
+    the name in the router's certificate), so that W2W_ROUTER_LISTEN moves the services too."""
+    proto, rest = listen.split("/", 1)
+    addr, _, suffix = rest.partition("#")
+    host, _, port = addr.rpartition(":")
+    if host in ("0.0.0.0", "[::]", "::"):
+        host = usual.split("/", 1)[1].split("#", 1)[0].rpartition(":")[0]
+    return f"{proto}/{host}:{port}" + (f"#{suffix}" if suffix else "")
+
+
 def load(name: str | Path, env: dict[str, str] | None = None) -> Profile:
     """A profile by name (``deploy/profiles/NAME.toml``) or path, with the environment's overrides."""
     env = os.environ if env is None else env
@@ -118,6 +130,8 @@ def load(name: str | Path, env: dict[str, str] | None = None) -> Profile:
     if lease is not None and (not isinstance(lease, int) or not LEASE_MS[0] <= lease <= LEASE_MS[1]):
         raise ProfileError(f"{path}: lease_ms must be a whole number of milliseconds from {LEASE_MS[0]} to {LEASE_MS[1]}")
     svc_connect = _endpoints([data.get("services", {}).get("connect", listen[0])], "services connect", secure)[0]
+    if env.get("W2W_ROUTER_LISTEN"):
+        svc_connect = dial_endpoint(listen[0], svc_connect)
     certs = None
     if secure:
         certs = Path(env.get("W2W_CERTS") or DEFAULT_CERTS)
