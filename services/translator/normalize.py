@@ -94,8 +94,10 @@ def _comp(prefix: str, hem: str) -> str:
     return (
         rf"(?:(?<![a-z])(?P<{p}h1>{hem})(?![a-z])\.?\s*)?"
         rf"(?P<{p}neg>-\s?)?(?P<{p}d>\d+(?:\.\d+)?)\s*(?:°|\bdeg(?:rees?|s)?\b)?"
-        rf"(?:\s*(?P<{p}m>\d+(?:\.\d+)?)\s*(?:'|\bmin(?:utes?|s)?\b|(?=\s*(?:{hem})(?![a-z])))"
-        rf"(?:\s*(?P<{p}s>\d+(?:\.\d+)?)\s*(?:\"|''|\bsec(?:onds?|s)?\b))?)?"
+        # minutes and seconds with their marks, or bare right before the hemisphere ("51 32 36N")
+        rf"(?:\s*(?P<{p}m>\d+(?:\.\d+)?)\s*(?:'|\bmin(?:utes?|s)?\b|(?=\s*(?:{hem})(?![a-z]))"
+        rf"|(?=\s*\d+(?:\.\d+)?\s*(?:{hem})(?![a-z])))"
+        rf"(?:\s*(?P<{p}s>\d+(?:\.\d+)?)\s*(?:\"|''|\bsec(?:onds?|s)?\b|(?=\s*(?:{hem})(?![a-z]))))?)?"
         rf"(?:\s*(?P<{p}h2>{hem})(?![a-z]))?"
     )
 
@@ -113,7 +115,8 @@ _PAIR_KEYWORD = re.compile(
 # A bare "38.79, -75.15" is only a position after a word that introduces one, and never when a
 # list of values goes on ("radii of 27.8, 55.6 and 83.4 m").
 _PAIR_BARE = re.compile(
-    r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark)"
+    r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark"
+    r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec)"
     r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
     r"(?!\.?\d)(?!\s*(?:,\s*-?\d|and\s+-?\d|m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )
@@ -176,6 +179,10 @@ _SHORTHAND = {
     "starboard": "right", "ea": "each", "spc": "spacing", "btm": "bottom", "bot": "bottom", "sprl": "spiral",
     "spirl": "spiral", "hex": "hexagon", "pent": "pentagon", "oct": "octagon", "tri": "triangle", "lnch": "launch at",
     "rcvr": "recover at", "clk": "clockwise", "cclk": "counterclockwise", "anticlk": "counterclockwise",
+    "aclk": "counterclockwise", "acw": "counterclockwise", "lch": "launch at", "som": "start at", "eom": "end at",
+    "splash": "start at", "wet": "start at", "pu": "end at", "pickup": "end at", "rec": "recover at",
+    "dp": "depth", "hd": "heading", "hdgs": "headings", "brgs": "bearings", "ls": "spacing", "xfer": "transit",
+    "spl": "spiral", "mab": "m altitude",
     "mtr": "m", "mtrs": "m", "kt": "kn", "kts": "kn", "knt": "kn", "knts": "kn",
 }
 _SHORTHAND_RE = re.compile(r"\b(" + "|".join(sorted(map(re.escape, _SHORTHAND), key=len, reverse=True)) + r")\b\.?")
@@ -190,16 +197,25 @@ def _structure(text: str) -> str:
 def _capital_letters(t: str) -> str:
     """Before lower-casing: a capital A or D glued to a number is an altitude or a depth (A1.5, D10),
     a T after one is its turns (3T), and a four-digit Zulu time (1340Z) is no value."""
+    t = re.sub(r"(?<![\w.])O(?=\s+(?:[rx]\s*\d|\d))", "orbit", t)  # "O r12 x3 cw": an orbit
     t = re.sub(r"(?<![\w.])A(\d+(?:\.\d+)?)\b", r"altitude \1", t)
     t = re.sub(r"(?<![\w.])D(\d+(?:\.\d+)?)\b", r"depth \1", t)
     t = re.sub(r"(?<![\w.])(\d+)\s?T\b", r"\1 turns", t)
     return re.sub(r"(?<![\w.])\d{4}\s?Z\b", " ", t)
 
 
+# a label glued after its number: "15sp 90ext", "8mab", "20dp"
+_LABEL_AFTER = {"sp": "spacing", "spc": "spacing", "ls": "spacing", "ext": "extent", "dp": "depth", "dpt": "depth",
+                "alt": "altitude", "rad": "radius"}
+
+
 def _shorthand(t: str) -> str:
     t = re.sub(r"\banti[\s-]?clk\b", "counterclockwise", t)
+    t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(" + "|".join(_LABEL_AFTER) + r")\b",
+               lambda m: f"{_LABEL_AFTER[m.group(2)]} {m.group(1)}", t)
     t = re.sub(r"(?<=\d)(?=[a-z°])", " ", t)  # units glued to numbers: 900ft, 2.5kts, 20m
-    t = re.sub(r"\b(ext|rad|dpt|dpth|dep|alt|hdg|brg|crs|spd|spc|dia|diam|depth|radius|heading|bearing|course|x)(?=\d)",
+    t = re.sub(r"\b(ext|rad|dpt|dpth|dep|dp|alt|hdg|hd|brg|crs|spd|spc|ls|dia|diam|depth|radius|heading|bearing|course"
+               r"|x)(?=\d)",
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
     t = re.sub(r"\b(sp|r)\s*(?=\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
@@ -266,7 +282,7 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(north|south)-(east|west)\b", r"\1\2", t)  # "north-east" is one point, even in a list
     t = re.sub(r"(?<=[a-z])-(?=[a-z])", " ", t)
     t = re.sub(r"(?<=\d)-(?=[a-z])", " ", t)
-    t = re.sub(r"\b(\d{1,3}(?:,\d{3})+)(?![\d.])", lambda m: m.group(1).replace(",", ""), t)
+    t = re.sub(r"(?<![\d,])\b([1-9]\d{0,2}(?:,\d{3})+)(?![\d.,])", lambda m: m.group(1).replace(",", ""), t)
     # a comma is a word of its own from here on ("heading two oh five, then …"), except inside a number
     t = re.sub(r"(?<=[a-z]),|,(?=[a-z])", " , ", t)
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
