@@ -65,6 +65,15 @@ def read(text: str) -> str:
     (f"{START} Go south 200 m, run a lawnmower to the right, lines 20 m apart over 100 m. After the lines, "
      f"come down to 3 m above the seabed. {END}",
      "[Mv: 180, 200, 1, n, n] [Tr: right, 20, 100, n, n] [Az: a, 3]"),
+    # shorthand labels after their numbers, and abbreviations for start, end and altitude
+    ("LCH 38.7969N 75.1538W // hd S 30m // mow L 14ls 100ext 2mab // REC 38.7968N 75.1535W",
+     "[Mv: 180, 30, 1, n, n] [Tr: left, 14, 100, a, 2]"),
+    # a depth said for "all legs" applies from the first of them
+    ("1) start 38.7969N 75.1538W\n2) triangle, 200 m legs: bearings 000, 120, 240; all legs 6 m above the bottom\n"
+     "3) end 38.7968N 75.1535W", "[Mv: 0, 200, 1, a, 6] [Mv: 120, 200, 1, n, n] [Mv: 240, 200, 1, n, n]"),
+    # letter markers are not compass points
+    ("a. start 38.7969N 75.1538W\nb. go E 300 m\ne. go S 120 m\nf. finish 38.7968N 75.1535W",
+     "[Mv: 90, 300, 1, n, n] [Mv: 180, 120, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -75,6 +84,28 @@ def test_words_before_the_start_are_context_and_said_to_be():
                              f"Spiral out clockwise, 3 turns to a 30 m radius. {END}"))
     assert print_mission(r.mission) == f"{S} [Sp: 3, 30, cw, n, n] {E}"
     assert "context" in r.doubts[0]
+
+
+@pytest.mark.parametrize("text, start", [
+    ("st S33-51-04 E151-21-11 | hd N 100m | fin S33-51-02 E151-21-11", (-33.851111, 151.353056)),
+    ("splash 45-12.34N 124-05.67W ; hd N 100m ; pickup 45-12.40N 124-05.61W", (45.205667, -124.0945)),
+    ("LCH 5708.250N 00151.600W / hd N 100m / REC 5708.100N 00151.638W", (57.1375, -1.86)),
+])
+def test_coordinate_spellings_of_deck_logs(text, start):
+    s = rules.read(normalize(text)).mission.commands[0]
+    assert (round(s.lat_deg, 6), round(s.lon_deg, 6)) == start
+
+
+def test_a_value_said_with_the_story_before_the_start_is_used_and_doubted():
+    r = rules.read(normalize(f"Today's block is a big one: 100 m between lines and 400 m of extent. {START} "
+                             f"Go west 600 m, then run a lawnmower to the left. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 270, 600, 1, n, n] [Tr: left, 100, 400, n, n] {E}"
+    assert "before the start" in r.doubts[2] and "context" in r.doubts[0]
+
+
+def test_the_end_may_be_the_launch_point_when_the_text_says_so():
+    r = rules.read(normalize("start 38.7969N 75.1538W | SSE 80 m | recover at the launch point"))
+    assert print_mission(r.mission) == "[S: 38.7969, -75.1538] [Mv: 157.5, 80, 1, n, n] [E: 38.7969, -75.1538]"
 
 
 def test_defaults_it_assumed_are_doubts():

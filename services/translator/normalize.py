@@ -166,7 +166,7 @@ class Normalized:
 # A step marker at the start of a line ("Step 4:", "3)", "2.", "- ", "* ", "•"): its number is
 # not a value. "2. Move" is a step; "2.5 m" is not (a digit follows the point).
 _STEP_MARK = re.compile(r"^\s*(?:(?:step|item|leg|phase|wp|serial|task|stage|no\.?|nr\.?)\s*#?\d+\s*[:.)/\-]?|#\s*\d+\s*[:.)/\-]?"
-                        r"|\(?\d+\s*(?:[:.)/](?!\d)|-(?=\s))|[-*•·>]+)\s*", re.IGNORECASE)
+                        r"|\(?\d+\s*(?:[:.)/](?!\d)|-(?=\s))|[a-z][.)](?=\s+[a-z])|[-*•·>]+)\s*", re.IGNORECASE)
 # Control-room shorthand, as a watch officer writes it, to the words the readers know. Applied to
 # whole words after lower-casing; "sp" and "r" depend on what follows, so they are handled apart.
 _SHORTHAND = {
@@ -192,6 +192,19 @@ def _structure(text: str) -> str:
     """One command per line, numbered or bulleted: the markers go, the line ends stay as breaks."""
     lines = [_STEP_MARK.sub("", line) for line in re.split(r"[\r\n|]+", text)]
     return " ; ".join(line.strip() for line in lines if line.strip())
+
+
+def _coordinate_forms(t: str) -> str:
+    """Coordinate spellings the pair patterns do not read, rewritten to degrees and minutes:
+    dashes ("S33-51-04", "45-12.34N") and NMEA's ddmm.mmm ("5708.250N 00151.600W")."""
+    def dashed(m: re.Match) -> str:
+        sec = f" {m.group(4)}\"" if m.group(4) else ""
+        return f" {m.group(1) or ''} {m.group(2)}° {m.group(3)}'{sec} {m.group(5) or ''} "
+
+    t = re.sub(r"(?<![\w.-])([NSEWnsew])?\s?(\d{1,3})-(\d{1,2}(?:\.\d+)?)(?:-(\d{1,2}(?:\.\d+)?))?\s?([NSEWnsew])?(?![\w-])",
+               lambda m: dashed(m) if (m.group(1) or m.group(5)) else m.group(0), t)
+    t = re.sub(r"(?<![\w.])(\d{2})(\d{2}\.\d+)\s?([NSns])\b", r"\1° \2' \3", t)
+    return re.sub(r"(?<![\w.])(\d{3})(\d{2}\.\d+)\s?([EWew])\b", r"\1° \2' \3", t)
 
 
 def _capital_letters(t: str) -> str:
@@ -272,6 +285,7 @@ def _prepare(text: str) -> str:
     t = t.translate(str.maketrans({"’": "'", "‘": "'", "′": "'", "″": '"', "“": '"', "”": '"',
                                    "º": "°", "˚": "°", "–": "-", "—": "-", "−": "-"}))
     t = _structure(t)
+    t = _coordinate_forms(t)
     t = _capital_letters(t)
     t = t.lower()
     t = re.sub(r"->|=>|→|\|", " ; ", t)
@@ -291,6 +305,7 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
                r"all|everything|at|back|clear|past|down|up|deployed|submerged|launched)\b)", " 1 times ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
+    t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)
     t = re.sub(r"\bx ?(\d+)\b", r" \1 times ", t)
     # text2num reads "second" as the ordinal 2nd; as a unit it is always a second of time or arc.

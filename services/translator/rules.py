@@ -363,7 +363,7 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             pre[n] = (j, CUE_ROLES[words[j]])
         # a cue right after it: "5 m depth", "20 m apart", "3 m off the bottom", "10 m radius"
         j = v.end + 1
-        while (j + 1 < len(words) and words[j] in ("of", "the", "in", "from", "above", "below")
+        while (j + 1 < len(words) and words[j] in ("of", "the", "in", "from", "above", "below", "line", "lane", "track")
                and words[j + 1] in CUE_ROLES and not sentence_break(j) and not sentence_break(j + 1)):
             j += 1
         if (j < len(words) and not sentence_break(j) and words[j] in CUE_ROLES
@@ -608,6 +608,16 @@ def _read(norm: Normalized) -> Reading:
                         used.add(v.index)
                     continue
                 z_only = bool(roles) and roles <= {"depth", "alt"} and not seg.dirs and not seg.sides
+                if z_only and prev is not None and set(seg.words) & DISTRIBUTIVE:
+                    # "…; all legs 6 m above the bottom": from the first of those legs on
+                    first = len(cmds) - 1
+                    while first > 0 and cmds[first - 1].kind == prev.kind:
+                        first -= 1
+                    if not {"depth", "alt"} & set(cmds[first].values):
+                        for v in seg.values:
+                            cmds[first].values[v.role] = norm.numbers[v.index]
+                            used.add(v.index)
+                        continue
                 if prev is not None and _fits(prev, seg, norm) and not (seg.strong_before and z_only):
                     _merge(prev, seg, norm)  # "move south 60 m, at 2 m altitude"; not "…; dpt 3 ;"
                     for v in seg.values:
@@ -671,8 +681,18 @@ def _read(norm: Normalized) -> Reading:
         if cmds and _fits(cmds[-1], p, norm):
             _merge(cmds[-1], p, norm)
     _distribute(cmds)
+    said_before: dict[str, list[float]] = {}
     for seg in context:
-        used.update(v.index for v in seg.values)
+        _cue_roles(norm, seg.values)
+        for v in seg.values:
+            used.add(v.index)
+            if v.role:
+                said_before.setdefault(v.role, []).append(norm.numbers[v.index])
+    for c in cmds:  # "… 100 m between lines and 400 m of extent. Start at …": a value said with the story
+        for role in REQUIRED.get(c.kind, ()):
+            if role not in c.values and said_before.get(role):
+                c.values[role] = said_before[role].pop(0)
+                c.doubts.append(f"its {role} was said before the start position")
     reading = _build(cmds, positions, norm, used)
     if any(seg.values or seg.head or seg.compass for seg in context):
         reading.doubts[0] = "words before the start position were read as context, not as commands"
@@ -796,7 +816,9 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
             raise TranslationError("more than two positions: the language has no command to go to a position")
         lat, lon = norm.coords[positions[-1]]
-    elif set(norm.words) & RETURN_WORDS:
+    elif set(norm.words) & RETURN_WORDS or any(
+            a == "the" and b in ("launch", "start", "starting", "deployment", "drop", "entry") and c in (
+                "point", "position", "site", "location", "spot") for a, b, c in zip(norm.words, norm.words[1:], norm.words[2:])):
         pass  # "… and return to the start": the end is the start
     else:
         raise TranslationError("no end position")
