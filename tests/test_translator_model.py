@@ -45,17 +45,17 @@ def run(translator, cases):
 
 
 # Written independently of the generator, by helpers who saw only the language contract and the
-# case format (README: "The translator's figures"). Set A guided the normaliser and the rule
-# reader; set B was written the same way and is only measured. Frozen: never edited to fit.
-INDEPENDENT_A = Path(__file__).with_name("data") / "independent_a.jsonl"
-INDEPENDENT_B = Path(__file__).with_name("data") / "independent_b.jsonl"
+# case format (README: "The translator's figures"). A, B and C, in that order, guided the
+# normaliser and the rule reader (each was first measured fresh, then its failures were studied);
+# D was written the same way and is only measured. Frozen: never edited to fit.
+INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcd"}
 
 
-@pytest.mark.parametrize("path, floor", [(INDEPENDENT_A, 0.89), (INDEPENDENT_B, 0.83)])
-def test_independent_sets(fast, path, floor):
+@pytest.mark.parametrize("name, floor", [("a", 0.93), ("b", 0.92), ("c", 0.91), ("d", 0.90)])
+def test_independent_sets(fast, name, floor):
     """Floors a little under what is measured today (see the README), so a regression fails; every
     reject refused; a wrong mission with no command marked uncertain at most 2 in 100."""
-    cases = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    cases = [json.loads(line) for line in INDEPENDENT[name].read_text().splitlines() if line.strip()]
     report, _ = run(fast, cases)
     print(report.table())
     assert sum(report.correct.values()) / len(cases) >= floor, report.failures[:5]
