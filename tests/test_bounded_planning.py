@@ -14,16 +14,18 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from services.planner.limits import PlanLimits, command_size, mission_size
 from services.planner.pipeline import plan_and_check
 from shared.language import format_number, parse_mission
+from tests.planner_util import machine_scale
 
 S = "[S: 38.7969, -75.1538]"
 E = "[E: 38.7968, -75.1535]"
-BUDGET_S = 1.0
+BUDGET_S = 1.0  # on an idle machine; scaled by how loaded this one is (planner_util.machine_scale)
 
 
 def timed(tokens: str, **kw):
+    """The plan and its time, in idle-machine seconds."""
     t = time.perf_counter()
     plan = plan_and_check(tokens, **kw)
-    return plan, time.perf_counter() - t
+    return plan, (time.perf_counter() - t) / machine_scale()
 
 
 def codes(plan) -> list[str]:

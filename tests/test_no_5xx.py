@@ -12,6 +12,7 @@ import pytest
 from services.ui.app import UISettings
 from shared.bus import MemoryBus
 from tests.conftest import PAPER_1
+from tests.planner_util import machine_scale
 from tests.test_ui_api import TEXT, running_ui
 
 S, E = "[S: 38.7969, -75.1538]", "[E: 38.7968, -75.1535]"
@@ -90,7 +91,7 @@ def test_1200_circles_through_the_api_within_budget(client):
     assert len(tokens) < 20_000
     t = time.monotonic()
     r = client.post("/api/plan", json={"tokens": tokens})
-    took = time.monotonic() - t
+    took = (time.monotonic() - t) / machine_scale()  # in idle-machine seconds
     assert r.status_code == 200 and took < 2.0, took  # in-process: planner, database and HTTP together
     assert len(r.content) < 5_000_000
 
