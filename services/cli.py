@@ -29,6 +29,17 @@ def _waypoint_limit(text: str) -> int:
     return value
 
 
+def _seconds(text: str) -> float:
+    """argparse type: a positive, finite number of seconds (at most an hour)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not 0 < value <= 3600:
+        raise argparse.ArgumentTypeError(f"{value:g} is not in (0, 3600] seconds")
+    return value
+
+
 def plan_json(plan) -> str:
     return json.dumps({
         "tokens": plan.tokens,
@@ -235,10 +246,37 @@ def cmd_alive(args: argparse.Namespace) -> int:
     bus = ZenohBus.open(settings.vessel, settings.connect, identity=settings.identity(args.service))
     try:
         found = bus.alive(bus.keys.alive(args.service, args.name))
+        status = _current_status(bus, args.service, args.name, args.status_timeout_s) if found else None
     finally:
         bus.close()
-    print("alive" if found else f"{args.service} {args.name} is not alive on vessel {settings.vessel}")
-    return 0 if found else 1
+    verdict, code = alive_verdict(args.service, args.name, settings.vessel, found, status)
+    print(verdict)
+    return code
+
+
+def _current_status(bus, service: str, name: str, timeout_s: float):
+    """The service's own answer to a status query, or the reason there was none."""
+    from shared.bus import BusError
+    from shared.messages import ServiceStatus, StatusQuery
+
+    try:
+        return bus.request_one(bus.keys.status(service, name), StatusQuery(), ServiceStatus, timeout_s)
+    except BusError as exc:
+        return str(exc)
+
+
+def alive_verdict(service: str, name: str, vessel: str, found: bool, status) -> tuple[str, int]:
+    """What ``w2w alive`` prints and its exit status: 0 only for a service that holds its token
+    and whose status (the watchdog's verdict included) is not ``degraded``."""
+    who = f"{service} {name}"
+    if not found:
+        return f"{who} is not alive on vessel {vessel}", 1
+    if isinstance(status, str):
+        return f"{who} holds its token but did not answer a status query: {status}", 1
+    if status.state == "degraded":
+        return f"{who} is degraded: {status.detail}", 1
+    restarted = f" (restarted {status.restarts} times, last exit {status.last_exit})" if status.restarts else ""
+    return f"alive: {status.state}{restarted}", 0
 
 
 def cmd_record_info(args: argparse.Namespace) -> int:
@@ -490,6 +528,7 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("service")
     p.add_argument("name", nargs="?", default="default")
     p.add_argument("--connect", help="router endpoint(s) (env W2W_CONNECT)")
+    p.add_argument("--status-timeout-s", type=_seconds, default=2.0, help="how long to wait for its status answer")
     p.set_defaults(func=cmd_alive)
 
     p = sub.add_parser("record", help="recordings")

@@ -50,6 +50,8 @@ class Bus:
         self.keys = Keys(vessel)
         self._lock = threading.Lock()
         self.dropped = 0  # malformed messages seen and dropped
+        # set by `run_service` before wiring: every served query is timed against its budget
+        self.watchdog = None
 
     # -- to be provided by a transport ------------------------------------------------
     def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
@@ -96,13 +98,16 @@ class Bus:
 
         return self.subscribe_raw(key, on_sample)
 
-    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message]):
+    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message], watched: bool = True):
         """Answer queries on ``key``. The request and the reply are also published on the
-        trace keys so that a recording holds the whole exchange."""
+        trace keys so that a recording holds the whole exchange. A ``watched`` handler runs under
+        the bus's watchdog, if it has one (the status query is not: it must answer, and say
+        ``degraded``, while the worker is stuck)."""
+        watchdog = self.watchdog if watched else None
 
         def on_query(qkey: str, data: bytes, enc: str) -> tuple[bytes, str]:
             req = decode(data, enc, req_cls)  # CodecError becomes an error reply
-            reply = handler(qkey, req)
+            reply = handler(qkey, req) if watchdog is None else watchdog.watch(qkey, lambda: handler(qkey, req))
             out = encode(reply)
             try:
                 self.publish(self.keys.trace(qkey, "request"), req)

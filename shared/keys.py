@@ -48,6 +48,11 @@ class Keys:
     def vehicle_position(self) -> str:
         return f"{self.base}/vehicle/position"
 
+    @property
+    def recording_gap(self) -> str:
+        """The first record of a file begun after a recorder that did not stop cleanly."""
+        return f"{self.base}/recorder/gap"
+
     def status(self, service: str = "*", name: str = "*") -> str:
         return f"{self.base}/status/{service}/{name}"
 

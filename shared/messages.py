@@ -249,6 +249,9 @@ class ServiceStatus(Message):
     device: str | None = None
     sample_rate_hz: int | None = Field(default=None, description="a recogniser's input rate")
     rtf: float | None = Field(default=None, description="a recogniser's real-time factor (compute / audio time)")
+    restarts: int = Field(default=0, ge=0, description="how often its supervisor (w2w run) has restarted it")
+    last_exit: int | None = Field(default=None, description="the exit status of the run before this one "
+                                  "(negative: killed by that signal); None on a first start")
     at_s: float = Field(default_factory=now_s)
 
 
@@ -258,9 +261,21 @@ class StatusQuery(Message):
     SCHEMA: ClassVar[str] = "w2w/service/v1/StatusQuery"
 
 
+class RecordingGap(Message):
+    """The first record of a recording started after a recorder that did not stop cleanly: the
+    time in which nothing was recorded, and the file that was cut off, so that a reader of the
+    two files knows the hole is real and not a quiet moment."""
+
+    SCHEMA: ClassVar[str] = "w2w/recorder/v1/RecordingGap"
+    previous_file: str = Field(description="the cut-off recording's file name (in the same folder)")
+    from_s: float = Field(description="time of the last message the previous file holds (Unix seconds)")
+    to_s: float = Field(description="when this file started recording (Unix seconds)")
+    previous_damage: str | None = Field(default=None, description="where reading the previous file stopped")
+
+
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
     for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, StepRequest, Draft, PlanReply,
                 HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus,
-                VehiclePosition, DraftMap, ServiceStatus, StatusQuery)
+                VehiclePosition, DraftMap, ServiceStatus, StatusQuery, RecordingGap)
 }

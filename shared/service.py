@@ -11,6 +11,7 @@ from typing import Callable
 from shared.bus import Bus, ZenohBus
 from shared.messages import ServiceStatus, StatusQuery
 from shared.settings import ServiceSettings
+from shared.watchdog import Watchdog
 
 log = logging.getLogger("w2w.service")
 
@@ -31,6 +32,14 @@ def stop_event() -> threading.Event:
     return ev
 
 
+def supervised(status: ServiceStatus, settings: ServiceSettings) -> ServiceStatus:
+    """The status with what the supervisor told this run: how often it was restarted, and how
+    the run before it ended."""
+    if settings.restarts == 0 and settings.last_exit is None:
+        return status
+    return status.model_copy(update={"restarts": settings.restarts, "last_exit": settings.last_exit})
+
+
 def announce(bus: Bus, service: str, name: str, status: ServiceStatus | Callable[[], ServiceStatus]):
     """Publish the status, answer status queries from late joiners, and hold the liveliness
     token that says the service is up. A callable status is asked afresh for each query (a
@@ -38,8 +47,21 @@ def announce(bus: Bus, service: str, name: str, status: ServiceStatus | Callable
     key = bus.keys.status(service, name)
     current = status if callable(status) else (lambda: status)
     bus.publish(key, current())
-    bus.serve(key, StatusQuery, lambda _k, _q: current())
+    bus.serve(key, StatusQuery, lambda _k, _q: current(), watched=False)
     return bus.declare_alive(bus.keys.alive(service, name))
+
+
+def watched_status(status: ServiceStatus | Callable[[], ServiceStatus], settings: ServiceSettings,
+                   watchdog: Watchdog | None) -> Callable[[], ServiceStatus]:
+    """The status to announce: the service's own, with the supervisor's counts and the
+    watchdog's verdict applied."""
+    base = status if callable(status) else (lambda: status)
+
+    def current() -> ServiceStatus:
+        st = supervised(base(), settings)
+        return watchdog.status(st) if watchdog is not None else st
+
+    return current
 
 
 def run_service(service: str, settings: ServiceSettings,
@@ -49,14 +71,23 @@ def run_service(service: str, settings: ServiceSettings,
     announce; it is called before the liveliness token exists, so nobody sees a half-wired service."""
     stop = stop or stop_event()
     bus = bus or ZenohBus.open(settings.vessel, settings.connect, identity=settings.identity(service))
+    status_key = bus.keys.status(service, settings.name)
+    current: Callable[[], ServiceStatus] | None = None
+
+    def verdict_changed(_stuck: bool) -> None:
+        if current is not None:  # published as it happens: the UI hears of it without asking
+            bus.publish(status_key, current())
+
+    watchdog = Watchdog(settings.query_budget_s, verdict_changed)
+    bus.watchdog = watchdog  # before wiring: every query the service serves is watched
     try:
-        status = wire(bus)
-        announce(bus, service, settings.name, status)
+        current = watched_status(wire(bus), settings, watchdog)
+        watchdog.start()
+        announce(bus, service, settings.name, current)
         log.info("%s %s ready on vessel %s via %s", service, settings.name, settings.vessel, settings.connect)
         stop.wait()
-        last = status() if callable(status) else status
-        bus.publish(bus.keys.status(service, settings.name),
-                    last.model_copy(update={"state": "stopping", "at_s": time.time()}))
+        bus.publish(status_key, current().model_copy(update={"state": "stopping", "at_s": time.time()}))
     finally:
+        watchdog.close()
         bus.close()
     return 0

@@ -45,6 +45,12 @@ class ServiceSettings(BaseSettings):
     name: str = Field(default="default", description="this instance's name among services of its kind")
     certs: Path | None = Field(default=None, description="certificate folder from `w2w certs init`: "
                                "TLS with this service's certificate and password on every link")
+    query_budget_s: float = Field(default=30.0, gt=0, le=3600, description="longest a query may run before "
+                                  "the watchdog marks the service degraded")
+    # set by the supervisor (w2w run) when it restarts a service, so that its status tells
+    restarts: int = Field(default=0, ge=0, le=1_000_000, description="times this service was restarted")
+    last_exit: int | None = Field(default=None, ge=-128, le=255,
+                                  description="exit status of the previous run (negative: killed by that signal)")
 
     @field_validator("vessel", "name")
     @classmethod

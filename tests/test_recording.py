@@ -70,7 +70,7 @@ def record_planner_session(path, state_dir):
     from services.planner.node import PlannerSettings, open_store, wire
     from shared.bus import MemoryBus, MemoryHub
     from shared.messages import (ApproveReply, ApproveRequest, AudioChunk, Doubt, DraftQuery, HistoryQuery,
-                                 HistoryReply, PlanReply, PlanRequest, StatusQuery, StepRequest, Transcript,
+                                 HistoryReply, PlanReply, PlanRequest, RecordingGap, StatusQuery, StepRequest, Transcript,
                                  TranslateResult, UploadRequest, UploadStatus, VehiclePosition)
 
     rec = Recorder(path)
@@ -101,6 +101,7 @@ def record_planner_session(path, state_dir):
         (k.vehicle_position, VehiclePosition.at(38.79685, -75.1537, 4.5)),
         (k.status("planner", "default"), ServiceStatus(service="planner", name="default", state="ready")),
         (k.trace(k.status("*", "*"), "request"), StatusQuery()),
+        (k.recording_gap, RecordingGap(previous_file="w2w-1.mcap", from_s=1.0, to_s=2.5)),
     ]:
         client.publish(key, msg)
     planner.close()

@@ -95,6 +95,8 @@ class ServiceInfo(BaseModel):
     detail: str = ""
     model: str | None = None
     device: str | None = None
+    restarts: int = Field(default=0, description="how often its supervisor restarted it")
+    last_exit: int | None = Field(default=None, description="exit status of its previous run (negative: the signal)")
 
 
 class Health(BaseModel):

@@ -138,6 +138,15 @@ def conflict_response(reply: PlanReply, **extra):
     return JSONResponse(status_code=409, content=json.loads(body.model_dump_json()))
 
 
+def health_status(services: list[dict]) -> str:
+    """``ok`` when a planner and a translator are up and no service says it is degraded (its
+    watchdog saw a query stuck past its budget); ``degraded`` otherwise."""
+    up = {s["service"] for s in services}
+    if not {"planner", "translator"} <= up or any(s["state"] == "degraded" for s in services):
+        return "degraded"
+    return "ok"
+
+
 def get_bus(request: Request) -> Bus:
     return request.app.state.bus
 
@@ -241,9 +250,12 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
                                             identity=settings.identity("ui"))
         app.state.bus = b
         attach(b, live)
-        b.publish(b.keys.status("ui", settings.name), ServiceStatus(service="ui", name=settings.name, state="ready",
-                                                                 detail=f"http://{settings.host}:{settings.port}"))
-        token = b.declare_alive(b.keys.alive("ui", settings.name))
+        from shared.service import announce, supervised
+
+        # announced as every service is: its status answers `w2w alive ui` too
+        token = announce(b, "ui", settings.name, supervised(
+            ServiceStatus(service="ui", name=settings.name, state="ready",
+                          detail=f"http://{settings.host}:{settings.port}"), settings))
         try:
             yield
         finally:
@@ -438,10 +450,10 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         """Open to all, for the launcher and container health checks; which services run is
         shown only to a signed-in operator."""
         services = live.services()
-        ok = any(s["service"] == "planner" for s in services) and any(s["service"] == "translator" for s in services)
+        ok = health_status(services)
         if auth.users is not None and isinstance(auth.sessions.get(request.cookies.get(COOKIE)), str):
             services = []
-        return Health(status="ok" if ok else "degraded", vessel=settings.vessel, services=services)
+        return Health(status=ok, vessel=settings.vessel, services=services)
 
     @app.get("/api/config")
     def config(_user: User = viewer) -> dict:

@@ -104,7 +104,8 @@ class LiveState:
                 st = self.statuses.get((service, name))
                 out.append({"service": service, "name": name, "state": st.state if st else "unknown",
                             "detail": st.detail if st else "", "model": st.model if st else None,
-                            "device": st.device if st else None})
+                            "device": st.device if st else None, "restarts": st.restarts if st else 0,
+                            "last_exit": st.last_exit if st else None})
             return out
 
     def alive_names(self, service: str) -> list[str]:
