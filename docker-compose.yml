@@ -16,7 +16,9 @@ name: word2wave
 x-w2w: &w2w
   build: .
   image: word2wave:latest
-  restart: unless-stopped
+  # as `w2w run` does (RestartPolicy): a service that dies is restarted, the engine doubling its
+  # delay from 100 ms, at most 5 times; one that keeps dying stays down for someone to look at
+  restart: on-failure:5
   depends_on:
     router:
       condition: service_started
@@ -30,7 +32,7 @@ x-w2w: &w2w
 services:
   router:
     image: eclipse/zenoh:1.10.2
-    restart: unless-stopped
+    restart: on-failure:5  # the services reconnect to a restarted router by themselves
     command: ["-c", "/etc/w2w/router.json5"]
     volumes:
       - ./deploy/generated/router-${COMPOSE_PROFILES:-local}.json5:/etc/w2w/router.json5:ro

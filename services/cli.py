@@ -295,7 +295,26 @@ def cmd_run(args: argparse.Namespace) -> int:
     return launch(Stack(endpoint=args.endpoint, vessel=args.vessel, ui_host=args.host, ui_port=args.port,
                         recordings=Path(args.recordings), state=Path(args.state),
                         translators=args.translator or ["default"],
-                        profile=profile))
+                        profile=profile), restart_policy(args))
+
+
+def restart_policy(args: argparse.Namespace):
+    """The launcher's restart policy from the flags, over W2W_RESTART_*; a bad value is one line."""
+    from pydantic import ValidationError
+
+    from services.launcher import RestartPolicy
+    from shared.language import first_problem
+
+    given = {k: getattr(args, f"restart_{k}") for k in RestartPolicy.model_fields
+             if getattr(args, f"restart_{k}", None) is not None}
+    try:
+        return RestartPolicy(**given)
+    except ValidationError as exc:
+        where, what = first_problem(exc)
+        if not where:  # a rule between two settings (the delays' order)
+            raise W2WError(f"bad restart settings: {what}") from None
+        raise W2WError(f"bad restart setting {where} (--restart-{where.replace('_', '-')}, "
+                       f"env W2W_RESTART_{where.upper()}): {what}") from None
 
 
 def cmd_certs_init(args: argparse.Namespace) -> int:
@@ -592,6 +611,11 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--state", default=os.environ.get("W2W_STATE_DIR", "state"),
                    help="folder of the planner's draft databases (env W2W_STATE_DIR)")
     p.add_argument("--translator", action="append", help="a translator instance name (repeat for several)")
+    from services.launcher import RestartPolicy
+
+    for key, f in RestartPolicy.model_fields.items():
+        p.add_argument(f"--restart-{key.replace('_', '-')}", dest=f"restart_{key}", metavar=key.upper(),
+                       help=f"{f.description}; env W2W_RESTART_{key.upper()}; default {f.default}")
     p.set_defaults(func=cmd_run)
     return parser
 

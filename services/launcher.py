@@ -1,6 +1,12 @@
 """``w2w run``: the whole system as plain processes on one machine, started in order, each one
 waited for on the bus (liveliness), all stopped cleanly on Ctrl-C.
 
+Once up, each process is supervised: one that dies is restarted with the same command and
+settings after an exponentially growing delay, up to a limit of restarts within a window
+(`RestartPolicy`); past it the whole system stops, since a service that keeps dying is a fault
+to look at, not to hide. The services are Zenoh clients that reconnect on their own, so a
+restarted router needs none of them restarted.
+
 Every service runs the same command here as in ``docker-compose.yml`` (``w2w <service>``), with
 its settings in ``W2W_*`` environment variables.
 """
@@ -16,6 +22,9 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from pydantic import Field, model_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from shared.bus import ZenohBus
 from shared.language import W2WError
@@ -38,6 +47,71 @@ START_ORDER = ["router", "recorder", "translator", "planner", "asr", "ui"]
 
 class LaunchError(W2WError):
     """A service that did not come up."""
+
+
+class RestartPolicy(BaseSettings):
+    """How the launcher restarts a service that died (env ``W2W_RESTART_*``). The same limit is
+    in docker-compose.yml (``restart: on-failure:<max_count>``), whose engine also doubles its
+    delay from 100 ms."""
+
+    model_config = SettingsConfigDict(env_prefix="W2W_RESTART_", extra="forbid", frozen=True)
+
+    max_count: int = Field(default=5, ge=0, le=1000, description="restarts allowed within window_s; "
+                           "0 turns supervision off (the first death stops the system)")
+    window_s: float = Field(default=300.0, gt=0, le=86_400, description="deaths older than this are forgiven")
+    first_delay_s: float = Field(default=0.1, ge=0, le=60, description="delay before the first restart")
+    max_delay_s: float = Field(default=10.0, ge=0, le=600, description="the delay stops doubling here")
+
+    @model_validator(mode="after")
+    def _delays(self):
+        if self.max_delay_s < self.first_delay_s:
+            raise ValueError(f"max_delay_s ({self.max_delay_s:g}) is below first_delay_s ({self.first_delay_s:g})")
+        return self
+
+
+def restart_delay_s(policy: RestartPolicy, deaths_s: list[float], now_s: float) -> float | None:
+    """Seconds to wait before restarting a service that died at ``now_s``, having died before
+    at ``deaths_s``; None once it has died more than ``max_count`` times within the window.
+    The delay doubles with each death in the window, so a crash loop slows down instead of
+    spinning, and one death after a long quiet run is restarted at once."""
+    recent = [t for t in [*deaths_s, now_s] if now_s - t <= policy.window_s]
+    if len(recent) > policy.max_count:
+        return None
+    return min(policy.max_delay_s, policy.first_delay_s * 2 ** (len(recent) - 1))
+
+
+def exit_text(code: int) -> str:
+    """An exit status as a person reads it: ``-9`` is ``signal SIGKILL``."""
+    if code < 0:
+        try:
+            return f"signal {signal.Signals(-code).name}"
+        except ValueError:
+            return f"signal {-code}"
+    return f"code {code}"
+
+
+@dataclass
+class Supervised:
+    """One process under supervision: how to start it again, and what happened to it so far."""
+
+    service: str
+    name: str
+    argv: list[str]
+    env: dict[str, str]
+    deaths_s: list[float] = field(default_factory=list)  # monotonic times it died
+    restarts: int = 0
+    last_exit: int | None = None
+
+    @property
+    def key(self) -> str:
+        return f"{self.service}/{self.name}"
+
+    def restart_env(self) -> dict[str, str]:
+        """The settings of the next run, with what its status should say about this one."""
+        extra = {"W2W_RESTARTS": str(self.restarts)}
+        if self.last_exit is not None:
+            extra["W2W_LAST_EXIT"] = str(max(-128, min(255, self.last_exit)))
+        return {**self.env, **extra} if self.service != "router" else self.env
 
 
 @dataclass
@@ -98,16 +172,28 @@ class Stack:
 
 
 class Launcher:
-    def __init__(self, stack: Stack, start_timeout_s: float = 60.0) -> None:
+    def __init__(self, stack: Stack, start_timeout_s: float = 60.0, policy: RestartPolicy | None = None) -> None:
         self.stack = stack
         self.timeout = start_timeout_s
-        self.children: list[tuple[str, subprocess.Popen]] = []
+        self.policy = policy or RestartPolicy()
+        self.children: list[tuple[str, subprocess.Popen]] = []  # the current process of each
+        self.supervised: dict[str, Supervised] = {}
         self.bus: ZenohBus | None = None
+        self.gave_up = threading.Event()  # a service died more often than the policy allows
+        self._stopping = threading.Event()
+        self._lock = threading.RLock()  # between a restart and stop(): nothing is started once stopping
+        self._watchers: list[threading.Thread] = []
 
     def _spawn(self, service: str, name: str, argv: list[str], env: dict[str, str], **kw) -> subprocess.Popen:
         full_env = {**os.environ, **env, "PYTHONUNBUFFERED": "1"}
+        if service == "router":  # its ready line is read from its output
+            kw.setdefault("stdout", subprocess.PIPE)
+            kw.setdefault("text", True)
         proc = subprocess.Popen(argv, env=full_env, cwd=Path(__file__).resolve().parents[1], **kw)
-        self.children.append((f"{service}/{name}", proc))
+        key = f"{service}/{name}"
+        with self._lock:
+            self.children = [(k, p) for k, p in self.children if k != key] + [(key, proc)]
+            self.supervised.setdefault(key, Supervised(service, name, argv, env))
         return proc
 
     def _wait_router(self, proc: subprocess.Popen) -> None:
@@ -123,11 +209,54 @@ class Launcher:
         if not ready.wait(self.timeout) or proc.poll() is not None:
             raise LaunchError(f"the router did not start (exit code {proc.poll()})")
 
+    # -- supervision -------------------------------------------------------------------------
+    def supervise(self) -> None:
+        """Watch every process from a thread of its own (blocked in ``wait``: no polling)."""
+        for key in list(self.supervised):
+            t = threading.Thread(target=self._watch, args=(key,), daemon=True, name=f"supervise-{key}")
+            t.start()
+            self._watchers.append(t)
+
+    def process(self, key: str) -> subprocess.Popen:
+        with self._lock:
+            return next(p for k, p in self.children if k == key)
+
+    def _watch(self, key: str) -> None:
+        sup = self.supervised[key]
+        while True:
+            code = self.process(key).wait()
+            if self._stopping.is_set():
+                return
+            now = time.monotonic()
+            delay = restart_delay_s(self.policy, sup.deaths_s, now)
+            sup.deaths_s = [t for t in [*sup.deaths_s, now] if now - t <= self.policy.window_s]
+            sup.last_exit = code
+            if delay is None:
+                log.error("%s exited with %s, its %d. death in %g s: not restarted; stopping the system",
+                          key, exit_text(code), len(sup.deaths_s), self.policy.window_s)
+                self.gave_up.set()
+                return
+            sup.restarts += 1
+            log.warning("%s exited with %s: restart %d in %.2f s", key, exit_text(code), sup.restarts, delay)
+            if self._stopping.wait(delay):
+                return
+            try:
+                with self._lock:
+                    if self._stopping.is_set():
+                        return
+                    proc = self._spawn(sup.service, sup.name, sup.argv, sup.restart_env())
+                if sup.service == "router":
+                    self._wait_router(proc)
+            except (OSError, LaunchError) as exc:
+                log.error("could not restart %s: %s", key, exc)
+                continue  # its watcher sees it dead (or waits for it) and counts it like any death
+            log.info("restarted %s (pid %d)", key, proc.pid)
+
     def start(self) -> None:
         alive: dict[str, threading.Event] = {}
         for service, name, argv, env in self.stack.processes():
             if service == "router":
-                proc = self._spawn(service, name, argv, env, stdout=subprocess.PIPE, text=True)
+                proc = self._spawn(service, name, argv, env)
                 self._wait_router(proc)
                 self.bus = ZenohBus.open(self.stack.vessel, [self.stack.client_endpoint],
                                          identity=self.stack.identity("launcher"))
@@ -153,6 +282,7 @@ class Launcher:
             where.append(f"recordings in {self.stack.recordings}/")
         if "planner" in self.stack.services:
             where.append(f"drafts in {self.stack.state}/")
+        self.supervise()
         profile = self.stack.profile.name if self.stack.profile else "local"
         print(f"Word2Wave is up ({profile} profile: {', '.join(self.stack.services)}): {', '.join(where)}. "
               "Ctrl-C stops everything.", flush=True)
@@ -180,12 +310,12 @@ class Launcher:
                 threading.Event().wait(0.05)
 
     def wait(self, stop: threading.Event) -> int:
-        """Until Ctrl-C, or until a service dies (then everything stops: a half system misleads)."""
+        """Until Ctrl-C, or until a service has died more often than the policy restarts it (then
+        everything stops: a half system misleads). The half-second tick only bounds how soon
+        that second case is noticed; restarts happen in the watchers, at once."""
         while not stop.wait(0.5):
-            for key, proc in self.children:
-                if proc.poll() is not None:
-                    log.error("%s exited with code %s: stopping the system", key, proc.returncode)
-                    return 1
+            if self.gave_up.is_set():
+                return 1
         return 0
 
     def stop(self, grace_s: float = 10.0) -> None:
@@ -193,6 +323,8 @@ class Launcher:
         trace still on its way, their goodbyes) is in the file; the router last, so that each
         service can still say goodbye on the bus (a client whose router vanished waits out its
         lease on close)."""
+        with self._lock:
+            self._stopping.set()  # no watcher restarts anything from here on
         if self.bus is not None:
             self.bus.close()
             self.bus = None
@@ -214,12 +346,12 @@ class Launcher:
         self.children = []
 
 
-def main(stack: Stack) -> int:
+def main(stack: Stack, policy: RestartPolicy | None = None) -> int:
     from shared.service import setup_logging, stop_event
 
     setup_logging()
     stop = stop_event()
-    launcher = Launcher(stack)
+    launcher = Launcher(stack, policy=policy)
     try:
         launcher.start()
         return launcher.wait(stop)

@@ -389,14 +389,22 @@ class MemoryBus(Bus):
         with self.hub.lock:
             targets = [(pat, h) for pat, h in self.hub.queryables if key_matches(key, pat) or key_matches(pat, key)]
         out = []
-        for pat, h in targets:
-            qkey = key if "*" not in key else pat
+        deadline = time.monotonic() + timeout_s
+
+        def ask(qkey: str, h) -> None:
             try:
                 rdata, renc = h(qkey, data, encoding)
                 out.append((qkey, rdata, renc, True))
             except W2WError as exc:
                 out.append(("", str(exc).encode(), "text/plain", False))
-        return out
+
+        for pat, h in targets:
+            # as over Zenoh, a reply later than the timeout is not delivered: the handler runs on
+            # a thread of its own and is given up on (left running) at the deadline
+            t = threading.Thread(target=ask, args=(key if "*" not in key else pat, h), daemon=True)
+            t.start()
+            t.join(max(deadline - time.monotonic(), 0.0))
+        return list(out)
 
     def declare_alive(self, key):
         with self.hub.lock:

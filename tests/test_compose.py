@@ -32,6 +32,14 @@ def test_services_and_commands_match_the_launcher(compose):
         assert svc["env_file"] == "deploy/compose/${COMPOSE_PROFILES:-local}.env"
 
 
+def test_restart_policies_match_the_launcher(compose):
+    """Compose restarts a dead container as `w2w run` restarts a dead process, to the same limit."""
+    from services.launcher import RestartPolicy
+
+    for name, svc in compose["services"].items():
+        assert svc["restart"] == f"on-failure:{RestartPolicy().max_count}", name
+
+
 def test_volumes_and_ports(compose):
     assert {"recordings", "models", "state"} <= set(compose["volumes"])
     assert "recordings:/app/recordings" in compose["services"]["recorder"]["volumes"]

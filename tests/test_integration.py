@@ -77,39 +77,34 @@ def test_malformed_messages_are_dropped_and_nobody_dies(stack):
     assert code == 200
 
 
-def test_killed_translator_is_reported_gone_and_can_come_back(stack):
-    proc = stack.process("translator/alpha")
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    t0 = time.monotonic()
-    while True:
-        _, health = stack.call("GET", "/api/health")
-        if ("translator", "alpha") not in {(s["service"], s["name"]) for s in health["services"]}:
-            break
-        assert time.monotonic() - t0 < 2.0, "the UI still lists the killed translator after 2 s"
-    gone_after = time.monotonic() - t0
-    t1 = time.monotonic()
-    code, body = stack.call("POST", "/api/translate", {"text": TEXT, "translator": "alpha"})
-    assert code == 503 and "'alpha' is not running" in body["detail"] and time.monotonic() - t1 < 2
-    # restart it with the same command and environment the launcher used
-    service, name, argv, env = next(p for p in stack.stack.processes() if p[:2] == ("translator", "alpha"))
-    stack.launcher._spawn(service, name, argv, env)
+def test_killed_translator_is_reported_gone_and_comes_back(stack):
+    """The launcher restarts it (tests/test_supervision_live.py times that); here: the UI hears
+    of its death, never sends a 5xx other than 503 for it, and lists it again with its restart."""
     bus = ZenohBus.open(stack.stack.vessel, [stack.stack.endpoint])
-    back = threading.Event()
-    bus.watch_alive(bus.keys.alive("translator", "alpha"), lambda key, up: up and back.set())
+    gone, back = threading.Event(), threading.Event()
+    bus.watch_alive(bus.keys.alive("translator", "alpha"),
+                    lambda key, up: (back.set() if gone.is_set() else None) if up else gone.set())
+    proc = stack.process("translator/alpha")
     try:
-        assert back.wait(60), "the restarted translator did not come back"
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        assert gone.wait(2), "the killed translator's token did not go within 2 s"
+        t0 = time.monotonic()
+        while not back.is_set():
+            code, body = stack.call("POST", "/api/translate", {"text": TEXT, "translator": "alpha"})
+            assert code in (200, 503), (code, body)
+            assert time.monotonic() - t0 < 30, "the launcher did not restart the translator"
     finally:
         bus.close()
-    # the UI's own session may see the token a moment after this test's does (under load, after a
-    # translate request sent at once): wait until the UI lists it
     t2 = time.monotonic()
     while "alpha" not in stack.call("GET", "/api/translators")[1]:
         assert time.monotonic() - t2 < 5.0, "the UI does not list the restarted translator after 5 s"
-        time.sleep(0.05)
+        time.sleep(0.05)  # the UI's own session sees the token a moment after this test's
     code, body = stack.call("POST", "/api/translate", {"text": TEXT, "translator": "alpha"})
     assert code == 200 and body["translator"] == "alpha"
-    print(f"translator reported gone {gone_after:.3f} s after SIGKILL")
+    alpha = next(s for s in stack.call("GET", "/api/health")[1]["services"] if s["name"] == "alpha")
+    assert (alpha["restarts"], alpha["last_exit"]) == (1, -9)
+    assert stack.process("translator/alpha").pid != proc.pid
 
 
 def test_session_is_in_the_recording_and_replays(tmp_path):

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import itertools
 import json
+import threading
 import time
 
 import pytest
 
 from services.ui.app import UISettings
 from shared.bus import MemoryBus
+from shared.messages import TranslateRequest
 from tests.conftest import PAPER_1
 from tests.test_ui_api import TEXT, running_ui
 
@@ -55,12 +57,33 @@ def test_an_unknown_translator_is_the_clients_mistake(client):
 
 def test_a_service_that_holds_its_token_but_does_not_answer_is_a_504(client):
     ghost = MemoryBus("v", client.hub)
-    # a stuck planner as the UI sees it: alive on the bus, and no answer to its queries
+    # a stuck translator as the UI sees it: alive on the bus, serving, and no answer in time
+    release = threading.Event()
+
+    def stuck(_key, _req):
+        release.wait(10)
+        raise AssertionError("not reached in time")
+
+    ghost.serve(ghost.keys.translate("ghost"), TranslateRequest, stuck)
+    ghost.declare_alive(ghost.keys.alive("translator", "ghost"))
+    t = time.monotonic()
+    try:
+        r = client.post("/api/translate", json={"text": TEXT, "translator": "ghost"})
+    finally:
+        release.set()
+    assert r.status_code == 504 and "did not answer within 2 s" in error_detail(r)
+    assert time.monotonic() - t < 5
+    ghost.close()
+
+
+def test_a_service_gone_before_its_token_is_a_503_at_once(client):
+    """Killed a moment ago: its token still shows, but nobody serves its key."""
+    ghost = MemoryBus("v", client.hub)
     ghost.declare_alive(ghost.keys.alive("translator", "ghost"))
     t = time.monotonic()
     r = client.post("/api/translate", json={"text": TEXT, "translator": "ghost"})
-    assert r.status_code == 504 and "did not answer within 2 s" in error_detail(r)
-    assert time.monotonic() - t < 5
+    assert r.status_code == 503 and "stopped answering" in error_detail(r)
+    assert time.monotonic() - t < 1
     ghost.close()
 
 

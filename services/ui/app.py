@@ -7,6 +7,7 @@ import json
 import logging
 import re
 import secrets
+import time
 from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Annotated
@@ -330,9 +331,14 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         # whole timeout; one that holds its token but does not answer in time is a 504.
         if not live.alive_names(service):
             raise HTTPException(503, f"no {who} is running")
+        started = time.monotonic()
         try:
             return b.request_one(key, msg, reply_cls, timeout_s)
         except NoReplier:
+            # Nobody answering before the timeout means nobody serves the key: the service died
+            # a moment before its token's loss reached us (503); only a silent one is a 504.
+            if time.monotonic() - started < timeout_s * 0.9:
+                raise HTTPException(503, f"no {who} is running (it stopped answering)") from None
             raise HTTPException(504, f"the {who} did not answer within {timeout_s:g} s") from None
         except BusError as exc:
             raise HTTPException(502, f"the {who} failed: {exc}") from None
