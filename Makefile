@@ -50,6 +50,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/translate_bench.py
 	$(PY) benchmarks/bus_bench.py
 	$(PY) benchmarks/draft_bench.py
+	$(PY) benchmarks/load_bench.py
 
 train: $(STAMP)
 	$(VENV)/bin/w2w train
