@@ -50,6 +50,8 @@ class Bus:
         self.keys = Keys(vessel)
         self._lock = threading.Lock()
         self.dropped = 0  # malformed messages seen and dropped
+        # set by `run_service` before wiring: every served query is timed against its budget
+        self.watchdog = None
 
     # -- to be provided by a transport ------------------------------------------------
     def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
@@ -96,13 +98,16 @@ class Bus:
 
         return self.subscribe_raw(key, on_sample)
 
-    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message]):
+    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message], watched: bool = True):
         """Answer queries on ``key``. The request and the reply are also published on the
-        trace keys so that a recording holds the whole exchange."""
+        trace keys so that a recording holds the whole exchange. A ``watched`` handler runs under
+        the bus's watchdog, if it has one (the status query is not: it must answer, and say
+        ``degraded``, while the worker is stuck)."""
+        watchdog = self.watchdog if watched else None
 
         def on_query(qkey: str, data: bytes, enc: str) -> tuple[bytes, str]:
             req = decode(data, enc, req_cls)  # CodecError becomes an error reply
-            reply = handler(qkey, req)
+            reply = handler(qkey, req) if watchdog is None else watchdog.watch(qkey, lambda: handler(qkey, req))
             out = encode(reply)
             try:
                 self.publish(self.keys.trace(qkey, "request"), req)
@@ -384,14 +389,22 @@ class MemoryBus(Bus):
         with self.hub.lock:
             targets = [(pat, h) for pat, h in self.hub.queryables if key_matches(key, pat) or key_matches(pat, key)]
         out = []
-        for pat, h in targets:
-            qkey = key if "*" not in key else pat
+        deadline = time.monotonic() + timeout_s
+
+        def ask(qkey: str, h) -> None:
             try:
                 rdata, renc = h(qkey, data, encoding)
                 out.append((qkey, rdata, renc, True))
             except W2WError as exc:
                 out.append(("", str(exc).encode(), "text/plain", False))
-        return out
+
+        for pat, h in targets:
+            # as over Zenoh, a reply later than the timeout is not delivered: the handler runs on
+            # a thread of its own and is given up on (left running) at the deadline
+            t = threading.Thread(target=ask, args=(key if "*" not in key else pat, h), daemon=True)
+            t.start()
+            t.join(max(deadline - time.monotonic(), 0.0))
+        return list(out)
 
     def declare_alive(self, key):
         with self.hub.lock:
