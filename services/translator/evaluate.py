@@ -1,4 +1,5 @@
-"""Scoring translations the way ``../shared/eval/README.md`` defines, plus the paper's measures.
+"""Scoring translations the way the evaluation cases' format defines (the cases in ``tests/data``),
+plus the paper's measures, and the wrong missions that came back with no command marked uncertain.
 
 A mission is correct when its commands equal an expected one field by field: coordinates within
 1.5e-4°, bearings within 0.6°, other numbers within max(0.011, 0.6 %); a depth or altitude equal
