@@ -246,14 +246,28 @@ def cmd_certs_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _asr_settings(args: argparse.Namespace):
+    """The ASR service's settings (W2W_* variables, validated), with the flags given over them."""
+    from services.asr.node import ASRSettings
+
+    given = {k: v for k, v in (("engine", getattr(args, "engine", None)), ("vosk_model", args.vosk_model),
+                               ("whisper_model", args.whisper_model)) if v}
+    if getattr(args, "no_vocabulary", False):
+        given["vocabulary"] = False
+    return ASRSettings(**given)
+
+
 def cmd_transcribe(args: argparse.Namespace) -> int:
     from services.asr.audio import read_wav
     from services.asr.endpoint import EndpointConfig
+    from services.asr.node import whisper_config
     from services.asr.recognize import transcribe
     from services.asr.select import open_engine
 
+    settings = _asr_settings(args)
     samples, rate = read_wav(args.file)
-    engine = open_engine(args.engine, Path(args.vosk_model) if args.vosk_model else None, not args.no_vocabulary)
+    engine = open_engine(settings.engine, settings.vosk_model, settings.vocabulary, settings.whisper_model,
+                         whisper_config(settings))
     finals = transcribe(engine, samples, rate, EndpointConfig(silence_s=args.silence_s))
     if not finals:
         print(f"w2w transcribe: no speech recognised in {args.file}", file=sys.stderr)
@@ -263,13 +277,15 @@ def cmd_transcribe(args: argparse.Namespace) -> int:
 
 
 def cmd_models(args: argparse.Namespace) -> int:
-    from services.asr.models import VOSK_MODEL_NAME, vosk_model_state
+    from services.asr.models import VOSK_MODEL_NAME, how_to_get_whisper, vosk_model_state, whisper_model_state
+    from services.asr.select import choose_engine
     from services.asr.vocabulary import LM_FILE
 
-    path = Path(args.vosk_model) if args.vosk_model else (Path(os.environ["W2W_VOSK_MODEL"])
-                                                          if os.environ.get("W2W_VOSK_MODEL") else None)
-    vosk = vosk_model_state(path)
-    rows = [("vosk", "installed" if vosk.ready else "missing", str(path) if vosk.ready else vosk.detail)]
+    settings = _asr_settings(args)
+    vosk = vosk_model_state(settings.vosk_model)
+    rows = [("vosk", "installed" if vosk.ready else "missing", str(settings.vosk_model) if vosk.ready else vosk.detail)]
+    whisper, _ = whisper_model_state(settings.whisper_model)
+    rows.append(("whisper", "installed" if whisper.ready else "missing", whisper.detail))
     try:
         from pocketsphinx import get_model_path
 
@@ -285,8 +301,12 @@ def cmd_models(args: argparse.Namespace) -> int:
                  str(DEFAULT_CHECKPOINT) if ckpt else "run `w2w train` (the checkpoint ships with the repository)"))
     for name, state, where in rows:
         print(f"{name:<13} {state:<10} {where}")
+    used = choose_engine(settings.engine, settings.vosk_model if vosk.ready else None, settings.whisper_model)
+    print(f"\nspeech engine used: {used} (W2W_ENGINE={settings.engine})")
     if not vosk.ready:
-        print(f"\nVosk is optional (PocketSphinx works without it); for it, {VOSK_MODEL_NAME} is expected.")
+        print(f"Vosk is optional; for it, {VOSK_MODEL_NAME} is expected (see its row).")
+    if not whisper.ready:
+        print(f"Whisper: {how_to_get_whisper()}")
     return 0
 
 
@@ -470,14 +490,17 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 
     p = sub.add_parser("transcribe", help="speech in a WAV file to text with the configured engine")
     p.add_argument("file")
-    p.add_argument("--engine", default=os.environ.get("W2W_ENGINE", "auto"), choices=["auto", "vosk", "pocketsphinx"])
-    p.add_argument("--vosk-model", default=os.environ.get("W2W_VOSK_MODEL"), help="folder of a Vosk model")
+    p.add_argument("--engine", choices=["auto", "vosk", "whisper", "pocketsphinx"], help="default W2W_ENGINE or auto")
+    p.add_argument("--vosk-model", help="folder of a Vosk model (default W2W_VOSK_MODEL)")
+    p.add_argument("--whisper-model", help="a CTranslate2 Whisper folder (default W2W_WHISPER_MODEL, else the packages)")
     p.add_argument("--no-vocabulary", action="store_true", help="the engine's general model, not the mission vocabulary")
     p.add_argument("--silence-s", type=float, default=0.8, help="silence that ends an utterance")
     p.set_defaults(func=cmd_transcribe)
 
     p = sub.add_parser("models", help="which recognition and translation models are installed, and how to get the rest")
     p.add_argument("--vosk-model", help="a Vosk model folder to check (default W2W_VOSK_MODEL)")
+    p.add_argument("--whisper-model", help="a Whisper model folder to check (default W2W_WHISPER_MODEL)")
+    p.add_argument("--engine", choices=["auto", "vosk", "whisper", "pocketsphinx"], help="default W2W_ENGINE or auto")
     p.set_defaults(func=cmd_models)
 
     p = sub.add_parser("asr-lm", help="rebuild the recogniser's mission language model from the corpus generator")

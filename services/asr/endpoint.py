@@ -32,6 +32,8 @@ class Endpointer:
         self._floor_db = None
         self.speech_frames = 0
         self.silent_frames = 0
+        self.samples_in = 0  # 16 kHz samples framed so far (the stream's clock)
+        self.speech_end = None  # sample index just after the last speech frame, None before any
 
     def reset(self) -> None:
         self.speech_frames = self.silent_frames = 0
@@ -47,7 +49,9 @@ class Endpointer:
             # the floor falls at once to a quieter frame and rises slowly (3 dB a second)
             self._floor_db = level if self._floor_db is None else min(level, self._floor_db + 0.1)
             speech = level > max(self._floor_db + self.cfg.ratio_db, self.cfg.min_level_db)
+            self.samples_in += FRAME
             if speech:
+                self.speech_end = self.samples_in
                 self.speech_frames += 1
                 self.silent_frames = 0
             else:

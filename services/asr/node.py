@@ -2,7 +2,7 @@
 
 Recognition runs on one worker thread fed by a queue, so a slow engine never holds up the bus's
 callbacks; each stream_id has its own recogniser. With no engine (no Vosk model and no
-PocketSphinx) the service still runs, says why in its status, and drops audio.
+Whisper nor PocketSphinx) the service still runs, says why in its status, and drops audio.
 """
 
 from __future__ import annotations
@@ -25,17 +25,30 @@ from .endpoint import EndpointConfig
 from .engines import Engine, EngineError
 from .models import vosk_model_state
 from .recognize import StreamRecognizer
+from .whisper import WhisperConfig
 
 log = logging.getLogger("w2w.asr")
 MAX_STREAMS = 16
 
 
 class ASRSettings(ServiceSettings):
-    engine: Literal["auto", "vosk", "pocketsphinx"] = Field(
-        default="auto", description="auto: Vosk when a model is configured, else PocketSphinx")
+    engine: Literal["auto", "vosk", "whisper", "pocketsphinx"] = Field(
+        default="auto", description="auto: Vosk when a model is configured, else Whisper when installed, "
+        "else PocketSphinx")
     vosk_model: Path | None = Field(default=None, description="folder of an unpacked Vosk model")
+    whisper_model: Path | None = Field(default=None, description="a CTranslate2 Whisper model folder "
+                                       "(default: Whisper base from the installed packages)")
+    whisper_threads: int = Field(default=2, ge=1, le=64, description="CPU threads Whisper decodes with")
+    whisper_beam_size: int = Field(default=1, ge=1, le=10, description="Whisper's beam (1: greedy, fastest)")
+    whisper_partial_interval_s: float = Field(default=1.0, ge=0.2, le=10.0,
+                                              description="new audio between two partial decodes, at least")
     vocabulary: bool = Field(default=True, description="bias recognition to the mission vocabulary")
     silence_s: float = Field(default=0.8, gt=0.1, le=5.0, description="silence that ends an utterance")
+
+
+def whisper_config(settings: ASRSettings) -> WhisperConfig:
+    return WhisperConfig(cpu_threads=settings.whisper_threads, beam_size=settings.whisper_beam_size,
+                         partial_interval_s=settings.whisper_partial_interval_s)
 
 
 def wire(bus: Bus, settings: ASRSettings, engine: Engine | None = None):
@@ -43,7 +56,8 @@ def wire(bus: Bus, settings: ASRSettings, engine: Engine | None = None):
 
     if engine is None:
         try:
-            engine = open_engine(settings.engine, settings.vosk_model, settings.vocabulary)
+            engine = open_engine(settings.engine, settings.vosk_model, settings.vocabulary,
+                                 settings.whisper_model, whisper_config(settings))
         except EngineError as exc:
             return _without_engine(bus, settings, str(exc))
     streams: dict[str, StreamRecognizer] = {}

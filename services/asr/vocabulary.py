@@ -50,3 +50,24 @@ def build_lm(path: Path = LM_FILE, known: set[str] | None = None) -> Path:
 
 def mission_words(path: Path = WORDS_FILE) -> list[str]:
     return [w for w in path.read_text(encoding="utf-8").split() if w]
+
+
+# Whisper takes no word list: it is biased by text it continues from. A mission said the way the
+# generator says them, numbers in words (Whisper then writes numbers in words too, which it was
+# measured to get right more often than digits: "forty four point six one two" against "44.61"),
+# then the command words it would otherwise spell as everyday words ("lawn mower", "loiter").
+WHISPER_EXAMPLE = ("start at thirty eight point seven nine six nine north seventy five point one five three eight "
+                   "west, dive to five meters, move north for one hundred meters, circle twice clockwise with a "
+                   "radius of ten meters, run a lawnmower to the left, spiral out, end at thirty eight point "
+                   "seven nine six eight north")
+WHISPER_HOTWORDS = ("lawnmower", "loiter", "spiral", "survey lines", "altitude", "depth", "seabed",
+                    "counterclockwise", "anticlockwise", "spacing", "extent", "radius", "heading", "knots",
+                    "recover", "descend", "surface")
+
+
+def whisper_prompt(path: Path = WORDS_FILE) -> str:
+    """The prompt the Whisper engine decodes after: the example, then the hotwords the mission
+    vocabulary holds (each of its words, so a word the generator dropped is not prompted)."""
+    known = set(mission_words(path))
+    hot = [h for h in WHISPER_HOTWORDS if all(w in known for w in h.split())]
+    return WHISPER_EXAMPLE + (". " + ", ".join(hot) + "." if hot else ".")
