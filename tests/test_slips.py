@@ -1,0 +1,59 @@
+"""Recogniser slips repaired before normalisation (services/translator/slips.py): each slip
+the recognisers were seen to make, and typed text that looks like one but is not."""
+
+from __future__ import annotations
+
+import pytest
+
+from services.translator.normalize import normalize
+from services.translator.slips import repair
+
+
+@pytest.mark.parametrize("heard, meant", [
+    # "end at" heard as "and at", at the mission's last position
+    ("start at ten point one north twenty point two west go north 50 m and at ten point two north twenty point two west",
+     "start at ten point one north twenty point two west go north 50 m end at ten point two north twenty point two west"),
+    ("circle twice and at 38.7968 N, 75.1535 W", "circle twice end at 38.7968 N, 75.1535 W"),
+    # digit homophones inside a decimal said digit by digit, and before a unit
+    ("start at thirty eight point seven nine for north", "start at thirty eight point seven nine four north"),
+    ("start at forty point won to six north", "start at forty point one two six north"),
+    ("dive to for meters", "dive to four meters"),
+    ("climb to too meters altitude", "climb to two meters altitude"),
+    ("circle with a radius of won meter", "circle with a radius of one meter"),
+    # Whisper's writing: pauses as commas inside a decimal, a second point, separators, a final stop
+    ("start at thirty six point eight, zero two one north", "start at thirty six point eight zero two one north"),
+    ("Start at 36.8.021 north, 121.9047 west.", "Start at 36.8021 north, 121.9047 west."),
+    ("then end at 44.61 north, 63.576.", "then end at 44.61 north, 63.576"),
+    ("go north 1,000 m", "go north 1000 m"),
+    # number words glued together or split apart
+    ("move east forty-five meters", "move east forty five meters"),
+    ("move east fortyfive meters", "move east forty five meters"),
+    ("move east six ty meters then fif teen meters north", "move east sixty meters then fifteen meters north"),
+])
+def test_slips_are_repaired(heard, meant):
+    assert repair(heard) == meant
+
+
+@pytest.mark.parametrize("typed", [
+    "head west for ninety meters",  # "for" before a number is the word
+    "dive to 5 m then go north 100 m",
+    "at one point five for ninety meters",  # "for" then a tens word: the word
+    "radii of 10, 20 and 30 m",  # commas between numbers outside a decimal: a list
+    "start at 38.7969 N, 75.1538 W, move south 30 m, end at 38.7968 N, 75.1535 W",
+    "start at 1.5 N, 2.5 E and at the end circle twice",  # "and at" not before a position
+    "start at 10 N 20 W, survey, and at 11 N 20 W finish",  # something else ends it: left alone
+    "ten to meters",  # a number stands before "to"
+])
+def test_typed_text_is_left_as_it_was(typed):
+    assert repair(typed) == typed
+
+
+def test_repaired_transcripts_normalise_to_the_right_values():
+    heard = ("Start at thirty six point eight, zero two one north, one twenty one point nine for seven west. "
+             "Move north east for sixty meters and at thirty six point eight zero two five north, "
+             "one twenty one point nine zero four west.")
+    as_heard = normalize(heard)
+    assert as_heard.coords[0] == (36.8, 21.0)  # the comma split the latitude, "for" the longitude
+    norm = normalize(repair(heard))
+    assert norm.coords == [(36.8021, -121.947), (36.8025, -121.904)]
+    assert norm.text == "start at <p0> move <w0> for <n0> m end at <p1>"
