@@ -145,3 +145,27 @@ def test_silence_gives_whisper_nothing_to_say(whisper_engine):
     rec = StreamRecognizer("quiet", whisper_engine)
     assert rec.push(np.zeros(3 * RATE_HZ, dtype=np.float32), final=True) == []
     rec.close()
+
+
+def test_the_service_without_a_whisper_model_says_how_to_get_one(tmp_path):
+    pytest.importorskip("faster_whisper")
+    from services.asr.node import ASRSettings, wire
+    from shared.bus import MemoryBus, MemoryHub
+
+    bus = MemoryBus("t", MemoryHub())
+    try:
+        status = wire(bus, ASRSettings(vessel="t", engine="whisper", whisper_model=tmp_path / "empty"))
+    finally:
+        bus.close()
+    assert status.state == "no_model" and "W2W_WHISPER_MODEL" in status.detail
+
+
+def test_whisper_settings_are_validated():
+    from pydantic import ValidationError
+
+    from services.asr.node import ASRSettings, whisper_config
+
+    cfg = whisper_config(ASRSettings(whisper_threads=1, whisper_beam_size=3, whisper_partial_interval_s=0.5))
+    assert (cfg.cpu_threads, cfg.beam_size, cfg.partial_interval_s) == (1, 3, 0.5)
+    with pytest.raises(ValidationError, match="whisper_partial_interval_s"):
+        ASRSettings(whisper_partial_interval_s=0.01)
