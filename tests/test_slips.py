@@ -23,7 +23,6 @@ from services.translator.slips import repair
     # Whisper's writing: pauses as commas inside a decimal, a second point, separators, a final stop
     ("start at thirty six point eight, zero two one north", "start at thirty six point eight zero two one north"),
     ("Start at 36.8.021 north, 121.9047 west.", "Start at 36.8021 north, 121.9047 west."),
-    ("then end at 44.61 north, 63.576.", "then end at 44.61 north, 63.576"),
     ("go north 1,000 m", "go north 1000 m"),
     # number words glued together or split apart
     ("move east forty-five meters", "move east forty five meters"),
@@ -43,6 +42,9 @@ def test_slips_are_repaired(heard, meant):
     "start at 1.5 N, 2.5 E and at the end circle twice",  # "and at" not before a position
     "start at 10 N 20 W, survey, and at 11 N 20 W finish",  # something else ends it: left alone
     "ten to meters",  # a number stands before "to"
+    "Start at N 60.3921, E 5.3105. Move 120 m heading 315.",  # a full stop after a number ends a sentence
+    "st -33.8480,151.2650 | hdg 270 150m",  # a pair written without a space is not 1,000
+    "1. Start 38.7969 N, 75.1538 W\n2. Move south  30 m",  # lines and spacing kept
 ])
 def test_typed_text_is_left_as_it_was(typed):
     assert repair(typed) == typed
@@ -57,3 +59,17 @@ def test_repaired_transcripts_normalise_to_the_right_values():
     norm = normalize(repair(heard))
     assert norm.coords == [(36.8021, -121.947), (36.8025, -121.904)]
     assert norm.text == "start at <p0> move <w0> for <n0> m end at <p1>"
+
+
+def test_the_repair_changes_no_reading_of_the_hand_written_sets():
+    """Wired into the normaliser it must not move typed text: on every hand-written case the
+    normalised form is the same with and without it."""
+    import json
+    from pathlib import Path
+
+    data = Path(__file__).with_name("data")
+    texts = [json.loads(ln)["text"] for f in ("independent_a.jsonl", "independent_b.jsonl", "session_cases.jsonl")
+             for ln in (data / f).read_text().splitlines() if ln.strip()]
+    assert len(texts) > 700
+    moved = [t for t in texts if normalize(repair(t)) != normalize(t)]
+    assert moved == []

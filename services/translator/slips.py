@@ -9,8 +9,9 @@ reading is the one a mission can have, and leaves anything else as it was.
   four; "to", "too": two; "won": one; "ate": eight) and right before a unit ("for meters",
   "to knots"). Outside those, "for" and "to" are the words they look like.
 - Whisper's writing: commas and full stops inside a decimal said digit by digit ("thirty six
-  point eight, zero two one north"), a second decimal point in one number ("36.8.021"),
-  thousands separators ("1,000 m"), and a full stop glued to a number at a sentence end.
+  point eight, zero two one north"), a second decimal point in one number ("36.8.021") and
+  thousands separators ("1,000 m"). A full stop after a number stays: the normaliser reads it as
+  the end of a sentence, which it is in typed text.
 - Number words written together or apart: "forty-five", "fortyfive" (forty five), "six ty",
   "fif teen" (sixty, fifteen).
 """
@@ -50,9 +51,9 @@ def _split_number_words(text: str) -> str:
 
 
 def _whisper_writing(text: str) -> str:
-    text = re.sub(r"(?<=\d),(?=\d{3}\b)", "", text)  # 1,000 -> 1000
+    # 1,000 -> 1000; not "-33.8480,151.2650" (a pair) nor "0.9,545.4" (a list of decimals)
+    text = re.sub(r"(?<![\d.,])(\d{1,3}),(\d{3})(?![\d.,])", r"\1\2", text)
     text = re.sub(r"\b(\d+\.\d+)\.(\d+)\b", r"\1\2", text)  # 36.8.021 -> 36.8021
-    text = re.sub(r"(?<=\d)\.(?=\s|$)", "", text)  # "… 63.576." at a sentence end
     return text
 
 
@@ -113,8 +114,14 @@ def _and_at_is_end_at(text: str) -> str:
     return text[:m.start()] + "end at " + text[m.end():]
 
 
+def _repair_line(line: str) -> str:
+    # split on single spaces so that joining gives back the line's own spacing
+    words = _before_units(_decimal_runs(line.split(" ")))
+    return " ".join(words)
+
+
 def repair(text: str) -> str:
-    """The text with the recogniser slips above repaired; typed text comes back as it was."""
+    """The text with the recogniser slips above repaired; typed text comes back as it was (its
+    lines too: a line break is a command break to the normaliser)."""
     text = _whisper_writing(_split_number_words(_glued_number_words(text)))
-    words = _before_units(_decimal_runs(text.split()))
-    return _and_at_is_end_at(" ".join(words))
+    return _and_at_is_end_at("\n".join(_repair_line(line) for line in text.split("\n")))
