@@ -46,8 +46,12 @@ def test_text_in_plan_out(stack):
     assert {("translator", "alpha"), ("translator", "beta"), ("planner", "default"), ("asr", "default"),
             ("recorder", "recorder"), ("ui", "ui")} <= names
     asr = next(s for s in health["services"] if s["service"] == "asr")
-    # no Vosk model here: PocketSphinx's bundled model runs, and the status says how to get Vosk's
-    assert asr["state"] == "ready" and asr["detail"].startswith("pocketsphinx") and "W2W_VOSK_MODEL" in asr["detail"]
+    # no Vosk model here: Whisper (installed from the requirements) runs, else PocketSphinx's bundled
+    # model, and the status says how to get Vosk's
+    from services.asr.models import whisper_model_state
+
+    engine = "whisper" if whisper_model_state(None)[0].ready else "pocketsphinx"
+    assert asr["state"] == "ready" and asr["detail"].startswith(engine) and "W2W_VOSK_MODEL" in asr["detail"]
 
 
 def test_choose_translator_by_name(stack):

@@ -1,8 +1,8 @@
 """ASR service wiring: audio chunks from the bus, transcripts back onto it.
 
 Recognition runs on one worker thread fed by a queue, so a slow engine never holds up the bus's
-callbacks; each stream_id has its own recogniser. With no engine (no Vosk model and no
-Whisper nor PocketSphinx) the service still runs, says why in its status, and drops audio.
+callbacks; each stream_id has its own recogniser. With no engine that can start (the one
+asked for lacks its model or package) the service still runs, says why in its status, and drops audio.
 """
 
 from __future__ import annotations
