@@ -36,9 +36,11 @@ class ScriptedDecoder:
     def __init__(self, hyps: list[str], cfg: WhisperConfig, words: list[tuple[str, float]] | None = None) -> None:
         self.cfg, self.hyps, self.words = cfg, list(hyps), words or []
         self.calls: list[tuple[int, str]] = []  # (window samples, context)
+        self.prefixes: list[list[str]] = []  # the words each decode was forced to start with
 
-    def decode(self, x: np.ndarray, context: str = "") -> str:
+    def decode(self, x: np.ndarray, context: str = "", prefix: list[str] | None = None) -> str:
         self.calls.append((len(x), context))
+        self.prefixes.append(list(prefix or []))
         return self.hyps.pop(0) if len(self.hyps) > 1 else self.hyps[0]
 
     def timed_words(self, x: np.ndarray, context: str = "") -> list[tuple[str, float]]:
@@ -68,6 +70,8 @@ def test_partials_keep_their_committed_words_and_the_final_reuses_a_decode_that_
     assert dec.calls and all(n <= 4.3 * RATE_HZ for n, _ in dec.calls)  # the silence before speech was cut
     assert len(dec.calls) == 4  # one decode per second of speech
     assert texts[-1] == "start at forty four point"  # "start at forty" committed: "fourteen" not shown
+    # each decode is forced to start with what was committed before it
+    assert dec.prefixes == [[], [], "start at".split(), "start at forty".split()]
     texts += _feed(stream, np.zeros(int(0.5 * RATE_HZ), dtype=np.float32))
     assert len(dec.calls) == 5  # once at the start of the pause: it may be the end
     assert texts[-1] == "start at forty four point six"

@@ -4,7 +4,8 @@ Whisper reads windows of audio, not frames, so a stream keeps the utterance's au
 re-decodes it as it grows (a rolling window): a partial transcript at most every
 ``partial_interval_s`` of new audio, less often when decoding is slow (never more than half the
 stream's time is spent decoding). Words that two decodes in a row agree on are committed: a
-partial never takes them back. At the end of the utterance the final text is a decode of the
+partial never takes them back, and later decodes are forced to start with them (the decoder
+reads a forced prefix in one pass, so a long window costs little more than its new words). At the end of the utterance the final text is a decode of the
 whole window; when the last decode already reached past the end of speech (it ran while the
 silence that ends the utterance was being counted) it is reused, so the final costs nothing.
 
@@ -35,6 +36,7 @@ MAX_PROMPT_TOKENS = 223  # Whisper's limit for the previous-text prompt
 MAX_DECODER_TOKENS = 448
 LEAD_S = 0.3  # audio kept before the first speech (a word's onset may be quieter than the detector's threshold)
 TAIL_S = 0.3  # audio kept after the last speech frame (the word's decay)
+MIN_UNHEARD_S = 0.1  # less new audio than this at the end does not warrant another decode
 
 
 class WhisperConfig(BaseModel):
@@ -111,13 +113,17 @@ class _Decoder:
         self.cfg = cfg
         self.prompt = prompt
 
-    def _prompt_tokens(self, context: str) -> list[int]:
+    def _prompt_tokens(self, context: str, prefix: list[str]) -> tuple[list[int], int]:
+        """The decoder's prompt and how many of its tokens are the forced prefix."""
         text = " " + " ".join(p for p in (self.prompt, context) if p).strip()
         previous = self.tok.encode(text)[-(MAX_PROMPT_TOKENS - 1):]
-        return [self.tok.sot_prev, *previous, *self.tok.sot_sequence, self.tok.no_timestamps]
+        forced = self.tok.encode(" " + " ".join(prefix)) if prefix else []
+        return [self.tok.sot_prev, *previous, *self.tok.sot_sequence, self.tok.no_timestamps, *forced], len(forced)
 
-    def decode(self, x: np.ndarray, context: str = "") -> str:
-        """``x``: 16 kHz float samples in [-1, 1]."""
+    def decode(self, x: np.ndarray, context: str = "", prefix: list[str] | None = None) -> str:
+        """``x``: 16 kHz float samples in [-1, 1]; ``prefix``: words the text must start with
+        (the committed ones): the decoder reads them in one pass instead of writing them token
+        by token, which is most of a long window's decoding time (0.84 s of 1.54 s for 21 s)."""
         import ctranslate2
 
         feats = self.model.feature_extractor(x)
@@ -126,12 +132,12 @@ class _Decoder:
         k = min(frames, feats.shape[1])
         f[0, :, :k] = feats[:, :k]
         enc = self.model.model.encode(ctranslate2.StorageView.from_array(f), to_cpu=False)
-        prompt = self._prompt_tokens(context)
-        # CTranslate2 counts the prompt in the decoding length
+        prompt, n_forced = self._prompt_tokens(context, prefix or [])
+        # CTranslate2 counts the prompt in the decoding length, and gives back the forced prefix
         res = self.model.model.generate(enc, [prompt], beam_size=self.cfg.beam_size,
                                         max_length=min(MAX_DECODER_TOKENS, len(prompt) + token_budget(len(x))),
                                         suppress_blank=True, suppress_tokens=[-1], return_no_speech_prob=True)[0]
-        if res.no_speech_prob > self.cfg.no_speech_max:
+        if res.no_speech_prob > self.cfg.no_speech_max and not prefix:
             return ""
         return self.tok.decode([t for t in res.sequences_ids[0] if t < self.tok.eot]).strip()
 
@@ -174,7 +180,7 @@ class _WhisperStream:
     def _decode(self) -> None:
         upto = self._window_end()
         t = self._clock()
-        words = cut_loop(self._dec.decode(self._buf[:upto], " ".join(self._prefix[-40:])).split())
+        words = cut_loop(self._dec.decode(self._buf[:upto], " ".join(self._prefix[-40:]), self._stable).split())
         spent_s = self._clock() - t
         # LocalAgreement: what this decode and the last both say is committed; a decode that
         # contradicts a committed word is not shown (the final, a decode of it all, may differ)
@@ -225,7 +231,9 @@ class _WhisperStream:
         return self._text()
 
     def finish(self) -> str:
-        if self._heard and self._decoded_to < self._window_end():
+        # a decode that stopped short of the window's end by less than a syllable is the final
+        # (the detector may find one more quiet frame of a word's decay after it)
+        if self._heard and self._window_end() - self._decoded_to > MIN_UNHEARD_S * RATE_HZ:
             self._decode()
         words = [*self._prefix, *self._hyp] if self._heard else []
         self._reset()
