@@ -28,7 +28,7 @@ EXTRAS = PROJECT["optional-dependencies"]
 PIN_FILES = ("requirements-runtime.txt", "requirements.txt", "requirements-torch.txt")
 # import names of the extras' distributions: the core must run with none of them importable
 EXTRA_MODULES = ("torch", "transformers", "safetensors", "sacrebleu", "vosk", "pocketsphinx", "pytest", "hypothesis",
-                 "httpx", "yaml", "docker", "playwright", "jiwer", "jsonschema")
+                 "httpx", "yaml", "docker", "playwright", "jiwer", "jsonschema", "faster_whisper")
 
 
 def declared(group: str | None = None) -> list[Requirement]:

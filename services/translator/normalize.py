@@ -22,6 +22,8 @@ from text_to_num import alpha2digit
 
 from shared.language import round_converted
 
+from .slips import repair
+
 COMPASS_DEG: dict[str, float] = {
     "north": 0, "nne": 22.5, "northeast": 45, "ene": 67.5, "east": 90, "ese": 112.5,
     "southeast": 135, "sse": 157.5, "south": 180, "ssw": 202.5, "southwest": 225,
@@ -454,7 +456,7 @@ def normalize(text: str) -> Normalized:
     coords: list[tuple[float, float]] = []
     numbers: list[float] = []
     units: list[str] = []
-    t = _prepare(text)
+    t = _prepare(repair(text))  # a speech recogniser's slips first ("and at <position>" is "end at")
     t = _take_coordinates(t, coords)
     t = _take_numbers(_list_units(t), numbers, units)
     slots: list[str] = []
