@@ -143,6 +143,36 @@ def _is(tok: str, prefix: str) -> bool:
     return tok.startswith(prefix) and tok.endswith(">")
 
 
+def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
+    """The kind of command word ``i`` heads, if any, given the segment it falls in ("Poly" for a
+    shape said before its legs). Words that can head a command but here do not are told apart."""
+    w = words[i]
+    kind = KIND_OF_HEAD.get(w)
+    if w in POLYGONS:
+        kind = "Poly"
+    if w == "survey" and not (i + 1 < len(words) and words[i + 1] in {"lines", "line", "pattern", "grid", "lanes",
+                                                                       "legs", "tracks", "passes", "mower"}):
+        kind = None  # "survey the area" heads nothing; "survey lines" is a lawnmower
+    if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
+        kind = None
+    if w in ("lines", "lanes", "passes", "tracks", "legs") and i > 0 and words[i - 1] in ("the", "those", "these"):
+        kind = None  # "after the lines, come down to 3 m": the survey already said, not a new one
+    if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
+            "depth", "altitude", "the", "to"):
+        kind = "Az"  # "change altitude to 3 m", "set depth 10"
+    if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS or (
+            words[i - 1] in ("it", "her", "vehicle", "auv") and i > 1 and words[i - 2] in (
+                "take", "bring", "get", "send", "put"))):
+        kind = "Az"  # "go down to 5 m", "come up to 2 m"
+    if w == "surface" and i > 0 and words[i - 1] in ("the", "below", "beneath", "under"):
+        kind = None  # "5 m below the surface" is a depth, not a command
+    if w in ("turn", "turns", "round", "rounds", "loops", "circles", "spirals", "passes") and cur.head in ("Cr", "Sp", "Tr"):
+        kind = None  # a count of the command already under way
+    if w == "loop" and cur.head in ("Cr", "Sp"):
+        kind = None
+    return kind
+
+
 def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     words, breaks = norm.words, norm.breaks or [""] * len(norm.words)
     segs: list[Segment] = []
@@ -176,29 +206,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             positions.append(int(w[2:-1]))
             i += 1
             continue
-        kind = KIND_OF_HEAD.get(w)
-        if w in POLYGONS:
-            kind = "Poly"
-        if w == "survey" and not (i + 1 < len(words) and words[i + 1] in {"lines", "line", "pattern", "grid", "lanes",
-                                                                           "legs", "tracks", "passes", "mower"}):
-            kind = None  # "survey the area" heads nothing; "survey lines" is a lawnmower
-        if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
-            kind = None
-        if w in ("lines", "lanes", "passes", "tracks", "legs") and i > 0 and words[i - 1] in ("the", "those", "these"):
-            kind = None  # "after the lines, come down to 3 m": the survey already said, not a new one
-        if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
-                "depth", "altitude", "the", "to"):
-            kind = "Az"  # "change altitude to 3 m", "set depth 10"
-        if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS or (
-                words[i - 1] in ("it", "her", "vehicle", "auv") and i > 1 and words[i - 2] in (
-                    "take", "bring", "get", "send", "put"))):
-            kind = "Az"  # "go down to 5 m", "come up to 2 m"
-        if w == "surface" and i > 0 and words[i - 1] in ("the", "below", "beneath", "under"):
-            kind = None  # "5 m below the surface" is a depth, not a command
-        if w in ("turn", "turns", "round", "rounds", "loops", "circles", "spirals", "passes") and cur.head in ("Cr", "Sp", "Tr"):
-            kind = None  # a count of the command already under way
-        if w == "loop" and cur.head in ("Cr", "Sp"):
-            kind = None
+        kind = _head_kind(words, i, cur)
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
