@@ -28,6 +28,7 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from shared.bus import ZenohBus
 from shared.language import W2WError
+from shared.messages import ServiceStatus
 from shared.profiles import Profile
 from services.router.node import READY_LINE
 
@@ -61,6 +62,12 @@ class RestartPolicy(BaseSettings):
     window_s: float = Field(default=300.0, gt=0, le=86_400, description="deaths older than this are forgiven")
     first_delay_s: float = Field(default=0.1, ge=0, le=60, description="delay before the first restart")
     max_delay_s: float = Field(default=10.0, ge=0, le=600, description="the delay stops doubling here")
+    # A little over the services' default 30 s query budget: a service is marked degraded once a
+    # query has run past its budget, so by the time this grace ends the query has run more than
+    # twice as long as any query should, which is a loop, not a slow answer.
+    degraded_s: float = Field(default=45.0, ge=0, le=86_400, description="how long a service may stay "
+                              "degraded (a query stuck past its budget) before it is killed and restarted; "
+                              "0 leaves degraded services running")
 
     @model_validator(mode="after")
     def _delays(self):
@@ -78,6 +85,39 @@ def restart_delay_s(policy: RestartPolicy, deaths_s: list[float], now_s: float) 
     if len(recent) > policy.max_count:
         return None
     return min(policy.max_delay_s, policy.first_delay_s * 2 ** (len(recent) - 1))
+
+
+@dataclass
+class DegradedTracker:
+    """Since when each service has said ``degraded``, from the statuses it publishes: a plain
+    record fed with (key, state, time), so the decision is testable without a bus or a clock."""
+
+    grace_s: float
+    since_s: dict[str, tuple[float, str]] = field(default_factory=dict)  # key -> (first degraded, detail)
+
+    def seen(self, key: str, state: str, detail: str, now_s: float) -> None:
+        if state == "degraded":
+            self.since_s.setdefault(key, (now_s, detail))  # the first of a run of degraded statuses counts
+        else:
+            self.since_s.pop(key, None)
+
+    def forget(self, key: str) -> None:
+        """The process behind ``key`` is gone: whatever its successor says starts afresh."""
+        self.since_s.pop(key, None)
+
+    def overdue(self, now_s: float) -> list[tuple[str, float, str]]:
+        """(key, seconds degraded, detail) of each service degraded for longer than the grace,
+        longest first; none while the grace is 0 (turned off)."""
+        if self.grace_s <= 0:
+            return []
+        late = [(k, now_s - t, d) for k, (t, d) in self.since_s.items() if now_s - t > self.grace_s]
+        return sorted(late, key=lambda x: -x[1])
+
+    def wait_s(self, now_s: float) -> float | None:
+        """Seconds until the next service would be overdue; None while none is degraded."""
+        if self.grace_s <= 0 or not self.since_s:
+            return None
+        return max(0.0, min(t for t, _ in self.since_s.values()) + self.grace_s - now_s)
 
 
 def exit_text(code: int) -> str:
@@ -183,6 +223,9 @@ class Launcher:
         self._stopping = threading.Event()
         self._lock = threading.RLock()  # between a restart and stop(): nothing is started once stopping
         self._watchers: list[threading.Thread] = []
+        self.degraded = DegradedTracker(self.policy.degraded_s)
+        self._degraded_changed = threading.Condition(self._lock)
+        self._status_sub = None  # the subscription to the children's statuses, while supervising
 
     def _spawn(self, service: str, name: str, argv: list[str], env: dict[str, str], **kw) -> subprocess.Popen:
         full_env = {**os.environ, **env, "PYTHONUNBUFFERED": "1"}
@@ -211,11 +254,43 @@ class Launcher:
 
     # -- supervision -------------------------------------------------------------------------
     def supervise(self) -> None:
-        """Watch every process from a thread of its own (blocked in ``wait``: no polling)."""
+        """Watch every process from a thread of its own (blocked in ``wait``: no polling), and
+        their statuses for one that stays degraded."""
         for key in list(self.supervised):
             t = threading.Thread(target=self._watch, args=(key,), daemon=True, name=f"supervise-{key}")
             t.start()
             self._watchers.append(t)
+        if self.bus is not None and self.policy.degraded_s > 0:
+            self._status_sub = self.bus.subscribe(self.bus.keys.status(), ServiceStatus, self._on_status)
+            t = threading.Thread(target=self._restart_degraded, daemon=True, name="supervise-degraded")
+            t.start()
+            self._watchers.append(t)
+
+    def _on_status(self, _key: str, status: ServiceStatus) -> None:
+        key = f"{status.service}/{status.name}"
+        if key not in self.supervised:  # another machine's service (shore's, seen from the vessel): not ours
+            return
+        with self._degraded_changed:
+            self.degraded.seen(key, status.state, status.detail, time.monotonic())
+            self._degraded_changed.notify_all()
+
+    def _restart_degraded(self) -> None:
+        """Kill each child that has stayed degraded past the grace; its watcher then restarts it
+        under the policy like any other death. Sleeps until the next deadline or status change."""
+        with self._degraded_changed:
+            while not self._stopping.is_set():
+                now = time.monotonic()
+                for key, degraded_s, detail in self.degraded.overdue(now):
+                    self.degraded.forget(key)
+                    proc = self.process(key)
+                    if proc.poll() is not None:
+                        continue  # died meanwhile: its watcher has it already
+                    # SIGKILL, not SIGTERM: a stuck worker may hold what a clean stop waits for
+                    # (the bus's query threads); what the services keep is safe against kill -9
+                    log.warning("%s has been degraded for %.1f s, past the %g s grace (%s): killing pid %d "
+                                "so that it is restarted", key, degraded_s, self.policy.degraded_s, detail, proc.pid)
+                    proc.kill()
+                self._degraded_changed.wait(self.degraded.wait_s(now))
 
     def process(self, key: str) -> subprocess.Popen:
         with self._lock:
@@ -245,6 +320,7 @@ class Launcher:
                     if self._stopping.is_set():
                         return
                     proc = self._spawn(sup.service, sup.name, sup.argv, sup.restart_env())
+                    self.degraded.forget(key)  # a late status of the process before must not count
                 if sup.service == "router":
                     self._wait_router(proc)
             except (OSError, LaunchError) as exc:
@@ -325,6 +401,10 @@ class Launcher:
         lease on close)."""
         with self._lock:
             self._stopping.set()  # no watcher restarts anything from here on
+            self._degraded_changed.notify_all()
+        if self._status_sub is not None:
+            self._status_sub.undeclare()
+            self._status_sub = None
         if self.bus is not None:
             self.bus.close()
             self.bus = None

@@ -10,7 +10,7 @@ import time
 import pytest
 from pydantic import ValidationError
 
-from services.launcher import RestartPolicy, Supervised, exit_text, restart_delay_s
+from services.launcher import DegradedTracker, RestartPolicy, Supervised, exit_text, restart_delay_s
 from services.recorder.node import newest_recording, recording_gap
 from shared.codec import encode
 from shared.messages import ServiceStatus
@@ -91,3 +91,36 @@ def test_a_cut_off_recording_gives_a_gap_from_its_last_message(tmp_path):
     assert recording_gap(clean, to_s=300.0) is None  # a clean stop: nothing was lost
     assert newest_recording(tmp_path) == clean
     assert newest_recording(tmp_path / "none") is None
+
+
+def test_a_service_degraded_past_the_grace_is_overdue_and_a_recovery_clears_it():
+    tracker = DegradedTracker(grace_s=2.0)
+    assert tracker.wait_s(0.0) is None  # nothing degraded: nothing to wait for
+    tracker.seen("planner/default", "degraded", "a query on plan has run 31.0 s", 10.0)
+    tracker.seen("planner/default", "degraded", "a query on plan has run 32.0 s", 11.0)  # the first one counts
+    tracker.seen("translator/default", "degraded", "stuck too", 11.5)
+    assert tracker.wait_s(11.0) == pytest.approx(1.0)
+    assert tracker.overdue(12.0) == []  # exactly the grace: not yet past it
+    assert tracker.overdue(13.0) == [("planner/default", 3.0, "a query on plan has run 31.0 s")]
+    assert [k for k, _, _ in tracker.overdue(14.0)] == ["planner/default", "translator/default"]  # longest first
+    tracker.seen("translator/default", "ready", "", 14.0)  # its query finished: it is forgiven
+    tracker.forget("planner/default")  # killed: its successor starts afresh
+    assert tracker.overdue(100.0) == [] and tracker.wait_s(100.0) is None
+
+
+def test_a_grace_of_zero_leaves_degraded_services_running():
+    tracker = DegradedTracker(grace_s=0.0)
+    tracker.seen("planner/default", "degraded", "stuck", 0.0)
+    assert tracker.overdue(1e6) == [] and tracker.wait_s(1e6) is None
+
+
+@pytest.mark.parametrize("bad", ["-1", "nan", "86401", "soon"])
+def test_a_bad_degraded_grace_is_refused(monkeypatch, bad):
+    monkeypatch.setenv("W2W_RESTART_DEGRADED_S", bad)
+    with pytest.raises(ValidationError):
+        RestartPolicy()
+
+
+def test_the_default_grace_is_a_little_over_the_default_query_budget():
+    budget_s = ServiceSettings.model_fields["query_budget_s"].default
+    assert budget_s < RestartPolicy().degraded_s <= 2 * budget_s
