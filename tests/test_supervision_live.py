@@ -101,6 +101,101 @@ def kill_and_poll(base: str, bus: ZenohBus, endpoint: str, service: str, name: s
     return served_at - killed_at, answers
 
 
+class W2WRun:
+    """``w2w run`` as a subprocess on free loopback ports, its output read line by line."""
+
+    def __init__(self, tmp_path: Path) -> None:
+        port, ui = free_port(), free_port()
+        self.endpoint, self.base = f"tcp/127.0.0.1:{port}", f"http://127.0.0.1:{ui}"
+        self.tmp = tmp_path
+        self.proc = subprocess.Popen([sys.executable, "-m", "services.cli", "run", "--endpoint", self.endpoint,
+                                      "--port", str(ui), "--recordings", str(tmp_path / "rec"),
+                                      "--state", str(tmp_path / "st")],
+                                     cwd=ROOT, env={**os.environ, "PYTHONUNBUFFERED": "1"}, stdout=subprocess.PIPE,
+                                     stderr=subprocess.STDOUT, text=True)
+        self.output: list[str] = []
+        self._lines = threading.Condition()
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            with self._lines:
+                self.output.append(line)
+                self._lines.notify_all()
+
+    def wait_line(self, start: str, timeout_s: float) -> bool:
+        """Until a line of the launcher's output starts with ``start`` (bounded)."""
+        with self._lines:
+            return self._lines.wait_for(lambda: any(ln.startswith(start) or f" {start}" in ln for ln in self.output),
+                                        timeout_s)
+
+    def stop(self) -> None:
+        self.proc.send_signal(signal.SIGINT)
+        try:
+            self.proc.wait(60)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.kill()
+
+
+def router_pid(endpoint: str) -> int:
+    """The pid of ``w2w router`` listening on this stack's endpoint (found by W2W_ROUTER_LISTEN)."""
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/environ", "rb") as f:
+                env = f.read().split(b"\0")
+            with open(f"/proc/{d}/cmdline", "rb") as f:
+                argv = f.read().split(b"\0")
+        except OSError:
+            continue
+        if f"W2W_ROUTER_LISTEN={endpoint}".encode() in env and argv[-2:] == [b"router", b""]:
+            return int(d)
+    raise AssertionError(f"no router process for {endpoint}")
+
+
+ROUTER_BACK_WITHIN_S = 10.0  # from kill -9 of the router to the page planning again
+
+
+def test_a_killed_router_is_restarted_alone_and_the_others_reconnect_on_their_own(tmp_path):
+    run = W2WRun(tmp_path)
+    try:
+        assert run.wait_line("Word2Wave is up", 120), "the launcher never said it was up:\n" + "".join(run.output[-30:])
+        assert call(run.base, "POST", "/api/plan", {"tokens": TOKENS, "author": "test"})[0] == 200
+        services = [("translator", "default"), ("planner", "default"), ("recorder", "recorder"), ("asr", "default"),
+                    ("ui", "ui")]
+        pids = {s: service_pid(run.endpoint, s) for s, _ in services}
+        killed_at = time.monotonic()
+        os.kill(router_pid(run.endpoint), signal.SIGKILL)
+        assert run.wait_line("restarted router/default", ROUTER_BACK_WITHIN_S), \
+            "the router was not restarted:\n" + "".join(run.output[-30:])
+        answers, served_at = [], None
+        while served_at is None and time.monotonic() - killed_at < ROUTER_BACK_WITHIN_S:
+            code, body = call(run.base, "POST", "/api/plan", {"tokens": TOKENS, "author": "test"})
+            answers.append(code)
+            if code == 200:
+                served_at = time.monotonic()
+            else:
+                threading.Event().wait(0.05)  # pacing only: a refusal is at once, and the cores are shared
+        assert served_at is not None, f"no plan was answered within {ROUTER_BACK_WITHIN_S:g} s: {answers}"
+        print(f"router killed: plans served again after {served_at - killed_at:.2f} s; answers {answers}")
+        # while the services redial, a plan is refused (503: nobody serves it) or times out (504), never a 500
+        assert set(answers) <= {200, 503, 504}, answers
+        # nobody else was restarted: the same processes, and no restart in their statuses
+        assert {s: service_pid(run.endpoint, s) for s, _ in services} == pids
+        code, health = call(run.base, "GET", "/api/health")
+        by = {(s["service"], s["name"]): s for s in health["services"]}
+        for key in services:
+            assert key in by and by[key]["restarts"] == 0, (key, by.get(key))
+        assert health["status"] == "ok", health
+        log = "".join(run.output)
+        assert "router/default exited with signal SIGKILL: restart 1 in 0.10 s" in log
+        assert all(f"{s}/{n} exited" not in log for s, n in services), log
+    finally:
+        run.stop()
+
+
 def test_killed_services_come_back_and_the_page_answers_throughout(tmp_path):
     port, ui = free_port(), free_port()
     endpoint, base = f"tcp/127.0.0.1:{port}", f"http://127.0.0.1:{ui}"
