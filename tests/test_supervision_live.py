@@ -29,6 +29,7 @@ pytestmark = pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "ct2-int8" / "model.bi
 ROOT = Path(__file__).resolve().parents[1]
 TOKENS = "[S: 38.7969, -75.1538] [Mv: 180, 100, 1, d, 5] [E: 38.796, -75.154]"
 BACK_WITHIN_S = 3.0
+RECORDER_BACK_WITHIN_S = 1.0
 
 
 def call(base: str, method: str, path: str, body: dict | None = None, timeout: float = 10) -> tuple[int, dict]:
@@ -76,7 +77,8 @@ class Watch:
 
 def kill_and_poll(base: str, bus: ZenohBus, endpoint: str, service: str, name: str, plan_codes=(200,)):
     """kill -9 the service; until it is back, ask /api/health and /api/plan again and again
-    (bounded). Returns how long it was away and every answer."""
+    (bounded). Returns how long until its token was back, how long until a plan was served
+    again, and every answer."""
     watch = Watch(bus, service, name)
     pid = service_pid(endpoint, service)
     killed_at = time.monotonic()
@@ -98,7 +100,7 @@ def kill_and_poll(base: str, bus: ZenohBus, endpoint: str, service: str, name: s
         ok = (200,) if what == "health" else plan_codes
         assert code in ok, f"{what} answered {code} {body} while {service} was restarting"
     # back means the page can use it again, not only that its token is there
-    return served_at - killed_at, answers
+    return watch.up_at - killed_at, served_at - killed_at, answers
 
 
 class W2WRun:
@@ -197,37 +199,26 @@ def test_a_killed_router_is_restarted_alone_and_the_others_reconnect_on_their_ow
 
 
 def test_killed_services_come_back_and_the_page_answers_throughout(tmp_path):
-    port, ui = free_port(), free_port()
-    endpoint, base = f"tcp/127.0.0.1:{port}", f"http://127.0.0.1:{ui}"
-    proc = subprocess.Popen([sys.executable, "-m", "services.cli", "run", "--endpoint", endpoint, "--port", str(ui),
-                             "--recordings", str(tmp_path / "rec"), "--state", str(tmp_path / "st")],
-                            cwd=ROOT, env={**os.environ, "PYTHONUNBUFFERED": "1"}, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    output: list[str] = []
-    up = threading.Event()
-
-    def read() -> None:
-        for line in proc.stdout:
-            output.append(line)
-            if line.startswith("Word2Wave is up"):
-                up.set()
-
-    threading.Thread(target=read, daemon=True).start()
+    run = W2WRun(tmp_path)
+    endpoint, base, output = run.endpoint, run.base, run.output
     bus = None
     try:
-        assert up.wait(120), "the launcher never said it was up:\n" + "".join(output[-30:])
+        assert run.wait_line("Word2Wave is up", 120), "the launcher never said it was up:\n" + "".join(output[-30:])
         assert call(base, "POST", "/api/plan", {"tokens": TOKENS, "author": "test"})[0] == 200
         bus = ZenohBus.open("local", [endpoint])
         # the translator: plans need no translator, so they succeed all the while
-        away_s, _ = kill_and_poll(base, bus, endpoint, "translator", "default")
+        _, away_s, _ = kill_and_poll(base, bus, endpoint, "translator", "default")
         assert away_s < BACK_WITHIN_S, f"the translator was back only after {away_s:.2f} s"
         # the planner: while it is away a plan is refused at once (503), never left hanging
-        away_s, answers = kill_and_poll(base, bus, endpoint, "planner", "default", plan_codes=(200, 503))
+        _, away_s, answers = kill_and_poll(base, bus, endpoint, "planner", "default", plan_codes=(200, 503))
         assert away_s < BACK_WITHIN_S, f"the planner was back only after {away_s:.2f} s"
         assert any(a[0] == "plan" and a[1] == 503 for a in answers), "the planner's absence was never seen"
         # the recorder; its new file begins with the gap
-        away_s, _ = kill_and_poll(base, bus, endpoint, "recorder", "recorder")
+        back_s, away_s, _ = kill_and_poll(base, bus, endpoint, "recorder", "recorder")
         assert away_s < BACK_WITHIN_S, f"the recorder was back only after {away_s:.2f} s"
+        # the issue's bound for the recorder: recording again (its token is declared only once it
+        # has subscribed and opened its new file) in under a second
+        assert back_s < RECORDER_BACK_WITHIN_S, f"the recorder was recording again only after {back_s:.2f} s"
         code, health = call(base, "GET", "/api/health")
         by = {(s["service"], s["name"]): s for s in health["services"]}
         for key in (("translator", "default"), ("planner", "default"), ("recorder", "recorder")):
@@ -238,12 +229,7 @@ def test_killed_services_come_back_and_the_page_answers_throughout(tmp_path):
     finally:
         if bus is not None:
             bus.close()
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(60)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
+        run.stop()
     files = sorted((tmp_path / "rec").glob("*.mcap"), key=lambda p: p.stat().st_mtime_ns)
     assert len(files) == 2, files
     cut, fresh = read_recording(files[0]), read_recording(files[1])
