@@ -29,6 +29,7 @@ pytestmark = pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "ct2-int8" / "model.bi
 ROOT = Path(__file__).resolve().parents[1]
 TOKENS = "[S: 38.7969, -75.1538] [Mv: 180, 100, 1, d, 5] [E: 38.796, -75.154]"
 BACK_WITHIN_S = 3.0
+RECORDER_BACK_WITHIN_S = 1.0
 
 
 def call(base: str, method: str, path: str, body: dict | None = None, timeout: float = 10) -> tuple[int, dict]:
@@ -76,7 +77,8 @@ class Watch:
 
 def kill_and_poll(base: str, bus: ZenohBus, endpoint: str, service: str, name: str, plan_codes=(200,)):
     """kill -9 the service; until it is back, ask /api/health and /api/plan again and again
-    (bounded). Returns how long it was away and every answer."""
+    (bounded). Returns how long until its token was back, how long until a plan was served
+    again, and every answer."""
     watch = Watch(bus, service, name)
     pid = service_pid(endpoint, service)
     killed_at = time.monotonic()
@@ -98,41 +100,125 @@ def kill_and_poll(base: str, bus: ZenohBus, endpoint: str, service: str, name: s
         ok = (200,) if what == "health" else plan_codes
         assert code in ok, f"{what} answered {code} {body} while {service} was restarting"
     # back means the page can use it again, not only that its token is there
-    return served_at - killed_at, answers
+    return watch.up_at - killed_at, served_at - killed_at, answers
+
+
+class W2WRun:
+    """``w2w run`` as a subprocess on free loopback ports, its output read line by line."""
+
+    def __init__(self, tmp_path: Path) -> None:
+        port, ui = free_port(), free_port()
+        self.endpoint, self.base = f"tcp/127.0.0.1:{port}", f"http://127.0.0.1:{ui}"
+        self.tmp = tmp_path
+        self.proc = subprocess.Popen([sys.executable, "-m", "services.cli", "run", "--endpoint", self.endpoint,
+                                      "--port", str(ui), "--recordings", str(tmp_path / "rec"),
+                                      "--state", str(tmp_path / "st")],
+                                     cwd=ROOT, env={**os.environ, "PYTHONUNBUFFERED": "1"}, stdout=subprocess.PIPE,
+                                     stderr=subprocess.STDOUT, text=True)
+        self.output: list[str] = []
+        self._lines = threading.Condition()
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            with self._lines:
+                self.output.append(line)
+                self._lines.notify_all()
+
+    def wait_line(self, start: str, timeout_s: float) -> bool:
+        """Until a line of the launcher's output starts with ``start`` (bounded)."""
+        with self._lines:
+            return self._lines.wait_for(lambda: any(ln.startswith(start) or f" {start}" in ln for ln in self.output),
+                                        timeout_s)
+
+    def stop(self) -> None:
+        self.proc.send_signal(signal.SIGINT)
+        try:
+            self.proc.wait(60)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.kill()
+
+
+def router_pid(endpoint: str) -> int:
+    """The pid of ``w2w router`` listening on this stack's endpoint (found by W2W_ROUTER_LISTEN)."""
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/environ", "rb") as f:
+                env = f.read().split(b"\0")
+            with open(f"/proc/{d}/cmdline", "rb") as f:
+                argv = f.read().split(b"\0")
+        except OSError:
+            continue
+        if f"W2W_ROUTER_LISTEN={endpoint}".encode() in env and argv[-2:] == [b"router", b""]:
+            return int(d)
+    raise AssertionError(f"no router process for {endpoint}")
+
+
+ROUTER_BACK_WITHIN_S = 10.0  # from kill -9 of the router to the page planning again
+
+
+def test_a_killed_router_is_restarted_alone_and_the_others_reconnect_on_their_own(tmp_path):
+    run = W2WRun(tmp_path)
+    try:
+        assert run.wait_line("Word2Wave is up", 120), "the launcher never said it was up:\n" + "".join(run.output[-30:])
+        assert call(run.base, "POST", "/api/plan", {"tokens": TOKENS, "author": "test"})[0] == 200
+        services = [("translator", "default"), ("planner", "default"), ("recorder", "recorder"), ("asr", "default"),
+                    ("ui", "ui")]
+        pids = {s: service_pid(run.endpoint, s) for s, _ in services}
+        killed_at = time.monotonic()
+        os.kill(router_pid(run.endpoint), signal.SIGKILL)
+        assert run.wait_line("restarted router/default", ROUTER_BACK_WITHIN_S), \
+            "the router was not restarted:\n" + "".join(run.output[-30:])
+        answers, served_at = [], None
+        while served_at is None and time.monotonic() - killed_at < ROUTER_BACK_WITHIN_S:
+            code, body = call(run.base, "POST", "/api/plan", {"tokens": TOKENS, "author": "test"})
+            answers.append(code)
+            if code == 200:
+                served_at = time.monotonic()
+            else:
+                threading.Event().wait(0.05)  # pacing only: a refusal is at once, and the cores are shared
+        assert served_at is not None, f"no plan was answered within {ROUTER_BACK_WITHIN_S:g} s: {answers}"
+        print(f"router killed: plans served again after {served_at - killed_at:.2f} s; answers {answers}")
+        # while the services redial, a plan is refused (503: nobody serves it) or times out (504), never a 500
+        assert set(answers) <= {200, 503, 504}, answers
+        # nobody else was restarted: the same processes, and no restart in their statuses
+        assert {s: service_pid(run.endpoint, s) for s, _ in services} == pids
+        code, health = call(run.base, "GET", "/api/health")
+        by = {(s["service"], s["name"]): s for s in health["services"]}
+        for key in services:
+            assert key in by and by[key]["restarts"] == 0, (key, by.get(key))
+        assert health["status"] == "ok", health
+        log = "".join(run.output)
+        assert "router/default exited with signal SIGKILL: restart 1 in 0.10 s" in log
+        assert all(f"{s}/{n} exited" not in log for s, n in services), log
+    finally:
+        run.stop()
 
 
 def test_killed_services_come_back_and_the_page_answers_throughout(tmp_path):
-    port, ui = free_port(), free_port()
-    endpoint, base = f"tcp/127.0.0.1:{port}", f"http://127.0.0.1:{ui}"
-    proc = subprocess.Popen([sys.executable, "-m", "services.cli", "run", "--endpoint", endpoint, "--port", str(ui),
-                             "--recordings", str(tmp_path / "rec"), "--state", str(tmp_path / "st")],
-                            cwd=ROOT, env={**os.environ, "PYTHONUNBUFFERED": "1"}, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    output: list[str] = []
-    up = threading.Event()
-
-    def read() -> None:
-        for line in proc.stdout:
-            output.append(line)
-            if line.startswith("Word2Wave is up"):
-                up.set()
-
-    threading.Thread(target=read, daemon=True).start()
+    run = W2WRun(tmp_path)
+    endpoint, base, output = run.endpoint, run.base, run.output
     bus = None
     try:
-        assert up.wait(120), "the launcher never said it was up:\n" + "".join(output[-30:])
+        assert run.wait_line("Word2Wave is up", 120), "the launcher never said it was up:\n" + "".join(output[-30:])
         assert call(base, "POST", "/api/plan", {"tokens": TOKENS, "author": "test"})[0] == 200
         bus = ZenohBus.open("local", [endpoint])
         # the translator: plans need no translator, so they succeed all the while
-        away_s, _ = kill_and_poll(base, bus, endpoint, "translator", "default")
+        _, away_s, _ = kill_and_poll(base, bus, endpoint, "translator", "default")
         assert away_s < BACK_WITHIN_S, f"the translator was back only after {away_s:.2f} s"
         # the planner: while it is away a plan is refused at once (503), never left hanging
-        away_s, answers = kill_and_poll(base, bus, endpoint, "planner", "default", plan_codes=(200, 503))
+        _, away_s, answers = kill_and_poll(base, bus, endpoint, "planner", "default", plan_codes=(200, 503))
         assert away_s < BACK_WITHIN_S, f"the planner was back only after {away_s:.2f} s"
         assert any(a[0] == "plan" and a[1] == 503 for a in answers), "the planner's absence was never seen"
         # the recorder; its new file begins with the gap
-        away_s, _ = kill_and_poll(base, bus, endpoint, "recorder", "recorder")
+        back_s, away_s, _ = kill_and_poll(base, bus, endpoint, "recorder", "recorder")
         assert away_s < BACK_WITHIN_S, f"the recorder was back only after {away_s:.2f} s"
+        # the issue's bound for the recorder: recording again (its token is declared only once it
+        # has subscribed and opened its new file) in under a second
+        assert back_s < RECORDER_BACK_WITHIN_S, f"the recorder was recording again only after {back_s:.2f} s"
         code, health = call(base, "GET", "/api/health")
         by = {(s["service"], s["name"]): s for s in health["services"]}
         for key in (("translator", "default"), ("planner", "default"), ("recorder", "recorder")):
@@ -143,12 +229,7 @@ def test_killed_services_come_back_and_the_page_answers_throughout(tmp_path):
     finally:
         if bus is not None:
             bus.close()
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(60)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
+        run.stop()
     files = sorted((tmp_path / "rec").glob("*.mcap"), key=lambda p: p.stat().st_mtime_ns)
     assert len(files) == 2, files
     cut, fresh = read_recording(files[0]), read_recording(files[1])
