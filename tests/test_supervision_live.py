@@ -42,8 +42,8 @@ def call(base: str, method: str, path: str, body: dict | None = None, timeout: f
         return e.code, json.loads(e.read() or b"{}")
 
 
-def service_pid(endpoint: str, service: str) -> int:
-    """The pid of ``w2w <service>`` started for this stack (found by its W2W_CONNECT)."""
+def _pid_of(env_entry: str, program: str) -> int:
+    """The pid of ``w2w <program>`` whose environment holds ``env_entry`` (this stack's own)."""
     for d in os.listdir("/proc"):
         if not d.isdigit():
             continue
@@ -54,9 +54,14 @@ def service_pid(endpoint: str, service: str) -> int:
                 argv = f.read().split(b"\0")
         except OSError:
             continue
-        if f"W2W_CONNECT={endpoint}".encode() in env and argv[-2:] == [service.encode(), b""]:
+        if env_entry.encode() in env and argv[-2:] == [program.encode(), b""]:
             return int(d)
-    raise AssertionError(f"no {service} process for {endpoint}")
+    raise AssertionError(f"no {program} process with {env_entry}")
+
+
+def service_pid(endpoint: str, service: str) -> int:
+    """The pid of ``w2w <service>`` started for this stack (found by its W2W_CONNECT)."""
+    return _pid_of(f"W2W_CONNECT={endpoint}", service)
 
 
 class Watch:
@@ -142,19 +147,7 @@ class W2WRun:
 
 def router_pid(endpoint: str) -> int:
     """The pid of ``w2w router`` listening on this stack's endpoint (found by W2W_ROUTER_LISTEN)."""
-    for d in os.listdir("/proc"):
-        if not d.isdigit():
-            continue
-        try:
-            with open(f"/proc/{d}/environ", "rb") as f:
-                env = f.read().split(b"\0")
-            with open(f"/proc/{d}/cmdline", "rb") as f:
-                argv = f.read().split(b"\0")
-        except OSError:
-            continue
-        if f"W2W_ROUTER_LISTEN={endpoint}".encode() in env and argv[-2:] == [b"router", b""]:
-            return int(d)
-    raise AssertionError(f"no router process for {endpoint}")
+    return _pid_of(f"W2W_ROUTER_LISTEN={endpoint}", "router")
 
 
 ROUTER_BACK_WITHIN_S = 10.0  # from kill -9 of the router to the page planning again
