@@ -155,8 +155,9 @@ def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
         kind = None  # "survey the area" heads nothing; "survey lines" is a lawnmower
     if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
         kind = None
-    if w in ("lines", "lanes", "passes", "tracks", "legs") and i > 0 and words[i - 1] in ("the", "those", "these"):
-        kind = None  # "after the lines, come down to 3 m": the survey already said, not a new one
+    if w in ("lines", "lanes", "passes", "tracks", "legs", "transect", "transects", "grid", "survey") and i > 0 \
+            and words[i - 1] in ("the", "those", "these", "this", "that", "our"):
+        kind = None  # "after the lines", "at the end of the transect": the survey already said, not a new one
     if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
             "depth", "altitude", "the", "to"):
         kind = "Az"  # "change altitude to 3 m", "set depth 10"
@@ -210,7 +211,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
-            if cur.head is None and not cur.verb:
+            if cur.repeat and not cur.values:
+                cur.head, cur.head_word = kind, w  # "repeat that circle": the repeat names what it repeats
+            elif cur.head is None and not cur.verb:
                 cur.head, cur.head_word = kind, w
             elif cur.head is None and cur.verb and not (cur.compass or cur.values):
                 cur.head = kind  # "go and circle"
