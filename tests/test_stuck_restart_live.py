@@ -84,8 +84,13 @@ def test_a_planner_stuck_past_the_grace_is_killed_restarted_and_plans_again(tmp_
             assert len(why) == 1 and why[0].startswith("planner/default has been degraded for ")
             assert f"past the {DEGRADED_GRACE_S:g} s grace (a query on " in why[0]
             assert "planner/default exited with signal SIGKILL: restart 1 in 0.10 s" in caplog.text
-            # the page plans again, from the restarted planner
+            # the page plans again, from the restarted planner, once the UI has seen it come back (its
+            # liveliness token can reach the UI a moment after the planner's own ready status)
+            deadline = time.monotonic() + 10
             code, body = running.call("POST", "/api/plan", {"tokens": TOKENS, "author": "test"})
+            while code == 503 and time.monotonic() < deadline:
+                threading.Event().wait(0.05)  # pacing only: a 503 is answered at once
+                code, body = running.call("POST", "/api/plan", {"tokens": TOKENS, "author": "test"})
             assert code == 200, body
             code, health = running.call("GET", "/api/health")
             planner = next(s for s in health["services"] if s["service"] == "planner")
