@@ -74,6 +74,13 @@ def read(text: str) -> str:
     # letter markers are not compass points
     ("a. start 38.7969N 75.1538W\nb. go E 300 m\ne. go S 120 m\nf. finish 38.7968N 75.1535W",
      "[Mv: 90, 300, 1, n, n] [Mv: 180, 120, 1, n, n]"),
+    # "do the same there" repeats the pattern flown at the last place, not the leg that led on
+    (f"{START} Go east 350 m and circle twice counter-clockwise with a 25 m radius, then go south-east 400 m "
+     f"and do the same there. {END}",
+     "[Mv: 90, 350, 1, n, n] [Cr: 2, 25, ccw, n, n] [Mv: 135, 400, 1, n, n] [Cr: 2, 25, ccw, n, n]"),
+    # "close the loop" heads no circle
+    (f"{START} Go north 200 m, then east 100 m, and close the loop by heading south 200 m. {END}",
+     "[Mv: 0, 200, 1, n, n] [Mv: 90, 100, 1, n, n] [Mv: 180, 200, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

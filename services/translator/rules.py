@@ -46,6 +46,7 @@ MOVE_VERBS = {"move", "moves", "moving", "go", "goes", "going", "head", "heads",
               "drift", "glide", "creep", "mv", "reposition", "relocate", "displace"}
 STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subsequently", "followed", "later",
                  "thereafter", "lastly"}
+LIGHT_VERBS = {"do", "does", "make", "run", "fly", "perform", "complete", "repeat", "again", "same"}
 REPEAT_WORDS = {"repeat", "repeats", "repeated", "repeating", "again", "redo", "another", "same"}
 # after a compass word, a word that makes it a place: "north-west of the dock", "the west coast"
 PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner",
@@ -155,9 +156,10 @@ def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
         kind = None  # "survey the area" heads nothing; "survey lines" is a lawnmower
     if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
         kind = None
-    if w in ("lines", "lanes", "passes", "tracks", "legs", "transect", "transects", "grid", "survey") and i > 0 \
-            and words[i - 1] in ("the", "those", "these", "this", "that", "our"):
-        kind = None  # "after the lines", "at the end of the transect": the survey already said, not a new one
+    if w in ("lines", "lanes", "passes", "tracks", "legs", "transect", "transects", "grid", "survey", "loop", "box",
+             "circuit") and i > 0 and words[i - 1] in ("the", "those", "these", "this", "that", "our") and not (
+            cur.repeat or (i > 1 and words[i - 2] in LIGHT_VERBS)):
+        kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
     if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
             "depth", "altitude", "the", "to"):
         kind = "Az"  # "change altitude to 3 m", "set depth 10"
@@ -572,8 +574,12 @@ def _read(norm: Normalized) -> Reading:
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
         if seg.repeat and prev is not None:
-            # "do the same spiral again": the last command of that kind; else the one before
-            prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev) if seg.head else prev
+            # "do the same spiral again": the last command of that kind; "go to the second reef and do
+            # the same there": the pattern flown at the last place, not the leg that led here
+            if seg.head:
+                prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev)
+            elif prev.kind == "Mv" and set(seg.words) & {"there", "here"}:
+                prev = next((c for c in reversed(cmds) if c.kind != "Mv"), prev)
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
                        direction=seg.dirs[-1] if seg.dirs else prev.direction,
                        doubts=["a repeat of an earlier command"])
