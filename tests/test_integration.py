@@ -92,7 +92,9 @@ def test_killed_translator_is_reported_gone_and_comes_back(stack):
     try:
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
-        assert gone.wait(2), "the killed translator's token did not go within 2 s"
+        # the router drops a killed session's token at once when it sees the connection close, or at
+        # the latest when its lease (3 s) runs out: on a loaded machine the second can happen
+        assert gone.wait(10), "the killed translator's token did not go within 10 s"
         t0 = time.monotonic()
         while not back.is_set():
             code, body = stack.call("POST", "/api/translate", {"text": TEXT, "translator": "alpha"})
