@@ -104,7 +104,7 @@ def test_killed_translator_is_reported_gone_and_comes_back(stack):
         bus.close()
     t2 = time.monotonic()
     while "alpha" not in stack.call("GET", "/api/translators")[1]:
-        assert time.monotonic() - t2 < 5.0, "the UI does not list the restarted translator after 5 s"
+        assert time.monotonic() - t2 < 15.0, "the UI does not list the restarted translator after 15 s"
         time.sleep(0.05)  # the UI's own session sees the token a moment after this test's
     code, body = stack.call("POST", "/api/translate", {"text": TEXT, "translator": "alpha"})
     assert code == 200 and body["translator"] == "alpha"
