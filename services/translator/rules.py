@@ -236,9 +236,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             w = ""  # "without any transit": no leg
         if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
                                     and cur.head is not None):
-            if cur.head is not None or cur.compass or any(v for v in cur.values):
-                if cur.head is not None or cur.compass or _core_move(cur, norm):
-                    close(False)
+            if cur.head is not None or cur.compass or _core_move(cur, norm):
+                close(False)
             cur.verb = True
             cur.words.append(w)
             i += 1
@@ -556,8 +555,6 @@ def read(norm: Normalized) -> Reading:
 
 
 def _read(norm: Normalized) -> Reading:
-    norm = Normalized(words=norm.words, numbers=norm.numbers, coords=norm.coords, slots=norm.slots,
-                      units=list(norm.units), breaks=norm.breaks)
     segs, positions = _segments(norm)
     if not positions:
         raise TranslationError("no start position")
