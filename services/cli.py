@@ -176,36 +176,15 @@ def cmd_corpus(args: argparse.Namespace) -> int:
     return 0
 
 
-SERVICES = {
-    # name: (module with main(settings), settings class path)
-    "router": ("services.router.node", "RouterSettings"),
-    "translator": ("services.translator.node", "TranslatorSettings"),
-    "planner": ("services.planner.node", "PlannerSettings"),
-    "asr": ("services.asr.node", "ASRSettings"),
-    "recorder": ("services.recorder.node", "RecorderSettings"),
-    "ui": ("services.ui.app", "UISettings"),
-}
-
-
-def _service_module(service: str):
-    import importlib
-
-    module, settings_name = SERVICES[service]
-    mod = importlib.import_module(module)
-    return mod, getattr(mod, settings_name)
-
-
 def cmd_service(args: argparse.Namespace) -> int:
-    import importlib
-
     from services.settings_cli import build
+    from shared.manifest import BY_NAME, load_object
     from shared.service import setup_logging
 
-    _, settings_cls = _service_module(args.command)
-    settings = build(settings_cls, args)
+    svc = BY_NAME[args.command]
+    settings = build(load_object(svc.settings), args)
     setup_logging()
-    node = importlib.import_module(SERVICES[args.command][0].replace(".app", ".node"))
-    return node.main(settings)
+    return load_object(svc.main)(settings)
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
@@ -444,6 +423,13 @@ def cmd_profile(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_compose(args: argparse.Namespace) -> int:
+    from shared.compose import render
+
+    _write(render(), args.output)
+    return 0
+
+
 def cmd_upload(args: argparse.Namespace) -> int:
     from services.planner.geofence import load_geofence
     from services.planner.mission_items import home_item, mission_items
@@ -540,12 +526,13 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_corpus)
 
     from services.settings_cli import add_flags
+    from shared.manifest import SERVICES, load_object
 
     chosen = (argv if argv is not None else sys.argv[1:])[:1]
-    for service in SERVICES:
-        p = sub.add_parser(service, help=f"run the {service} service")
-        if chosen == [service]:  # importing every service to list its flags would slow every command
-            add_flags(p, _service_module(service)[1])
+    for svc in SERVICES:
+        p = sub.add_parser(svc.name, help=f"run the {svc.name} service")
+        if chosen == [svc.name]:  # importing every service to list its flags would slow every command
+            add_flags(p, load_object(svc.settings))
         p.set_defaults(func=cmd_service)
 
     p = sub.add_parser("replay", help="republish a recording onto the bus")
@@ -623,6 +610,10 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--vessel", default="local", help="the vessel whose keys the access control list covers")
     p.add_argument("--certs-at", help="the certificate folder's path inside the router's container")
     p.set_defaults(func=cmd_profile)
+
+    p = sub.add_parser("compose", help="write docker-compose.yml from the service manifest (shared/manifest.py)")
+    p.add_argument("-o", "--output", help="write to this file instead of standard output")
+    p.set_defaults(func=cmd_compose)
 
     p = sub.add_parser("run", help="start the whole system on this machine (router, services, UI)")
     p.add_argument("--profile", help="deployment profile: local (default), vessel, shore or a .toml (env W2W_PROFILE)")

@@ -28,22 +28,16 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from shared.bus import ZenohBus
 from shared.language import W2WError
+from shared.manifest import BY_NAME, SERVICES
 from shared.messages import ServiceStatus
 from shared.profiles import Profile
 from services.router.node import READY_LINE
 
 log = logging.getLogger("w2w.launcher")
 
-# The command of each service, exactly as compose runs it (entrypoint `w2w`).
-SERVICE_COMMANDS: dict[str, list[str]] = {
-    "router": ["router"],
-    "translator": ["translator"],
-    "planner": ["planner"],
-    "asr": ["asr"],
-    "recorder": ["recorder"],
-    "ui": ["ui"],
-}
-START_ORDER = ["router", "recorder", "translator", "planner", "asr", "ui"]
+# The command of each service, exactly as compose runs it (entrypoint `w2w`), in start order.
+SERVICE_COMMANDS: dict[str, list[str]] = {s.name: s.command for s in SERVICES}
+START_ORDER = [s.name for s in SERVICES]
 
 
 class LaunchError(W2WError):
@@ -197,14 +191,14 @@ class Stack:
             # absolute: the services run in the repository root, the user gave it from where they are
             env.update(W2W_STATE_DIR=str(self.state.resolve()), W2W_NAME=name or "default")
         else:
-            env["W2W_NAME"] = name or "default"
+            env["W2W_NAME"] = name or BY_NAME[service].instance
         return env
 
     def processes(self) -> list[tuple[str, str, list[str], dict[str, str]]]:
         """(service, instance name, argv, env) in start order."""
         out = []
         for service in self.services:
-            names = self.translators if service == "translator" else [service if service in ("ui", "recorder") else "default"]
+            names = self.translators if service == "translator" else [BY_NAME[service].instance]
             for name in names:
                 argv = [sys.executable, "-m", "services.cli", *SERVICE_COMMANDS[service]]
                 out.append((service, name, argv, self.env_for(service, name)))

@@ -1,9 +1,9 @@
 """The default-deny access control list a secured router enforces (Zenoh ``access_control``).
 
 Each identity (a certificate's common name *and* a user name, see `shared.certs`) may do
-exactly what its service does and nothing more; the table below is derived from the services'
-use of `shared.keys`, and a test runs every service against it. A router applies it to the
-links of its own clients. Router-to-router links (vessel to shore) are between two routers of
+exactly what its service does and nothing more; the table below is derived from the keys each
+service declares in `shared.manifest`, and a test runs every service against it. A router
+applies it to the links of its own clients. Router-to-router links (vessel to shore) are between two routers of
 the same deployment, each enforcing the list for its own side, so they carry the vessel's keys.
 
 Zenoh checks a declared key expression for *inclusion* in the allowed ones: a subscriber on
@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from shared.keys import ROOT, Keys
+from shared.manifest import LAUNCHER, ROUTER, SERVICES, Service
 
 MESSAGES = ("put", "delete", "declare_subscriber", "query", "declare_queryable", "reply",
             "liveliness_token", "declare_liveliness_subscriber", "liveliness_query")
@@ -48,36 +49,31 @@ def _serves(k: Keys, *query_keys: str) -> list[Grant]:
             Grant(("put",), "ingress", traces)]
 
 
+def service_grants(k: Keys, svc: Service) -> list[Grant]:
+    """What a service of the manifest may do: exactly the keys it declares there."""
+    out = _announce(k, svc.name) if svc.announces else []
+    if svc.serves(k):
+        out += _serves(k, *svc.serves(k))
+    if svc.publishes(k):
+        out.append(Grant(("put",), "ingress", svc.publishes(k)))
+    if svc.subscribes(k):
+        out += [Grant(("declare_subscriber",), "ingress", svc.subscribes(k)),
+                Grant(("put", "delete"), "egress", svc.subscribes(k))]
+    if svc.asks(k):
+        out += [Grant(("query",), "ingress", svc.asks(k)), Grant(("reply",), "egress", svc.asks(k))]
+    if svc.watches_alive:
+        out += [Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (f"{k.base}/alive/**",)),
+                Grant(("liveliness_token",), "egress", (f"{k.base}/alive/**",))]
+    return out
+
+
 def grants(vessel: str) -> dict[str, list[Grant]]:
+    """Every client identity's grants: each service of the manifest, and the launcher (`w2w run`
+    waits for each service's liveliness token before it says the system is up)."""
     k = Keys(vessel)
-    observe = (k.status(), k.draft, k.transcript(), k.upload_status, k.vehicle_position)
-    return {
-        "translator": _announce(k, "translator") + _serves(k, k.translate("*")),
-        "planner": _announce(k, "planner") + _serves(k, *k.planner_queries) + [
-            Grant(("put",), "ingress", (k.draft, k.draft_map, k.upload_status, k.vehicle_position)),
-        ],
-        "asr": _announce(k, "asr") + [
-            Grant(("declare_subscriber",), "ingress", (k.audio(),)),
-            Grant(("put",), "egress", (k.audio(),)),
-            Grant(("put",), "ingress", (k.transcript(),)),
-        ],
-        "ui": _announce(k, "ui") + [
-            Grant(("query",), "ingress", (k.translate("*"), *k.planner_queries, f"{k.base}/status/**")),
-            Grant(("reply",), "egress", (k.translate("*"), *k.planner_queries, f"{k.base}/status/**")),
-            Grant(("declare_subscriber",), "ingress", (f"{k.base}/status/**", *observe[1:])),
-            Grant(("put",), "egress", observe),
-            Grant(("put",), "ingress", (k.audio(),)),
-            Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (f"{k.base}/alive/**",)),
-            Grant(("liveliness_token",), "egress", (f"{k.base}/alive/**",)),
-        ],
-        # `w2w run` waits for each service's liveliness token before it says the system is up
-        "launcher": [Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (f"{k.base}/alive/**",)),
-                     Grant(("liveliness_token",), "egress", (f"{k.base}/alive/**",))],
-        "recorder": _announce(k, "recorder") + [
-            Grant(("declare_subscriber",), "ingress", (f"{ROOT}/**",)),
-            Grant(("put", "delete"), "egress", (f"{ROOT}/**",)),
-        ],
-    }
+    table = {s.identity: service_grants(k, s) for s in SERVICES if s is not ROUTER}
+    table[LAUNCHER] = service_grants(k, Service(LAUNCHER, "", "", (), announces=False, watches_alive=True))
+    return table
 
 
 # identities with access rules (the same for every vessel)

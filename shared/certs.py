@@ -20,8 +20,11 @@ import secrets
 from dataclasses import dataclass
 from pathlib import Path
 
-IDENTITIES = ("router", "shore-router", "planner", "ui", "asr", "recorder", "translator", "launcher")
+from shared.manifest import LAUNCHER, ROUTER, SERVICES
+
 ROUTERS = ("router", "shore-router")
+# the routers, every service of the manifest, and the launcher
+IDENTITIES = (*ROUTERS, *(s.identity for s in SERVICES if s is not ROUTER), LAUNCHER)
 VALID_DAYS = 825  # the longest lifetime clients commonly accept for a leaf certificate
 
 

@@ -49,6 +49,20 @@ class Keys:
         return f"{self.base}/vehicle/position"
 
     @property
+    def vehicle_state(self) -> str:
+        """The vehicle service's `VehicleState`, 2–5 times a second."""
+        return f"{self.base}/vehicle/state"
+
+    @property
+    def mission_progress(self) -> str:
+        return f"{self.base}/vehicle/progress"
+
+    @property
+    def vehicle_event(self) -> str:
+        """Each start, pause and abort as it was answered, with its author (so the recording has it)."""
+        return f"{self.base}/vehicle/event"
+
+    @property
     def recording_gap(self) -> str:
         """The first record of a file begun after a recorder that did not stop cleanly."""
         return f"{self.base}/recorder/gap"
@@ -71,6 +85,16 @@ class Keys:
     @property
     def upload(self) -> str:
         return f"{self.base}/vehicle/upload/request"
+
+    @property
+    def vehicle_load(self) -> str:
+        """The planner asks the vehicle service to load an approved mission onto the vehicle."""
+        return f"{self.base}/vehicle/mission/load"
+
+    @property
+    def vehicle_command(self) -> str:
+        """Start, pause or abort, a supervisor's, answered by the vehicle service."""
+        return f"{self.base}/vehicle/command"
 
     @property
     def draft_query(self) -> str:

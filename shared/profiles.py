@@ -1,6 +1,8 @@
 """Deployment profiles: which services run on this machine and how its router links up.
 
 A profile is a TOML file in ``deploy/profiles/`` (``local``, ``vessel``, ``shore``) or any path.
+Which services a shipped profile runs is said by the services themselves (`shared.manifest`);
+a profile of another name lists them in ``run``.
 Selecting one is ``w2w run --profile NAME`` or ``W2W_PROFILE=NAME``; endpoints that differ per
 site come from the environment, not from editing the file:
 
@@ -18,12 +20,13 @@ from pathlib import Path
 
 from shared.certs import ROUTERS, CertError, Identity, peer_routers
 from shared.language import W2WError
+from shared.manifest import RUNNABLE, runs_in
 from shared.settings import LEASE_MS, check_endpoint, plain_endpoints
 
 ROOT = Path(__file__).resolve().parents[1]
 PROFILES = ROOT / "deploy" / "profiles"
 DEFAULT_CERTS = ROOT / "deploy" / "certs"
-SERVICES = ("recorder", "translator", "planner", "asr", "ui")
+SERVICES = RUNNABLE
 _TOP = {"description", "run", "secure", "router", "services"}
 _ROUTER = {"identity", "listen", "connect", "lease_ms"}
 
@@ -111,7 +114,7 @@ def load(name: str | Path, env: dict[str, str] | None = None) -> Profile:
         if extra:
             raise ProfileError(f"{path}: unknown {'key' if len(extra) == 1 else 'keys'} "
                                f"{', '.join(sorted(extra))}{f' in [{section}]' if section else ''}")
-    run = data.get("run")
+    run = data.get("run", list(runs_in(path.stem)) or None)
     names = run if isinstance(run, list) else None
     if not names or any(s not in SERVICES for s in names):
         raise ProfileError(f"{path}: run must list some of {', '.join(SERVICES)}")

@@ -20,6 +20,15 @@ def compose():
     return yaml.safe_load((ROOT / "docker-compose.yml").read_text())
 
 
+def test_the_committed_compose_file_is_the_generated_one():
+    """docker-compose.yml is written from the manifest (`w2w compose`): editing one without the
+    other is caught here."""
+    from shared.compose import render
+
+    assert (ROOT / "docker-compose.yml").read_text() == render(), \
+        "docker-compose.yml differs from the manifest: run `w2w compose -o docker-compose.yml`"
+
+
 def test_services_and_commands_match_the_launcher(compose):
     services = compose["services"]
     assert set(services) == set(SERVICE_COMMANDS)
@@ -51,13 +60,14 @@ def test_volumes_and_ports(compose):
 def test_one_variable_selects_the_profile(compose):
     """COMPOSE_PROFILES picks the services, their shared settings and the router's configuration,
     and each compose profile starts what the launcher's profile of that name runs."""
+    from shared.manifest import runs_in
     from shared.profiles import PROFILES, load
 
     assert "COMPOSE_PROFILES=local" in (ROOT / ".env").read_text()
     for name in ("local", "vessel", "shore"):
         in_compose = {s for s, svc in compose["services"].items() if name in svc.get("profiles", [])}
         data = __import__("tomllib").loads((PROFILES / f"{name}.toml").read_text())
-        assert in_compose == set(data["run"]), name
+        assert in_compose == set(runs_in(name)), name
         env = (ROOT / "deploy" / "compose" / f"{name}.env").read_text()
         assert ("W2W_CERTS=/certs" in env) == data["secure"] and "W2W_CONNECT=" in env
     assert "router-${COMPOSE_PROFILES:-local}.json5" in compose["services"]["router"]["volumes"][0]

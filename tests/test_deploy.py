@@ -118,4 +118,6 @@ def test_the_acl_grants_each_service_only_its_own_keys():
     with pytest.raises(ValueError, match="no access rules for kitchen"):
         access_control("v", ["kitchen"], [])
     assert set(grants("v")) == {"translator", "planner", "asr", "ui", "launcher", "recorder"}
+    planner = {k for g in grants("v")["planner"] if "put" in g.messages and g.flow == "ingress" for k in g.keys}
+    assert "w2w/v/planner/draft/current" in planner and not any(k.startswith("w2w/v/asr/") for k in planner)
     json.dumps(acl)  # plain data, as zenohd reads it
