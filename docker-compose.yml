@@ -9,7 +9,7 @@
 # settings they share (deploy/compose/<profile>.env):
 #   docker compose up                          local: everything here, plain TCP
 #   COMPOSE_PROFILES=shore docker compose up   router + translator, TLS
-#   COMPOSE_PROFILES=vessel docker compose up  router + planner, ui, asr, recorder, TLS to shore
+#   COMPOSE_PROFILES=vessel docker compose up  router + planner, vehicle, ui, asr, recorder, TLS to shore
 # The vehicle service dials W2W_VEHICLE_URL (e.g. W2W_VEHICLE_URL=udp:0.0.0.0:14550 for ArduSub).
 # The secure profiles need, once: `w2w certs init deploy/certs --host <shore address>` and
 # `W2W_ROUTER_LISTEN=tls/0.0.0.0:7447 w2w profile <profile> --router-config --certs-at /certs \
@@ -95,6 +95,29 @@ services:
       - "state:/app/state"
     healthcheck:
       test: ["CMD", "w2w", "alive", "planner", "default"]
+      interval: "10s"
+      timeout: "5s"
+      retries: 6
+
+  vehicle:
+    build: "."
+    image: "word2wave:latest"
+    restart: "on-failure:5"
+    depends_on:
+      router:
+        condition: "service_started"
+    profiles: ["local", "vessel"]
+    command: ["vehicle"]
+    env_file: "deploy/compose/${COMPOSE_PROFILES:-local}.env"
+    environment:
+      W2W_VESSEL: "${W2W_VESSEL:-local}"
+      W2W_NAME: "default"
+      W2W_VEHICLE_URL: "${W2W_VEHICLE_URL:-}"
+    volumes:
+      - "models:/app/models"
+      - "./deploy/certs:/certs:ro"
+    healthcheck:
+      test: ["CMD", "w2w", "alive", "vehicle", "default"]
       interval: "10s"
       timeout: "5s"
       retries: 6

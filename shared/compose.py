@@ -30,7 +30,7 @@ HEADER = """\
 # settings they share (deploy/compose/<profile>.env):
 #   docker compose up                          local: everything here, plain TCP
 #   COMPOSE_PROFILES=shore docker compose up   router + translator, TLS
-#   COMPOSE_PROFILES=vessel docker compose up  router + planner, ui, asr, recorder, TLS to shore
+#   COMPOSE_PROFILES=vessel docker compose up  router + planner, vehicle, ui, asr, recorder, TLS to shore
 # The vehicle service dials W2W_VEHICLE_URL (e.g. W2W_VEHICLE_URL=udp:0.0.0.0:14550 for ArduSub).
 # The secure profiles need, once: `w2w certs init deploy/certs --host <shore address>` and
 # `W2W_ROUTER_LISTEN=tls/0.0.0.0:7447 w2w profile <profile> --router-config --certs-at /certs \\

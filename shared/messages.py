@@ -273,9 +273,109 @@ class RecordingGap(Message):
     previous_damage: str | None = Field(default=None, description="where reading the previous file stopped")
 
 
+class MissionItemSpec(BaseModel):
+    """One MAVLink mission item as the vehicle is sent it, and the W2W command it belongs to."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    command: int = Field(ge=0, le=65535, description="MAV_CMD")
+    frame: int = Field(ge=0, le=255, description="MAV_FRAME")
+    params: list[float] = Field(min_length=4, max_length=4, description="param1–4")
+    lat: float = Field(ge=-90, le=90)
+    lon: float = Field(ge=-180, le=180)
+    alt: float = Field(description="m: negative is depth (relative frame), positive above the seabed (terrain frame)")
+    w2w_command: int | None = Field(default=None, ge=0, description="0-based index of the W2W command it flies; "
+                                    "None for item 0 (home)")
+
+
+class MissionLoad(Message):
+    """The planner asks the vehicle service to load an approved version onto the vehicle."""
+
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/MissionLoad"
+    version: int = Field(ge=1)
+    author: str = Field(max_length=100)
+    to: str | None = Field(default=None, max_length=200, description="the vehicle address the operator meant; "
+                           "refused unless it is the vehicle service's own link")
+    items: list[MissionItemSpec] = Field(min_length=2, max_length=100_000)
+    commands: list[str] = Field(description="each W2W command in canonical form, by index")
+
+
+LinkState = Literal["none", "connecting", "ok", "lost"]
+
+
+class VehicleState(Message):
+    """The vehicle as its link reports it, 2–5 times a second. Unknown values are absent."""
+
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/VehicleState"
+    at_s: float = Field(default_factory=now_s)
+    url: str = Field(default="", description="the vehicle's MAVLink address")
+    link: LinkState = Field(description="none: no vehicle configured; lost: no heartbeat for 3 s")
+    link_detail: str = ""
+    heartbeat_age_s: float | None = Field(default=None, ge=0, description="since the vehicle's last heartbeat")
+    link_quality: float | None = Field(default=None, ge=0, le=1, description="share of the vehicle's packets "
+                                       "received over the last second (MAVLink sequence numbers)")
+    system_id: int | None = None
+    lat: float | None = None
+    lon: float | None = None
+    depth_m: float | None = None
+    altitude_m: float | None = Field(default=None, description="above the seabed, when a rangefinder sees it")
+    heading_deg: float | None = Field(default=None, ge=0, lt=360)
+    speed_mps: float | None = Field(default=None, ge=0)
+    armed: bool | None = None
+    mode: str | None = Field(default=None, description="ArduSub flight mode: MANUAL, AUTO, POSHOLD, SURFACE …")
+    battery_pct: float | None = Field(default=None, ge=0, le=100)
+    battery_v: float | None = Field(default=None, ge=0)
+    status_text: str | None = Field(default=None, description="the vehicle's last STATUSTEXT")
+
+
+class MissionProgress(Message):
+    """Where the vehicle is in the mission it was loaded with: the item it flies, the W2W command
+    that item belongs to, what is left and when it should be done."""
+
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/MissionProgress"
+    at_s: float = Field(default_factory=now_s)
+    version: int | None = Field(default=None, description="the draft version loaded; None: none loaded "
+                                "through this service since it started")
+    state: Literal["none", "loaded", "running", "paused", "aborted", "done"]
+    mission_item: int | None = Field(default=None, ge=0, description="MISSION_CURRENT: the item being flown")
+    item_count: int = Field(default=0, ge=0)
+    reached: int | None = Field(default=None, ge=0, description="the last MISSION_ITEM_REACHED")
+    command: int | None = Field(default=None, ge=0, description="0-based index of the W2W command being flown")
+    command_text: str | None = None
+    distance_to_go_m: float | None = Field(default=None, ge=0)
+    eta_s: float | None = Field(default=None, ge=0, description="seconds to the end at the planned speeds")
+
+
+VehicleAction = Literal["start", "pause", "abort"]
+
+
+class VehicleCommand(Message):
+    """A supervisor's start (arm, then AUTO), pause (hold position) or abort (surface or hold, as
+    the vehicle profile says) of the mission loaded as ``version``."""
+
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/VehicleCommand"
+    action: VehicleAction
+    version: int = Field(ge=1, description="the mission version the supervisor confirmed; refused unless it is "
+                         "the one on the vehicle")
+    author: str = Field(max_length=100)
+
+
+class VehicleCommandReply(Message):
+    """How a command was answered; also published on the vehicle event key, so that the recording
+    holds every start, pause and abort with who gave it."""
+
+    SCHEMA: ClassVar[str] = "w2w/vehicle/v1/VehicleCommandReply"
+    action: VehicleAction
+    version: int
+    author: str
+    accepted: bool
+    message: str
+    at_s: float = Field(default_factory=now_s)
+
+
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
     for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, StepRequest, Draft, PlanReply,
                 HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus,
-                VehiclePosition, DraftMap, ServiceStatus, StatusQuery, RecordingGap)
+                VehiclePosition, DraftMap, ServiceStatus, StatusQuery, RecordingGap, MissionLoad, VehicleState,
+                MissionProgress, VehicleCommand, VehicleCommandReply)
 }

@@ -66,9 +66,11 @@ def watched_status(status: ServiceStatus | Callable[[], ServiceStatus], settings
 
 def run_service(service: str, settings: ServiceSettings,
                 wire: Callable[[Bus], ServiceStatus | Callable[[], ServiceStatus]], stop: threading.Event | None = None,
-                bus: Bus | None = None) -> int:
+                bus: Bus | None = None, closing: Callable[[], object] | None = None) -> int:
     """Wire the service onto a bus, then hold it until stopped. ``wire`` returns the status to
-    announce; it is called before the liveliness token exists, so nobody sees a half-wired service."""
+    announce; it is called before the liveliness token exists, so nobody sees a half-wired service.
+    ``closing`` stops what the service runs beside its handlers (threads that publish) while the
+    bus is still open."""
     stop = stop or stop_event()
     bus = bus or ZenohBus.open(settings.vessel, settings.connect, identity=settings.identity(service))
     status_key = bus.keys.status(service, settings.name)
@@ -88,6 +90,8 @@ def run_service(service: str, settings: ServiceSettings,
         stop.wait()
         bus.publish(status_key, current().model_copy(update={"state": "stopping", "at_s": time.time()}))
     finally:
+        if closing is not None:
+            closing()
         watchdog.close()
         bus.close()
     return 0

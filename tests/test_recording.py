@@ -71,7 +71,9 @@ def record_planner_session(path, state_dir):
     from shared.bus import MemoryBus, MemoryHub
     from shared.messages import (ApproveReply, ApproveRequest, AudioChunk, Doubt, DraftQuery, HistoryQuery,
                                  HistoryReply, PlanReply, PlanRequest, RecordingGap, StatusQuery, StepRequest, Transcript,
-                                 TranslateResult, UploadRequest, UploadStatus, VehiclePosition)
+                                 TranslateResult, UploadRequest, UploadStatus, VehiclePosition, VehicleState,
+                                 MissionProgress, VehicleCommand, VehicleCommandReply)
+    from services.planner.upload import mission_load
 
     rec = Recorder(path)
     hub = MemoryHub()
@@ -102,6 +104,16 @@ def record_planner_session(path, state_dir):
         (k.status("planner", "default"), ServiceStatus(service="planner", name="default", state="ready")),
         (k.trace(k.status("*", "*"), "request"), StatusQuery()),
         (k.recording_gap, RecordingGap(previous_file="w2w-1.mcap", from_s=1.0, to_s=2.5)),
+        (k.trace(k.vehicle_load, "request"), mission_load(draft.model_copy(update={"approved": True}), "sup", None)),
+        (k.vehicle_state, VehicleState(url="tcp:127.0.0.1:5760", link="ok", lat=38.79685, lon=-75.1537, depth_m=4.5,
+                                       heading_deg=180.0, speed_mps=1.5, armed=True, mode="AUTO", battery_pct=87.0)),
+        (k.vehicle_state, VehicleState(url="tcp:127.0.0.1:5760", link="lost", link_detail="no heartbeat for 3.2 s")),
+        (k.mission_progress, MissionProgress(version=draft.version, state="running", mission_item=2, item_count=6,
+                                             command=1, command_text="[Mv: 180, 60, 1.5, d, 5]",
+                                             distance_to_go_m=120.0, eta_s=80.0)),
+        (k.trace(k.vehicle_command, "request"), VehicleCommand(action="start", version=draft.version, author="sup")),
+        (k.vehicle_event, VehicleCommandReply(action="start", version=draft.version, author="sup", accepted=True,
+                                              message="started")),
     ]:
         client.publish(key, msg)
     planner.close()

@@ -45,6 +45,7 @@ def test_upload_round_trips_intact(vehicle, tokens):
     assert len(sim.stored) == len(items)
     assert progress[-1].stage == "verifying" and progress[-1].done == len(items)
     assert sim.heartbeats_from_gcs >= 1
+    link.poll(0.3)  # its position comes at 5 Hz
     assert link.status().lat == pytest.approx(38.8)
 
 
@@ -74,7 +75,11 @@ def test_dropped_item_and_slow_vehicle_still_succeed(vehicle):
 def test_clear_start_and_bad_addresses(vehicle):
     sim, link = vehicle
     assert link.upload(items_for(PAPER_1)).ok
+    with pytest.raises(VehicleError, match="refused MAV_CMD_MISSION_START: MAV_RESULT_FAILED"):
+        link.start()  # ArduSub starts a mission only when armed
+    link.arm()
     link.start()
+    assert sim.armed and sim.mode == "AUTO"
     link.clear()
     assert len(sim.stored) == 1
     with pytest.raises(VehicleError, match="not a vehicle address"):
@@ -112,10 +117,12 @@ def test_cli_upload(tmp_path):
     assert r.returncode == 1 and "not uploaded" in r.stderr
 
 
-def test_upload_through_the_planner_service_on_the_bus(tmp_path):
-    """Upload status flows over the bus: refusal until approved, then progress to done."""
+def test_upload_through_the_planner_and_the_vehicle_service_on_the_bus(tmp_path):
+    """The planner vouches for the approved version and hands it to the vehicle service, which
+    owns the link: refusal until approved, then progress to done, with the author."""
     import threading
 
+    from services.vehicle.node import VehicleSettings, wire
     from shared.bus import MemoryBus, MemoryHub
     from shared.messages import ApproveRequest, ApproveReply, PlanReply, PlanRequest, UploadRequest, UploadStatus
     from tests.planner_util import planner_on
@@ -125,9 +132,10 @@ def test_upload_through_the_planner_service_on_the_bus(tmp_path):
     sim.start()
     sim.ready.wait(5)
     hub = MemoryHub()
-    planner, client = MemoryBus("v", hub), MemoryBus("v", hub)
-    drafts = planner_on(planner, tmp_path, vehicle_url=f"tcp:127.0.0.1:{port}")
+    planner, vehicle, client = MemoryBus("v", hub), MemoryBus("v", hub), MemoryBus("v", hub)
+    drafts = planner_on(planner, tmp_path)
     drafts.__enter__()
+    link, _status = wire(vehicle, VehicleSettings(vessel="v", vehicle_url=f"tcp:127.0.0.1:{port}"), "surface")
     statuses, done = [], threading.Event()
 
     def on_status(_k, s):
@@ -142,17 +150,22 @@ def test_upload_through_the_planner_service_on_the_bus(tmp_path):
         assert refused.state == "failed" and "not approved" in refused.message
         assert client.request_one(client.keys.approve, ApproveRequest(version=draft.version, author="sup"),
                                   ApproveReply).approved
+        while link.link() != "ok":  # the service links up on its own; an upload before is refused
+            assert link._stop.wait(0.1) is False
         done.clear()
         statuses.clear()
         started = client.request_one(client.keys.upload, UploadRequest(version=draft.version, author="sup"),
                                      UploadStatus)
         assert started.state == "pending"
         assert done.wait(60)
-        assert statuses[-1].state == "done" and statuses[-1].result == "MAV_MISSION_ACCEPTED"
-        assert statuses[-1].author == "sup"
+        assert statuses[-1].state == "done" and statuses[-1].result == "MAV_MISSION_ACCEPTED", statuses[-1]
+        assert statuses[-1].author == "sup" and statuses[-1].to == f"tcp:127.0.0.1:{port}"
         assert {"uploading", "verifying"} <= {s.state for s in statuses}
+        assert link.mission.version == draft.version and len(sim.stored) == len(link.mission.items)
     finally:
+        link.close()
         planner.close()
+        vehicle.close()
         client.close()
         drafts.__exit__(None, None, None)
         sim.stop()

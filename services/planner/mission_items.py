@@ -70,20 +70,22 @@ def frame_of(w: Waypoint) -> int:
     return MAV_FRAME_GLOBAL_TERRAIN_ALT if w.altitude_m is not None else MAV_FRAME_GLOBAL_RELATIVE_ALT
 
 
-def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
-    items: list[MissionItem] = []
+def commanded_items(mission: Mission, plan: Plan) -> list[tuple[MissionItem, int]]:
+    """The mission items after home, each with the 0-based index of the W2W command it flies
+    (what the vehicle service reports progress by)."""
+    items: list[tuple[MissionItem, int]] = []
     speed = DEFAULT_SPEED_MPS
 
     def speed_for(w: Waypoint) -> None:
         nonlocal speed
         if w.speed_mps != speed:
-            items.append(MissionItem(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION,
-                                     (SPEED_TYPE_GROUND, w.speed_mps, -1, 0), 0.0, 0.0, 0.0))
+            items.append((MissionItem(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION,
+                                      (SPEED_TYPE_GROUND, w.speed_mps, -1, 0), 0.0, 0.0, 0.0), index))
             speed = w.speed_mps
 
     def waypoint(w: Waypoint) -> None:
         speed_for(w)
-        items.append(MissionItem(MAV_CMD_NAV_WAYPOINT, frame_of(w), (0, 0, 0, 0), w.lat, w.lon, item_alt(w)))
+        items.append((MissionItem(MAV_CMD_NAV_WAYPOINT, frame_of(w), (0, 0, 0, 0), w.lat, w.lon, item_alt(w)), index))
 
     by_command: dict[int, list[Waypoint]] = {}
     for w in plan.waypoints:
@@ -97,12 +99,16 @@ def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
             lat, lon = plan.position_after(index)
             radius = c.radius_m if c.direction == "cw" else -c.radius_m
             speed_for(points[0])
-            items.append(MissionItem(MAV_CMD_NAV_LOITER_TURNS, frame_of(points[0]), (c.turns, 0, radius, 0),
-                                     lat, lon, item_alt(points[0])))
+            items.append((MissionItem(MAV_CMD_NAV_LOITER_TURNS, frame_of(points[0]), (c.turns, 0, radius, 0),
+                                      lat, lon, item_alt(points[0])), index))
         else:
             for w in points:
                 waypoint(w)
     return items
+
+
+def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
+    return [item for item, _ in commanded_items(mission, plan)]
 
 
 def home_item(plan: Plan) -> MissionItem:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from pydantic import Field, field_validator
 
-from shared.bus import Bus
+from shared.bus import Bus, BusError
 from shared.language import ParseError
 from shared.messages import (ApproveRequest, Draft, DraftQuery, HistoryQuery, HistoryReply, PlanReply, PlanRequest,
                              ServiceStatus, StepRequest, UploadRequest, UploadStatus)
@@ -21,12 +21,12 @@ from .exports.geojson import draft_map
 from .geofence import load_geofence
 from .limits import DEFAULT_MAX_WAYPOINTS, PlanLimits
 from .profile import load_profile
+from .upload import mission_load
 
 
 class PlannerSettings(ServiceSettings):
     vehicle: Path | None = Field(default=None, description="vehicle profile TOML")
     geofence: Path | None = Field(default=None, description="operating area GeoJSON")
-    vehicle_url: str | None = Field(default=None, description="MAVLink address of the vehicle, e.g. tcp:10.0.0.2:5760")
     state_dir: Path = Field(default=Path("state"), json_schema_extra={"flag": "state"},
                             description="folder of the draft databases, one SQLite file per vessel")
     max_waypoints: int = Field(default=DEFAULT_MAX_WAYPOINTS, ge=1, le=1_000_000,
@@ -94,38 +94,31 @@ def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatu
             return PlanReply(error=what)
         return PlanReply(draft=draft)
 
-    uploading = threading.Lock()
-
     def on_upload(_key, req: UploadRequest) -> UploadStatus:
-        from .upload import upload_draft
-        from .vehicle.mavlink import MAVLinkVehicle, VehicleError
-
+        """The planner vouches for what is loaded (the approved current version, its content
+        unchanged); the vehicle service, which owns the link, loads it and reports progress."""
         draft = store.get()
-        to = req.to or settings.vehicle_url
-        refusal = store.upload_refusal(draft, req.version) or (None if to else "no vehicle address: set W2W_VEHICLE_URL")
-        if refusal is None:
-            try:
-                vehicle = MAVLinkVehicle(to)
-            except VehicleError as exc:
-                refusal = str(exc)
-        if refusal is None and not uploading.acquire(blocking=False):
-            refusal = "an upload is already in progress"
+        refusal = store.upload_refusal(draft, req.version)
         if refusal is not None:
             status = UploadStatus(version=req.version, state="failed", result="REFUSED", message=refusal,
-                                  author=req.author, to=to or "")
+                                  author=req.author, to=req.to or "")
             bus.publish(bus.keys.upload_status, status)
             return status
+        load = mission_load(draft, req.author, req.to)
 
-        def work() -> None:
+        def ask() -> None:
+            # on a thread of its own: a query asked from inside a query handler would wait on the
+            # very link thread that has to bring its answer
             try:
-                upload_draft(draft, vehicle, lambda s: bus.publish(bus.keys.upload_status, s), req.author, to,
-                             position=lambda p: bus.publish(bus.keys.vehicle_position, p))
-            finally:
-                uploading.release()
+                bus.request_one(bus.keys.vehicle_load, load, UploadStatus, timeout_s=10.0)
+            except BusError as exc:
+                bus.publish(bus.keys.upload_status, UploadStatus(
+                    version=req.version, state="failed", result="NO_VEHICLE", author=req.author, to=req.to or "",
+                    message=f"no vehicle service took the mission: {exc}"))
 
-        threading.Thread(target=work, daemon=True, name="upload").start()
-        return UploadStatus(version=req.version, state="pending", message=f"uploading to {to}", author=req.author,
-                            to=to)
+        threading.Thread(target=ask, daemon=True, name="upload").start()
+        return UploadStatus(version=req.version, state="pending", message="handed to the vehicle service",
+                            author=req.author, to=req.to or "")
 
     bus.serve(bus.keys.upload, UploadRequest, on_upload)
     bus.serve(bus.keys.plan, PlanRequest, on_plan)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
+from typing import Literal
+
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from shared.language import W2WError, first_problem
@@ -29,6 +31,8 @@ class VehicleProfile(BaseModel):
     endurance_reserve: float = Field(ge=0, lt=1)
     max_leg_m: float = Field(gt=0)
     end_far_m: float = Field(gt=0)
+    abort: Literal["surface", "hold"] = Field(default="surface", description="what an abort tells the vehicle: "
+                                               "surface, or hold its position and depth")
 
     @model_validator(mode="after")
     def _speeds_ordered(self):

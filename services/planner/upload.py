@@ -1,14 +1,11 @@
-"""Uploading an approved draft: plain functions around the vehicle link, reporting progress."""
+"""Uploading an approved draft: when it is refused, and what the vehicle service is asked to load."""
 
 from __future__ import annotations
 
-from typing import Callable
+from shared.language import parse_mission, print_command
+from shared.messages import Draft, MissionItemSpec, MissionLoad
 
-from shared.language import parse_mission
-from shared.messages import Draft, UploadStatus, VehiclePosition
-
-from .mission_items import home_item, mission_items
-from .vehicle.base import UploadProgress, Vehicle, VehicleError
+from .mission_items import commanded_items, home_item
 
 
 def refuse_reason(draft: Draft | None, version: int) -> str | None:
@@ -23,34 +20,12 @@ def refuse_reason(draft: Draft | None, version: int) -> str | None:
     return None
 
 
-def upload_draft(draft: Draft, vehicle: Vehicle, report: Callable[[UploadStatus], None], author: str,
-                 to: str, connect_timeout_s: float = 10.0,
-                 position: Callable[[VehiclePosition], None] | None = None) -> UploadStatus:
-    """Connect, upload, verify; every step goes to ``report``. The final status is returned."""
-    base = {"version": draft.version, "author": author, "to": to}
-    report(UploadStatus(**base, state="pending", message=f"connecting to {to}"))
-    try:
-        vehicle.connect(connect_timeout_s)
-    except VehicleError as exc:
-        final = UploadStatus(**base, state="failed", result="NO_VEHICLE", message=str(exc))
-        report(final)
-        return final
-    try:
-        mission = parse_mission(draft.tokens)
-        items = [home_item(draft.plan), *mission_items(mission, draft.plan)]
-
-        def on_progress(p: UploadProgress) -> None:
-            state = "uploading" if p.stage == "uploading" else "verifying"
-            report(UploadStatus(**base, state=state, progress=p.done / max(1, p.total),
-                                message=f"{p.stage} {p.done}/{p.total}"))
-
-        result = vehicle.upload(items, on_progress)
-        vs = vehicle.status()
-        if position and vs.lat is not None and vs.depth_m is not None:
-            position(VehiclePosition.at(vs.lat, vs.lon, vs.depth_m))
-        final = UploadStatus(**base, state="done" if result.ok else "failed", progress=1.0 if result.ok else 0.0,
-                             result=result.result, message=result.message, mismatches=result.mismatches[:20])
-        report(final)
-        return final
-    finally:
-        vehicle.close()
+def mission_load(draft: Draft, author: str, to: str | None) -> MissionLoad:
+    """What the vehicle service is asked to load for an approved draft: the MAVLink items (item 0
+    home), each with the W2W command it flies, and the commands themselves for its progress."""
+    mission = parse_mission(draft.tokens)
+    home = home_item(draft.plan)
+    items = [(home, None), *commanded_items(mission, draft.plan)]
+    return MissionLoad(version=draft.version, author=author, to=to, commands=[print_command(c) for c in mission.commands],
+                       items=[MissionItemSpec(command=i.command, frame=i.frame, params=list(i.params), lat=i.lat,
+                                              lon=i.lon, alt=i.alt, w2w_command=index) for i, index in items])

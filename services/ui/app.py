@@ -28,6 +28,7 @@ from shared.settings import ServiceSettings
 from .api import (MAX_VERSION, ApproveBody, ConflictBody, ErrorBody, Health, LoginBody, Me, PlanBody, StepBody, TranslateBody,
                   TranslateResponse, UploadBody)
 from .auth import COOKIE, Session, SessionStore, SignInThrottle, User, UserStore, retry_after_header
+from .routes import vehicle as vehicle_routes
 from .state import LiveState, attach
 
 log = logging.getLogger("w2w.ui")
@@ -39,6 +40,8 @@ class UISettings(ServiceSettings):
     port: int = Field(default=8000, ge=1, le=65535)
     translate_timeout_s: float = Field(default=10.0, gt=0, le=120)
     plan_timeout_s: float = Field(default=10.0, gt=0, le=120)
+    vehicle_timeout_s: float = Field(default=30.0, gt=0, le=300, description="longest a start, pause or abort "
+                                     "may wait for the vehicle's acknowledgements")
     tiles_url: str | None = Field(default=None, description="optional tile layer, e.g. http://127.0.0.1:8080/{z}/{x}/{y}.png")
     users: Path | None = Field(default=None, description="user file (w2w users add): operators sign in; "
                                "without it the page is open to anyone who reaches it")
@@ -343,6 +346,8 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         except BusError as exc:
             raise HTTPException(502, f"the {who} failed: {exc}") from None
 
+    app.state.ask = ask  # for the routers (routes/)
+
     def changed(reply: PlanReply) -> Draft:
         """The new version of a change the planner accepted (a conflict is answered before this)."""
         if reply.error or reply.draft is None:
@@ -442,6 +447,8 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     @app.post("/api/upload", response_model=UploadStatus, status_code=202, responses={409: {"model": UploadStatus}, **ERRORS})
     def upload(body: UploadBody, b: BusDep, user: User = supervisor):
         """Start uploading the approved current draft; progress arrives on the WebSocket."""
+        if not live.alive_names("vehicle"):
+            raise HTTPException(503, "no vehicle service is running")
         status: UploadStatus = ask(b, b.keys.upload, UploadRequest(version=body.version, author=author(user, body.author),
                                                                   to=body.to),
                                    UploadStatus, settings.plan_timeout_s, "planner")
@@ -450,6 +457,8 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
 
             return JSONResponse(status_code=409, content=json.loads(status.model_dump_json()))
         return status
+
+    app.include_router(vehicle_routes.router)
 
     @app.get("/api/health", response_model=Health)
     def health(request: Request) -> Health:

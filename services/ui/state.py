@@ -10,8 +10,8 @@ import threading
 
 from shared.bus import Bus, BusError
 from shared.keys import BadKeyName, Keys
-from shared.messages import (Draft, DraftQuery, PlanReply, ServiceStatus, StatusQuery, Transcript, UploadStatus,
-                             VehiclePosition)
+from shared.messages import (Draft, DraftQuery, MissionProgress, PlanReply, ServiceStatus, StatusQuery, Transcript,
+                             UploadStatus, VehicleCommandReply, VehiclePosition, VehicleState)
 
 log = logging.getLogger("w2w.ui")
 Client = tuple[asyncio.AbstractEventLoop, asyncio.Queue]
@@ -37,6 +37,11 @@ class LiveState:
         self.seen: set[tuple[str, str]] = set()
         self.statuses: dict[tuple[str, str], ServiceStatus] = {}
         self.draft: Draft | None = None
+        # the vehicle as last heard (live, or from a recording being replayed)
+        self.vehicle: VehicleState | None = None
+        self.progress: MissionProgress | None = None
+        self.upload: UploadStatus | None = None
+        self.vehicle_event: VehicleCommandReply | None = None
         self._lock = threading.Lock()
         self._clients: set[Client] = set()
         self._streams: dict[str, tuple[Client, str]] = {}  # audio stream → the browser it came from, who speaks
@@ -91,7 +96,20 @@ class LiveState:
             self._send(client, words if client == owner else speaking)
 
     def on_upload(self, _key: str, u: UploadStatus) -> None:
+        self.upload = u
         self.broadcast({"type": "upload", "data": u.model_dump()})
+
+    def on_vehicle(self, _key: str, v: VehicleState) -> None:
+        self.vehicle = v
+        self.broadcast({"type": "vehicle", "data": v.model_dump()})
+
+    def on_progress(self, _key: str, p: MissionProgress) -> None:
+        self.progress = p
+        self.broadcast({"type": "progress", "data": p.model_dump()})
+
+    def on_vehicle_event(self, _key: str, e: VehicleCommandReply) -> None:
+        self.vehicle_event = e
+        self.broadcast({"type": "vehicle_event", "data": e.model_dump()})
 
     def on_position(self, _key: str, p: VehiclePosition) -> None:
         self.broadcast({"type": "position", "data": p.model_dump()})
@@ -197,4 +215,7 @@ def attach(bus: Bus, state: LiveState) -> None:
     bus.subscribe(k.transcript(), Transcript, state.on_transcript)
     bus.subscribe(k.upload_status, UploadStatus, state.on_upload)
     bus.subscribe(k.vehicle_position, VehiclePosition, state.on_position)
+    bus.subscribe(k.vehicle_state, VehicleState, state.on_vehicle)
+    bus.subscribe(k.mission_progress, MissionProgress, state.on_progress)
+    bus.subscribe(k.vehicle_event, VehicleCommandReply, state.on_vehicle_event)
     bus.watch_alive(k.alive(), on_alive)

@@ -35,6 +35,11 @@ def result_name(value: int) -> str:
     return entry.name if entry is not None else f"MAV_MISSION_RESULT {value}"
 
 
+def mode_name(heartbeat) -> str:
+    """A heartbeat's flight mode by name (ArduSub's MANUAL, AUTO, POSHOLD, SURFACE …)."""
+    return mavutil.mode_string_v10(heartbeat)
+
+
 def check_url(url: str) -> str:
     if not isinstance(url, str) or not url.startswith(("tcp:", "udp:", "udpin:", "udpout:", "tcpin:", "serial:", "/dev/")):
         raise VehicleError(f"{url!r} is not a vehicle address such as tcp:127.0.0.1:5760, udp:0.0.0.0:14550 "
@@ -54,6 +59,10 @@ class MAVLinkVehicle:
         self._status = VehicleStatus(connected=False)
         self.target_system = 1
         self.target_component = 1
+        # every message from the link, as it arrives (the vehicle service's telemetry); on the
+        # thread that reads the link
+        self.on_message = None
+        self.peer_closed = False  # a TCP vehicle closed the connection: a new one is needed
 
     # ---- link ---------------------------------------------------------------------------
     def connect(self, timeout_s: float = 10.0) -> VehicleStatus:
@@ -69,6 +78,10 @@ class MAVLinkVehicle:
                                                     source_component=GCS_COMPONENT_ID, autoreconnect=False, **kwargs)
         except OSError as exc:
             raise VehicleError(f"cannot open {self.url}: {exc.strerror or exc}") from None
+        if hasattr(self._conn, "handle_eof"):
+            # pymavlink's TCP link prints and retries on end of file; a closed vehicle link is said
+            # once and left to whoever owns the link to reopen
+            self._conn.handle_eof = self._conn.handle_disconnect = self._closed_by_peer
         self._beat = threading.Thread(target=self._heartbeats, daemon=True, name="gcs-heartbeat")
         self._beat.start()
         hb = self._recv(["HEARTBEAT"], timeout_s, vehicle_only=True)
@@ -80,6 +93,18 @@ class MAVLinkVehicle:
                                      armed=bool(hb.base_mode & mav.MAV_MODE_FLAG_SAFETY_ARMED),
                                      last_heartbeat_s=time.time())
         return self._status
+
+    def _closed_by_peer(self) -> None:
+        self.peer_closed = True
+
+    def request_streams(self, rate_hz: int) -> None:
+        """Ask the autopilot for its telemetry at ``rate_hz`` (ArduPilot's SRx streams)."""
+        self._send(lambda m: m.request_data_stream_send(self.target_system, self.target_component,
+                                                        mav.MAV_DATA_STREAM_ALL, rate_hz, 1))
+
+    def poll(self, timeout_s: float) -> None:
+        """Read the link for ``timeout_s``: every message goes to the status and ``on_message``."""
+        self._recv([], timeout_s)
 
     def _heartbeats(self) -> None:
         # ArduSub's GCS failsafe disarms a vehicle that stops hearing us, so this runs throughout.
@@ -101,7 +126,7 @@ class MAVLinkVehicle:
         deadline = time.monotonic() + timeout_s
         while True:
             left = deadline - time.monotonic()
-            if left <= 0 or self._conn is None:
+            if left <= 0 or self._conn is None or self.peer_closed:
                 return None
             msg = self._conn.recv_match(blocking=True, timeout=min(left, 0.1))
             if msg is None:
@@ -109,6 +134,8 @@ class MAVLinkVehicle:
             kind = msg.get_type()
             if kind == "BAD_DATA":
                 continue
+            if self.on_message is not None:
+                self.on_message(msg)
             if kind == "HEARTBEAT" and msg.type != mav.MAV_TYPE_GCS:
                 self._status.last_heartbeat_s = time.time()
             elif kind == "GLOBAL_POSITION_INT":
@@ -241,12 +268,30 @@ class MAVLinkVehicle:
         if ack.type != mav.MAV_MISSION_ACCEPTED:
             raise VehicleError(f"the vehicle refused to clear its mission: {result_name(ack.type)}")
 
-    def start(self) -> None:
+    def command(self, command: int, params: tuple[float, ...] = (), what: str = "") -> None:
+        """COMMAND_LONG, resent until acknowledged; a refusal raises VehicleError naming the
+        MAV_RESULT (the vehicle's STATUSTEXT, which says why, reaches ``on_message``)."""
+        name = what or (mav.enums["MAV_CMD"][command].name if command in mav.enums["MAV_CMD"] else f"MAV_CMD {command}")
+        p = (*params, 0, 0, 0, 0, 0, 0, 0)[:7]
         ack = self._request_with_retries(
             lambda: self._send(lambda m: m.command_long_send(self.target_system, self.target_component,
-                                                             mav.MAV_CMD_MISSION_START, 0, 0, 0, 0, 0, 0, 0, 0)),
-            ["COMMAND_ACK"], self.ack_timeout_s, "MISSION_START",
-            match=lambda msg: msg.command == mav.MAV_CMD_MISSION_START)
+                                                             command, 0, *p)),
+            ["COMMAND_ACK"], self.ack_timeout_s, name, match=lambda msg: msg.command == command)
         if ack.result != mav.MAV_RESULT_ACCEPTED:
-            name = mav.enums["MAV_RESULT"][ack.result].name if ack.result in mav.enums["MAV_RESULT"] else ack.result
-            raise VehicleError(f"the vehicle refused to start the mission: {name}")
+            result = mav.enums["MAV_RESULT"][ack.result].name if ack.result in mav.enums["MAV_RESULT"] else ack.result
+            raise VehicleError(f"the vehicle refused {name}: {result}")
+
+    def start(self) -> None:
+        self.command(mav.MAV_CMD_MISSION_START)
+
+    def arm(self) -> None:
+        self.command(mav.MAV_CMD_COMPONENT_ARM_DISARM, (1,))
+
+    def set_mode(self, mode: str) -> None:
+        """An ArduSub flight mode by name (AUTO, POSHOLD, SURFACE …)."""
+        number = mavutil.mode_mapping_bynumber(mav.MAV_TYPE_SUBMARINE)
+        by_name = {v: k for k, v in number.items()}
+        if mode not in by_name:
+            raise VehicleError(f"ArduSub has no mode {mode!r}; it has {', '.join(sorted(by_name))}")
+        self.command(mav.MAV_CMD_DO_SET_MODE, (mav.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, by_name[mode]),
+                     what=f"MAV_CMD_DO_SET_MODE {mode}")

@@ -1,0 +1,1 @@
+"""The vehicle service: one MAVLink link, its telemetry, mission progress and control."""
