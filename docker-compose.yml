@@ -107,7 +107,7 @@ services:
       router:
         condition: "service_started"
     profiles: ["local", "vessel"]
-    command: ["vehicle"]
+    command: ["vehicle", "serve"]
     env_file: "deploy/compose/${COMPOSE_PROFILES:-local}.env"
     environment:
       W2W_VESSEL: "${W2W_VESSEL:-local}"

@@ -423,6 +423,94 @@ def cmd_profile(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bus_settings(args: argparse.Namespace):
+    """W2W_VESSEL, W2W_CONNECT and W2W_CERTS as the services read them (the flags over them)."""
+    from pydantic import ValidationError
+
+    from shared.language import first_problem
+    from shared.settings import ServiceSettings
+
+    try:
+        return ServiceSettings(**({"connect": args.connect} if args.connect else {}),
+                               **({"vessel": args.vessel} if args.vessel else {}))
+    except ValidationError as exc:
+        where, what = first_problem(exc)
+        raise W2WError(f"bad setting {where} (env W2W_{where.upper()}): {what}") from None
+
+
+def cmd_vehicle_status(args: argparse.Namespace) -> int:
+    """One line a second: from the vehicle service on the bus, or (``--to``) from a link of its own."""
+    import threading
+
+    from services.vehicle.report import status_line
+    from shared.bus import MemoryBus, ZenohBus
+    from shared.messages import MissionProgress, VehicleState
+    from shared.service import stop_event
+
+    stop = stop_event()
+    if args.to:
+        from services.planner.vehicle.mavlink import check_url
+        from services.vehicle.link import VehicleLink
+
+        bus, link = MemoryBus("local"), None
+        link = VehicleLink(bus, check_url(args.to))
+    else:
+        settings = _bus_settings(args)
+        bus = ZenohBus.open(settings.vessel, settings.connect, identity=settings.identity("ui"))
+        link = None
+    seen: dict[type, object] = {}
+    lock = threading.Lock()
+
+    def keep(_key, msg) -> None:
+        with lock:
+            seen[type(msg)] = msg
+
+    bus.subscribe(bus.keys.vehicle_state, VehicleState, keep)
+    bus.subscribe(bus.keys.mission_progress, MissionProgress, keep)
+    if link is not None:
+        link.start()
+    try:
+        n = 0
+        while not stop.wait(0 if n == 0 else 1.0):
+            with lock:
+                print(status_line(seen.get(VehicleState), seen.get(MissionProgress)), flush=True)
+            n += 1
+            if args.count and n >= args.count:
+                break
+    finally:
+        if link is not None:
+            link.close()
+        bus.close()
+    return 0
+
+
+def cmd_vehicle_command(args: argparse.Namespace) -> int:
+    """Start, pause or abort through the vehicle service (which records who did it), once confirmed."""
+    from shared.bus import NoReplier, ZenohBus
+    from shared.messages import VehicleCommand, VehicleCommandReply
+
+    action = args.vehicle_command
+    if not args.yes:
+        if not sys.stdin.isatty():
+            raise W2WError(f"{action} needs a confirmation: answer the question on a terminal, or pass --yes")
+        answer = input(f"{action.capitalize()} version {args.version} on the vehicle as {args.author}? [y/N] ")
+        if answer.strip().lower() not in ("y", "yes"):
+            print(f"{action}: not sent", file=sys.stderr)
+            return 1
+    settings = _bus_settings(args)
+    bus = ZenohBus.open(settings.vessel, settings.connect, identity=settings.identity("ui"))
+    try:
+        reply = bus.request_one(bus.keys.vehicle_command, VehicleCommand(action=action, version=args.version,
+                                                                         author=args.author),
+                                VehicleCommandReply, timeout_s=args.timeout)
+    except NoReplier:
+        raise W2WError("no vehicle service answered (is it running, on this vessel and router?)") from None
+    finally:
+        bus.close()
+    print(reply.message, file=sys.stdout if reply.accepted else sys.stderr)
+    return 0 if reply.accepted else 1
+
+
 def cmd_compose(args: argparse.Namespace) -> int:
     from shared.compose import render
 
@@ -528,10 +616,20 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     from services.settings_cli import add_flags
     from shared.manifest import SERVICES, load_object
 
-    chosen = (argv if argv is not None else sys.argv[1:])[:1]
+    chosen = (argv if argv is not None else sys.argv[1:])[:2]
+    served = {}  # a service run as `w2w <name> <subcommand>`: its parser, for the command's own parser to take
     for svc in SERVICES:
+        if svc.subcommand:
+            served[svc.name] = svc
+            continue
         p = sub.add_parser(svc.name, help=f"run the {svc.name} service")
-        if chosen == [svc.name]:  # importing every service to list its flags would slow every command
+        if chosen[:1] == [svc.name]:  # importing every service to list its flags would slow every command
+            add_flags(p, load_object(svc.settings))
+        p.set_defaults(func=cmd_service)
+
+    def service_parser(parent, svc) -> None:
+        p = parent.add_parser(svc.subcommand, help=f"run the {svc.name} service")
+        if chosen == svc.command:
             add_flags(p, load_object(svc.settings))
         p.set_defaults(func=cmd_service)
 
@@ -610,6 +708,30 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("--vessel", default="local", help="the vessel whose keys the access control list covers")
     p.add_argument("--certs-at", help="the certificate folder's path inside the router's container")
     p.set_defaults(func=cmd_profile)
+
+    import getpass
+
+    p = sub.add_parser("vehicle", help="the vehicle: its state once a second; start, pause or abort its mission")
+    vsub = p.add_subparsers(dest="vehicle_command", required=True)
+    service_parser(vsub, served["vehicle"])
+    p = vsub.add_parser("status", help="one line a second: link, position, depth, mode, battery, mission progress")
+    p.add_argument("--to", help="a vehicle's MAVLink address to link to directly (default: the vehicle service's "
+                   "state from the bus)")
+    p.add_argument("--count", type=int, default=0, help="stop after this many lines (default: until Ctrl-C)")
+    p.add_argument("--connect", help="router endpoint(s) (env W2W_CONNECT)")
+    p.add_argument("--vessel", help="vessel namespace (env W2W_VESSEL)")
+    p.set_defaults(func=cmd_vehicle_status)
+    for action, what in (("start", "arm and start (or resume) the mission in AUTO"),
+                         ("pause", "hold the vehicle's position"),
+                         ("abort", "abort: surface or hold, as the vehicle profile says")):
+        p = vsub.add_parser(action, help=what)
+        p.add_argument("--version", type=int, required=True, help="the mission version on the vehicle (a confirmation)")
+        p.add_argument("--author", default=getpass.getuser(), help="who gives the command (recorded); default: you")
+        p.add_argument("--yes", action="store_true", help="confirmed: do not ask")
+        p.add_argument("--timeout", type=_seconds, default=30.0, help="seconds to wait for the vehicle's answer")
+        p.add_argument("--connect", help="router endpoint(s) (env W2W_CONNECT)")
+        p.add_argument("--vessel", help="vessel namespace (env W2W_VESSEL)")
+        p.set_defaults(func=cmd_vehicle_command)
 
     p = sub.add_parser("compose", help="write docker-compose.yml from the service manifest (shared/manifest.py)")
     p.add_argument("-o", "--output", help="write to this file instead of standard output")

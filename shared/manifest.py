@@ -41,6 +41,7 @@ class Service:
     asks: KeyList = _none  # queries it sends
     watches_alive: bool = False  # subscribes to every service's liveliness token
     announces: bool = True  # holds a liveliness token and a status of its own
+    subcommand: str | None = None  # `w2w <name> <subcommand>` runs it, where `w2w <name>` has other jobs too
     # docker-compose: what its container needs beyond the shared part (environment, volumes, ports)
     compose: dict = field(default_factory=dict)
 
@@ -52,7 +53,7 @@ class Service:
     @property
     def command(self) -> list[str]:
         """The ``w2w`` subcommand that runs it (the container's command, the launcher's argv)."""
-        return [self.name]
+        return [self.name, self.subcommand] if self.subcommand else [self.name]
 
 
 ROUTER = Service("router", "services.router.node:RouterSettings", "services.router.node:main",
@@ -74,7 +75,7 @@ SERVICES: tuple[Service, ...] = (
             # the draft databases: every version and approval, kept across restarts
             compose={"environment": {"W2W_STATE_DIR": "/app/state"}, "volumes": ["state:/app/state"]}),
     Service("vehicle", "services.vehicle.node:VehicleSettings", "services.vehicle.node:main",
-            profiles=("local", "vessel"),
+            profiles=("local", "vessel"), subcommand="serve",  # `w2w vehicle status|start|…` are the CLI's
             publishes=lambda k: (k.vehicle_state, k.mission_progress, k.vehicle_position, k.upload_status,
                                  k.vehicle_event),
             serves=lambda k: (k.vehicle_load, k.vehicle_command),

@@ -397,6 +397,7 @@ function applyDraft(d, confidence) {
     }
     renderChips(d, confidence);
     drawMission(d);
+    w2wVehicle.redrawn();
     renderChecks(d.plan); renderStats(d.plan); renderProfile(d.plan); renderHistory(); updateButtons();
     if (fresh) fitMission();
   } catch (e) { showError(`could not draw version ${d.version}: ${e.message}`); }
@@ -521,7 +522,7 @@ async function upload() {
   const d = state.draft;
   if (!d || $("upload").disabled) return;
   const to = $("vehicle-url").value.trim() || null;
-  if (!(await confirmAction(`Upload approved version ${d.version} to ${to || "the planner's vehicle"}?`))) return;
+  if (!(await confirmAction(`Upload approved version ${d.version} to ${to || "the vehicle service's vehicle"}?`))) return;
   try { const s = await api("POST", "/api/upload", { version: d.version, author: author(), to }); showUpload(s); }
   catch (e) { showError(`upload refused: ${e.data && e.data.message ? e.data.message : e.message}`); }
 }
@@ -660,7 +661,7 @@ function connect() {
     else if (ev.type === "upload") showUpload(ev.data);
     else if (ev.type === "transcript") { $("speech").textContent = ev.data.text; if (ev.data.final) $("text").value = ev.data.text; }
     else if (ev.type === "speaking") showSpeaking(ev.data);
-    else if (ev.type === "position") { L.circleMarker([ev.data.latitude, ev.data.longitude], { radius: 6, color: "#ff4081" }).addTo(state.decor || map).bindTooltip("vehicle"); }
+    else if (w2wVehicle.onEvent(ev)) { /* the vehicle layer's (vehicle.js) */ }
     else if (ev.type === "error") showError(ev.detail);
   };
 }
@@ -731,6 +732,8 @@ $("signout").addEventListener("click", async () => { await api("POST", "/api/log
   } catch (e) { showError(e.message); }
   drawGraticule();
   loadCoast();
+  w2wVehicle.init({ map, api, confirm: confirmAction, author, showInfo, showError, draft: () => state.draft,
+                    commandLayer: (i) => state.layers[i] });
   connect();
   loadHistory();
   if (!state.operator) { $("operator").focus(); showInfo("Give your name (top left) so others see who changed what."); }
