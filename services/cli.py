@@ -512,7 +512,7 @@ def cmd_vehicle_command(args: argparse.Namespace) -> int:
 
 
 def cmd_compose(args: argparse.Namespace) -> int:
-    from shared.compose import render
+    from services.compose import render
 
     _write(render(), args.output)
     return 0

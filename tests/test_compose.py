@@ -23,7 +23,7 @@ def compose():
 def test_the_committed_compose_file_is_the_generated_one():
     """docker-compose.yml is written from the manifest (`w2w compose`): editing one without the
     other is caught here."""
-    from shared.compose import render
+    from services.compose import render
 
     assert (ROOT / "docker-compose.yml").read_text() == render(), \
         "docker-compose.yml differs from the manifest: run `w2w compose -o docker-compose.yml`"

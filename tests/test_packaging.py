@@ -117,10 +117,11 @@ def core_only(code: str) -> subprocess.CompletedProcess:
 def test_the_core_runs_without_any_extra(tmp_path):
     plan_file = tmp_path / "m.plan"
     r = core_only(f"""
-import importlib, json
+import json
 from services.cli import main
-for service in ("router", "planner", "recorder", "ui", "translator", "asr"):
-    importlib.import_module("services.ui.app" if service == "ui" else f"services.{{service}}.node")
+from shared.manifest import SERVICES, load_object
+for service in SERVICES:  # every service's settings and main import with the core alone
+    load_object(service.settings), load_object(service.main)
 assert main(["plan", "--tokens", {PAPER_1!r}, "--format", "qgc", "-o", {str(plan_file)!r}]) == 0
 assert main(["import", {str(plan_file)!r}]) == 0
 assert main(["corpus", "--n", "3", "-o", {str(tmp_path / "c.jsonl")!r}]) == 0

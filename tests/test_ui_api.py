@@ -2,6 +2,7 @@
 scripted translator (the real one is exercised by the integration tests)."""
 
 import tempfile
+import time
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
@@ -34,9 +35,12 @@ class OneAnswer:
 @contextmanager
 def running_ui(settings: UISettings, clock=None, state_dir: Path | None = None, throttle=None):
     """The UI app on an in-memory bus with the real planner (its database in ``state_dir``, a
-    fresh folder when None) and a scripted translator 'alpha'."""
+    fresh folder when None), a scripted translator 'alpha' and a vehicle service with no vehicle."""
+    from services.vehicle.node import VehicleSettings, wire as wire_vehicle
+
     hub = MemoryHub()
     planner_bus, translator_bus, ui_bus = MemoryBus("v", hub), MemoryBus("v", hub), MemoryBus("v", hub)
+    vehicle_bus = MemoryBus("v", hub)
     resources = ExitStack()
     if state_dir is None:
         state_dir = Path(resources.enter_context(tempfile.TemporaryDirectory()))
@@ -45,12 +49,15 @@ def running_ui(settings: UISettings, clock=None, state_dir: Path | None = None, 
     translator_bus.serve(translator_bus.keys.translate("alpha"), TranslateRequest,
                          lambda k, r: handle_translate(translator, "alpha", r))
     token = translator_bus.declare_alive(translator_bus.keys.alive("translator", "alpha"))
+    vehicle, _ = wire_vehicle(vehicle_bus, VehicleSettings(vessel="v"), "surface")
+    vehicle_bus.declare_alive(vehicle_bus.keys.alive("vehicle", "default"))
     app = create_app(settings, bus=ui_bus, clock=clock, throttle=throttle)
     try:
         with TestClient(app, base_url="http://127.0.0.1:8000") as client:
             yield client, token, hub
     finally:
-        for b in (planner_bus, translator_bus, ui_bus):
+        vehicle.close()
+        for b in (planner_bus, translator_bus, vehicle_bus, ui_bus):
             b.close()
         resources.close()
 
@@ -158,3 +165,28 @@ def test_translate_says_which_commands_are_uncertain(system):
                               "[E: 38.7968, -75.1535]")
     assert [d["index"] for d in body["uncertain"]] == [1, 2]
     assert all("model found no reading" in d["reason"] for d in body["uncertain"])
+
+
+def test_the_vehicle_as_last_heard_and_commands_refused_with_the_reason(system):
+    client, _ = system
+    view = client.get("/api/vehicle").json()
+    assert view["service_running"] is True and view["progress"] is None
+    deadline = time.monotonic() + 5
+    while client.get("/api/vehicle").json()["state"] is None:  # the service says so 4 times a second
+        assert time.monotonic() < deadline
+        time.sleep(0.05)  # HTTP has nothing to wait on; the WebSocket is tested elsewhere
+    assert client.get("/api/vehicle").json()["state"]["link"] == "none"
+    r = client.post("/api/vehicle/start", json={"version": 1})
+    assert r.status_code == 409 and r.json()["message"] == \
+        "start refused: no vehicle is configured (set W2W_VEHICLE_URL)"
+    assert client.post("/api/vehicle/fly", json={"version": 1}).status_code == 422
+    assert client.post("/api/vehicle/pause", json={"version": 0}).status_code == 422
+    draft = client.post("/api/plan", json={"tokens": PAPER_1}).json()
+    client.post("/api/approve", json={"version": draft["version"]})
+    r = client.post("/api/upload", json={"version": draft["version"]})
+    assert r.status_code == 202  # the planner hands it on; the vehicle service says why it cannot load it
+    deadline = time.monotonic() + 5
+    while (client.get("/api/vehicle").json()["upload"] or {}).get("state") != "failed":
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    assert "set W2W_VEHICLE_URL" in client.get("/api/vehicle").json()["upload"]["message"]

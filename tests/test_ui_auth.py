@@ -66,7 +66,8 @@ def test_without_a_session_every_data_request_is_401(ui):
     for method, path, body in [("GET", "/api/draft", None), ("GET", "/api/translators", None),
                                ("GET", "/api/config", None), ("GET", "/api/export/csv", None), ("GET", "/api/me", None),
                                ("POST", "/api/plan", {"tokens": PAPER_1}), ("POST", "/api/translate", {"text": TEXT}),
-                               ("POST", "/api/approve", {"version": 1}), ("POST", "/api/upload", {"version": 1})]:
+                               ("POST", "/api/approve", {"version": 1}), ("POST", "/api/upload", {"version": 1}),
+                               ("GET", "/api/vehicle", None), ("POST", "/api/vehicle/start", {"version": 1})]:
         r = client.request(method, path, json=body)
         assert r.status_code == 401, (path, r.status_code)
         assert r.json()["detail"] == "sign in first"
@@ -110,6 +111,26 @@ def test_operator_edits_and_is_the_author_but_cannot_approve(ui):
     assert r.status_code == 200 and r.json()["draft"]["author"] == "ola"
     r = client.post("/api/approve", json={"version": 2})
     assert r.status_code == 403 and "needs a supervisor" in r.json()["detail"]
+    for action in ("start", "pause", "abort"):
+        r = client.post(f"/api/vehicle/{action}", json={"version": 2})
+        assert r.status_code == 403 and "needs a supervisor" in r.json()["detail"]
+    assert client.get("/api/vehicle").status_code == 200  # but sees the vehicle
+
+
+def test_a_supervisors_vehicle_command_is_attributed_to_the_session(ui):
+    client, _, hub = ui
+    from shared.bus import MemoryBus
+    from shared.messages import VehicleCommandReply
+
+    seen = []
+    spy = MemoryBus("v", hub)
+    spy.subscribe(spy.keys.vehicle_event, VehicleCommandReply, lambda k, m: seen.append(m))
+    sign_in(client, "sue")
+    r = client.post("/api/vehicle/abort", json={"version": 4, "author": "not-sue"})
+    assert r.status_code == 409 and r.json()["author"] == "sue"  # no vehicle here: refused, and said by whom
+    assert "no vehicle is configured" in r.json()["message"]
+    assert [(m.author, m.action, m.accepted) for m in seen] == [("sue", "abort", False)]
+    spy.close()
 
 
 def test_supervisor_approval_is_attributed_on_the_bus(ui):

@@ -11,7 +11,7 @@ from services.planner.profile import load_profile
 from services.planner.vehicle.base import VehicleError
 from services.planner.vehicle.mavlink import check_url
 from shared.bus import Bus
-from shared.messages import MissionLoad, ServiceStatus, UploadStatus, VehicleCommand
+from shared.messages import MissionLoad, ServiceStatus, VehicleCommand
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
