@@ -81,6 +81,23 @@ def read(text: str) -> str:
     # "close the loop" heads no circle
     (f"{START} Go north 200 m, then east 100 m, and close the loop by heading south 200 m. {END}",
      "[Mv: 0, 200, 1, n, n] [Mv: 90, 100, 1, n, n] [Mv: 180, 200, 1, n, n]"),
+    # "once at 20 m" is a count; "once the … is done" is not
+    (f"{START} Loop three times at 8 m radius anticlockwise, then once at 16 m, same direction. Once the "
+     f"last loop is done, head west 90 m. {END}",
+     "[Cr: 3, 8, ccw, n, n] [Cr: 1, 16, ccw, n, n] [Mv: 270, 90, 1, n, n]"),
+    # legs given as "<distance> on <bearing>": the word "bearing" names the number after it
+    (f"{START} Box it in: 80 m on bearing 045, 40 m on 135, 80 m on 225. {END}",
+     "[Mv: 45, 80, 1, n, n] [Mv: 135, 40, 1, n, n] [Mv: 225, 80, 1, n, n]"),
+    # a speed for "the whole way" is every leg's; "both legs" are the two said with it
+    (f"{START} Go north 50 m, east 60 m, then south 70 m, at 1.4 m/s the whole way. {END}",
+     "[Mv: 0, 50, 1.4, n, n] [Mv: 90, 60, 1.4, n, n] [Mv: 180, 70, 1.4, n, n]"),
+    # "the last ring", "every ring", "after the lawnmower" name commands said already
+    (f"{START} Fly two concentric rings of 10 and 20 m radius, both clockwise, one lap each, at 4 m depth on "
+     f"every ring. After the last ring, go south 40 m. {END}",
+     "[Cr: 1, 10, cw, d, 4] [Cr: 1, 20, cw, d, 4] [Mv: 180, 40, 1, n, n]"),
+    # a distance that says where a place is belongs to no command; "a long one" is no number
+    (f"It's a long one. {START}, which is about 250 m north of the buoy. Run east 120 m, then sink to "
+     f"18 m. {END}", "[Mv: 90, 120, 1, n, n] [Az: d, 18]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -303,9 +303,17 @@ def _prepare(text: str) -> str:
     t = re.sub(r"(?<=[a-z]),|,(?=[a-z])", " , ", t)
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
     t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
-    # "once" is a turn count, except as a conjunction: "once it is there", "once over the site"
-    t = re.sub(r"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
-               r"all|everything|at|back|clear|past|down|up|deployed|submerged|launched)\b)", " 1 times ", t)
+    # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
+    # "once at the buoy" — but "once at 20 m" is a count again
+    t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
+               rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b))|back|clear|past|down|up|deployed|"
+               rf"submerged|launched)\b)", " 1 times ", t)
+    # "one" as a pronoun ("it's a long one", "the next one") is no number
+    t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
+               r"which\b|is\b|was\b|of\b|for\b|to\b|we\b))", r"\1 thing", t)
+    # a value for every leg: "at 1.2 m/s the whole way"
+    t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route)|all the way(?! (?:back|home|to)\b)"
+               r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)

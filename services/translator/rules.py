@@ -34,8 +34,12 @@ HEADS = {
            "lanes", "lines", "sweep", "sweeps", "passes", "mower", "survey", "serpentine", "racetrack"},
     "Az": {"dive", "dives", "diving", "descend", "descends", "descending", "submerge", "submerges", "sink", "ascend",
            "ascends", "ascending", "climb", "climbs", "climbing", "rise", "rises", "rising", "adjust", "adjusts",
-           "surface", "drop", "dropping", "settle", "level"},
+           "surface", "drop", "drops", "dropping", "settle", "settles", "level", "sinks", "sinking", "descended",
+           "dived", "dove"},
 }
+# heads of a change of depth that go down: "dive to 12 m" is a depth, no guess
+DESCENDING = {"dive", "dives", "diving", "descend", "descends", "descending", "descended", "dived", "dove",
+              "submerge", "submerges", "sink", "sinks", "sinking", "drop", "drops", "dropping"}
 KIND_OF_HEAD = {w: k for k, ws in HEADS.items() for w in ws}
 # verbs of going: they start a command whose kind its values decide (a move, or "go down to 5 m")
 MOVE_VERBS = {"move", "moves", "moving", "go", "goes", "going", "head", "heads", "transit", "transits", "transiting",
@@ -116,6 +120,7 @@ class Segment:
     strong_after: bool = True
     before_start: bool = False  # said before the start position: context ("the team wants one long run")
     head_word: str = ""
+    ignored: list[int] = field(default_factory=list)  # numbers that describe a place, not the mission
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -144,10 +149,37 @@ def _is(tok: str, prefix: str) -> bool:
     return tok.startswith(prefix) and tok.endswith(">")
 
 
-def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
+DETERMINERS = {"the", "every", "each", "that", "this", "those", "these", "our", "its", "all"}
+AFTER_WORDS = {"after", "once", "when", "following", "until", "before", "finishing", "completing", "past", "behind"}
+
+
+def _reference(words: list[str], breaks: list[str], i: int) -> bool:
+    """Whether head word ``i`` names a command said already: "after the last ring", "on every ring",
+    "once the outer ring is finished" — a determiner (and up to two words) before it, and either a
+    word of time before that or no number after it in its sentence."""
+    j = i - 1
+    while j >= 0 and i - j <= 3 and words[j] not in DETERMINERS and not words[j].startswith("<") and (
+            words[j] not in KIND_OF_HEAD and words[j] not in MOVE_VERBS and words[j] not in LIGHT_VERBS):
+        j -= 1
+    if j < 0 or words[j] not in DETERMINERS or any(breaks[k] for k in range(j + 1, i + 1)):
+        return False
+    if j > 0 and words[j - 1] in AFTER_WORDS:
+        return True
+    if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
+        return False  # "do the circle at 20 m", "repeat the spiral"
+    k = i + 1
+    while k < len(words) and breaks[k] != ";" and words[k] not in STRONG_BREAKS and not words[k].startswith("<p"):
+        if words[k].startswith("<n"):
+            return False
+        k += 1
+    return True
+
+
+def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None = None) -> str | None:
     """The kind of command word ``i`` heads, if any, given the segment it falls in ("Poly" for a
     shape said before its legs). Words that can head a command but here do not are told apart."""
     w = words[i]
+    breaks = breaks or [""] * len(words)
     kind = KIND_OF_HEAD.get(w)
     if w in POLYGONS:
         kind = "Poly"
@@ -160,6 +192,11 @@ def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
              "circuit") and i > 0 and words[i - 1] in ("the", "those", "these", "this", "that", "our") and not (
             cur.repeat or (i > 1 and words[i - 2] in LIGHT_VERBS)):
         kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
+    if kind in ("Cr", "Sp", "Tr") and _reference(words, breaks, i):
+        kind = None
+    if kind == "Az" and w != "surface" and i > 0 and words[i - 1] in DETERMINERS and not (
+            i > 1 and (words[i - 2] in LIGHT_VERBS or words[i - 2] in REPEAT_WORDS)):
+        kind = None  # "finish the dive with a spiral": the whole mission, not a depth change
     if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
             "depth", "altitude", "the", "to"):
         kind = "Az"  # "change altitude to 3 m", "set depth 10"
@@ -188,7 +225,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.before_start = not positions
         if not cur.empty():
             segs.append(cur)
-        cur = Segment(strong_before=next_strong)
+        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [])
 
     i = 0
     while i < len(words):
@@ -209,7 +246,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             positions.append(int(w[2:-1]))
             i += 1
             continue
-        kind = _head_kind(words, i, cur)
+        kind = _head_kind(words, i, cur, breaks)
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
@@ -217,8 +254,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 cur.head, cur.head_word = kind, w  # "repeat that circle": the repeat names what it repeats
             elif cur.head is None and not cur.verb:
                 cur.head, cur.head_word = kind, w
-            elif cur.head is None and cur.verb and not (cur.compass or cur.values):
-                cur.head = kind  # "go and circle"
+            elif cur.head is None and cur.verb and not cur.compass and all(
+                    not norm.units[v.index] and _count_noun(words, v.end + 1) for v in cur.values):
+                cur.head = kind  # "go and circle", "fly three concentric circles"
             elif cur.head == kind and not cur.values and not cur.dirs:
                 pass  # "circle, loiter …": one command said twice
             elif cur.head == "Cr" and kind == "Cr" and cur.head_word in ("ripple", "ripples") and not (
@@ -257,6 +295,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             slot = norm.slots[int(w[2:-1])]
             if slot in COMPASS_DEG and i + 1 < len(words) and words[i + 1] in PLACE_NOUNS:
                 cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
+                if cur.values and cur.values[-1].end == i - 1 and norm.units[cur.values[-1].index] == "m" and \
+                        words[i + 1] == "of":
+                    cur.ignored.append(cur.values.pop().index)  # "roughly 300 m west of the wellhead": where it is
                 i += 1
                 continue
             if slot in COMPASS_DEG:
@@ -281,11 +322,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
                     and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
-            if (not norm.units[k] and cur.head is None and _is_leg(cur, norm) and _has_distance(cur, norm)
+            if (not norm.units[k] and cur.head is None and _has_bearing(cur, norm) and _has_distance(cur, norm)
                     and _distance_follows(words, end, norm)):
                 close(False)  # "060 for 120 m, 150 for 80 m": the next bearing starts the next leg
-            if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head is None and _has_distance(cur, norm) and not (
-                    _cued(words, i, end)):
+            if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head in (None, "Poly") and _has_distance(
+                    cur, norm) and not _cued(words, i, end):
                 close(False)  # "SE 60 m, 60 m SW": a second distance starts the next leg
             cur.values.append(Value(index=k, pos=i, end=end))
             i = end + 1
@@ -339,8 +380,30 @@ def _has_distance(seg: Segment, norm: Normalized) -> bool:
 def _is_leg(seg: Segment, norm: Normalized) -> bool:
     """A headless segment that already says a leg: a compass point or a bearing, and a number."""
     bearing = seg.compass or any(norm.units[v.index] == "deg" for v in seg.values) or (
-        set(seg.words) & {"heading", "bearing", "course", "azimuth"} and seg.values) or _bare_bearing(seg, norm)
+        set(seg.words) & {"heading", "bearing", "course", "azimuth"} and seg.values) or _bare_bearing(seg, norm) or (
+        _on_bearing(seg, norm))
     return bool(bearing)
+
+
+def _on_bearing(seg: Segment, norm: Normalized) -> bool:
+    """ "150 m on 110": a number without a unit after "on", beside a distance, is the leg's bearing."""
+    return _core_move(seg, norm) and any(
+        not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0 and norm.words[v.pos - 1] == "on"
+        for v in seg.values)
+
+
+def _has_bearing(seg: Segment, norm: Normalized) -> bool:
+    """Whether a headless segment already has its bearing ("bearing 020" names the number after it,
+    so a segment holding only the word has none yet)."""
+    return bool(seg.compass) or _bare_bearing(seg, norm) or _on_bearing(seg, norm) or any(
+        norm.units[v.index] == "deg" or _bearing_cued(norm.words, v.pos) for v in seg.values)
+
+
+def _bearing_cued(words: list[str], pos: int) -> bool:
+    j = pos - 1
+    while j >= 0 and words[j] in ("of", "a", "the", "to", "is", "on", "at"):
+        j -= 1
+    return j >= 0 and words[j] in CUES["bear"]
 
 
 def _bare_bearing(seg: Segment, norm: Normalized) -> bool:
@@ -495,7 +558,8 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
         elif kind == "Az":
             if unit in ("", "m"):
                 role = "depth"
-                doubts.append(f"{value:g} m read as a depth")
+                if not (seg.head_word in DESCENDING or "down" in seg.words) or unit == "":
+                    doubts.append(f"{value:g} m read as a depth")
         if role is None:
             continue
         if role != "?tr" and unit == "" and kind != "Az":
@@ -563,7 +627,7 @@ def _read(norm: Normalized) -> Reading:
     context = [seg for seg in segs if seg.before_start]
     segs = [seg for seg in segs if not seg.before_start]
     cmds: list[Cmd] = []
-    used: set[int] = set()
+    used: set[int] = {k for seg in context + segs for k in seg.ignored}
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
     shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
     shape_legs = 0
@@ -642,6 +706,9 @@ def _read(norm: Normalized) -> Reading:
                 elif (prev is not None and prev.kind in ("Cr", "Sp", "Mv", "Tr") and not seg.strong_before
                       and all(r in ROLES_OF[prev.kind] for r in roles if r)):
                     kind, like = prev.kind, prev  # "twice at 15 m radius and twice at 30 m": the same again
+                elif (prev is not None and prev.kind in ("Cr", "Sp") and seg.strong_after and roles
+                      and all(r in ROLES_OF[prev.kind] for r in roles if r)):
+                    kind, like = prev.kind, prev  # "… at 8 m radius. Then once at 16 m." ends its sentence
                 elif nxt is not None and (nxt.head or nxt.verb or nxt.compass):
                     pending.append(seg)
                     for v in seg.values:
