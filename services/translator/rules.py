@@ -94,7 +94,10 @@ REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp
 UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
-COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides"}
+COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides",
+               "run", "leg", "pass", "transit"}  # "one straight 500 m run west"
+# verbs that make a depth or altitude said before a leg its own command: "hold an altitude of 3 m, steer …"
+HOLD_VERBS = {"hold", "keep", "maintain", "stay", "remain"}
 
 
 @dataclass
@@ -131,6 +134,13 @@ class Reading:
     mission: Mission
     doubts: dict[int, str]  # command index -> why this reader is unsure of it
     used: set[int]  # numbers used
+    # commands whose doubts are notes, not guesses: the text refers back ("repeat that spiral 10 m
+    # shallower") or tells a story before the start. The operator should look, but nothing was
+    # guessed — and the model, which never saw such text, is no better judge of it
+    notes: set[int] = field(default_factory=set)
+
+    def guessed(self) -> bool:
+        return any(i not in self.notes for i in self.doubts)
 
 
 @dataclass
@@ -141,7 +151,7 @@ class Cmd:
     side: str | None = None
     compass: str | None = None
     doubts: list[str] = field(default_factory=list)
-    distributive: bool = False
+    distributive: str = ""  # the word that shares this command's values with its run ("both", "each" …)
     said: set[str] = field(default_factory=set)
 
 
@@ -210,6 +220,8 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # a count of the command already under way
     if w == "loop" and cur.head in ("Cr", "Sp"):
         kind = None
+    if w == "lawn" and words[i - 2:i] == ["mow", "the"]:
+        kind = None  # "mow the lawn" is one lawnmower
     return kind
 
 
@@ -284,6 +296,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w == "same" and not (i > 0 and words[i - 1] == "the" and (
                 nxt_word in ("there", "again", "here", "thing", "pattern", "") or (i + 1 < len(breaks) and breaks[i + 1]))):
             w = ""  # "the same speed", "of the same kind": a reference to a value, not a repeat
+        if w == "again" and brk == "," and (cur.compass or cur.values or cur.head) and (
+                nxt_word in ("at", "with", "in", "on", "cw", "ccw") or _is(nxt_word, "<n")):
+            w = ""  # "back west the same 120 m, again at 0.8 m/s": the same speed as before, no repeat
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values):
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
@@ -337,6 +352,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     return segs, positions
 
 
+REPEAT_NOTE = "a repeat of an earlier command"
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
 
@@ -603,7 +619,7 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
             c.side = seg.sides[-1]
         if seg.dirs:
             c.direction = seg.dirs[min(n, len(seg.dirs) - 1)]
-        c.distributive = bool(set(seg.words) & DISTRIBUTIVE)
+        c.distributive = _distributive_word(seg.words)
         c.said = set(c.values)
         cmds.append(c)
     placed = {k for ks in by_role.values() for k in ks} | {v.index for v in seg.values if v.role == "count"}
@@ -643,7 +659,7 @@ def _read(norm: Normalized) -> Reading:
                 prev = next((c for c in reversed(cmds) if c.kind != "Mv"), prev)
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
                        direction=seg.dirs[-1] if seg.dirs else prev.direction,
-                       doubts=["a repeat of an earlier command"])
+                       doubts=[REPEAT_NOTE])
             z_mode, z_m = _z_in_force(cmds)
             for v in seg.values:
                 used.add(v.index)
@@ -678,14 +694,18 @@ def _read(norm: Normalized) -> Reading:
         if kind is None:
             roles = {v.role for v in seg.values}
             attrs_only = (seg.values or seg.dirs or seg.sides) and not seg.compass
-            if attrs_only:
-                nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
-                if seg.strong_before and nxt is not None and not seg.strong_after and (nxt.head or nxt.verb or nxt.compass):
+            nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+            z_only = bool(roles) and roles <= {"depth", "alt"} and not seg.dirs and not seg.sides
+            if z_only and seg.strong_before and set(seg.words) & HOLD_VERBS and nxt is not None and (
+                    nxt.head or nxt.verb or nxt.compass):
+                kind = "Az"  # "keep it 5 yards off the bottom, go 1200 yards …": a command of its own
+            elif attrs_only:
+                if seg.strong_before and nxt is not None and not seg.strong_after and (
+                        nxt.head or nxt.verb or nxt.compass):
                     pending.append(seg)
                     for v in seg.values:
                         used.add(v.index)
                     continue
-                z_only = bool(roles) and roles <= {"depth", "alt"} and not seg.dirs and not seg.sides
                 if z_only and prev is not None and set(seg.words) & DISTRIBUTIVE:
                     # "…; all legs 6 m above the bottom": from the first of those legs on
                     first = len(cmds) - 1
@@ -777,6 +797,7 @@ def _read(norm: Normalized) -> Reading:
     reading = _build(cmds, positions, norm, used)
     if any(seg.values or seg.head or seg.compass for seg in context):
         reading.doubts[0] = "words before the start position were read as context, not as commands"
+        reading.notes.add(0)  # the model reads no context better: not a guess that it should settle
     return reading
 
 
@@ -814,7 +835,11 @@ def _merge(cmd: Cmd, seg: Segment, norm: Normalized) -> None:
     if seg.sides:
         cmd.side = seg.sides[-1]
     if set(seg.words) & DISTRIBUTIVE:
-        cmd.distributive = True
+        cmd.distributive = _distributive_word(seg.words)
+
+
+def _distributive_word(words: list[str]) -> str:
+    return "both" if "both" in words else next((w for w in words if w in DISTRIBUTIVE), "")
 
 
 def _distribute(cmds: list[Cmd]) -> None:
@@ -834,7 +859,9 @@ def _distribute(cmds: list[Cmd]) -> None:
             for n, c in enumerate(run):
                 if role in c.values:
                     continue
-                if role in REQUIRED.get(c.kind, ()) or (shared and any(g.distributive for g in givers)) or (
+                sharing = [g for g in givers if g.distributive and not (
+                    g.distributive == "both" and run.index(g) - n not in (0, 1))]  # "both legs": the two said
+                if role in REQUIRED.get(c.kind, ()) or (shared and sharing) or (
                         shared and role not in ("depth", "alt", "speed")):
                     later = [g for g in run[n + 1:] if role in g.said and role in g.values]
                     c.values[role] = (later[0] if later else givers[-1]).values[role]
@@ -858,6 +885,7 @@ def _z(values: dict[str, float]) -> dict:
 def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[int]) -> Reading:
     out = []
     doubts: dict[int, str] = {}
+    notes: set[int] = set()
     lat, lon = norm.coords[positions[0]]
     out.append(Start(lat_deg=lat, lon_deg=lon))
     for c in cmds:
@@ -892,6 +920,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             cmd = cls(turns=v.get("turns", 1.0), radius_m=v["radius"], direction=c.direction or "cw", **z)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
+            if set(c.doubts) == {REPEAT_NOTE}:
+                notes.add(len(out))
         out.append(cmd)
     if len(positions) >= 2:
         if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
@@ -911,4 +941,4 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if v == int(v) and 1 <= v <= 20 and kinds and max(kinds.count(x) for x in set(kinds)) >= v:
             continue  # a count: "three circles of 10, 20 and 30 m"
         raise TranslationError(f"the text says {v:g} but no command uses it")
-    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used)
+    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes)

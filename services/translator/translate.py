@@ -195,7 +195,7 @@ class Translator:
             return model
         # They differ. A rule reading with no doubt of its own is right far more often than the model
         # on text unlike the generator's; one that had to guess loses to a model that is sure.
-        if reading.doubts and min(model.confidence, default=0) >= SURE:
+        if reading.guessed() and min(model.confidence, default=0) >= SURE:
             model.uncertain = _merge_doubts(_differences(model.mission, reading.mission, "the rule reader"),
                                             _low_confidence(model))
             return model
