@@ -81,6 +81,24 @@ def test_words_are_canonical(text, words):
     assert resolved(normalize(text)) == words
 
 
+@pytest.mark.parametrize("text, words, numbers, units", [
+    # shorthand: a bare number after "@" is a speed in m/s; one with a unit keeps it
+    ("hdg 160 300m @0.8 / dpt 5", "heading <n0> <n1> m at <n2> mps depth <n3>", [160, 300, 0.8, 5], ["", "m", "mps", ""]),
+    ("@2kts", "at <n0> mps", [1.028888], ["mps"]),
+    # glued labels: d20 is a depth, 1t is turns; an ordinal is no start ("on 1st")
+    ("SW 500m d20 | circ 1t r20", "southwest <n0> m depth <n1> circle <n2> turns radius <n3>", [500, 20, 1, 20],
+     ["m", "", "", ""]),
+    ("dpt20 on 1st", "depth <n0> on", [20], [""]),
+    # "once at 20 m" counts; "once at the buoy" does not; "a long one" is no number
+    ("once at 20 m, once at the buoy", "<n0> times at <n1> m once at the buoy", [1, 20], ["", "m"]),
+    ("it's a long one.", "its a long thing", [], []),
+    ("at 1.2 m/s the whole way", "at <n0> mps throughout", [1.2], ["mps"]),
+])
+def test_shorthand_and_narrative_forms(text, words, numbers, units):
+    n = normalize(text)
+    assert (resolved(n), n.numbers, n.units) == (words, numbers, units)
+
+
 def test_direction_words_become_slots_in_reading_order():
     n = normalize("track left 100 m, move south 30 m, circle counter clockwise and go NE 5 m")
     assert n.text == "track <w0> <n0> m move <w1> <n1> m circle <w2> and go <w3> <n2> m"
@@ -136,3 +154,9 @@ def test_positions_are_numbered_in_reading_order_whatever_their_format():
 
 def test_contractions_do_not_leave_stray_letters():
     assert normalize("let's go, that's all, I'd like it").words == ["lets", "go", "thats", "all", "id", "like", "it"]
+
+
+def test_a_spaced_slash_between_numbers_ends_a_command_and_a_glued_one_lists():
+    spaced, glued = normalize("alt4 / 135 250m"), normalize("r25/50/75")
+    assert spaced.breaks[spaced.words.index("<n1>")] == ";"
+    assert [glued.breaks[glued.words.index(w)] for w in ("<n1>", "<n2>")] == [",", ","]

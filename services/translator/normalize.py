@@ -176,7 +176,7 @@ _SHORTHAND = {
     "fnsh": "end at", "fini": "end at", "rcv": "recover at", "recov": "recover at",
     "hdg": "heading", "brg": "bearing", "crs": "course", "az": "bearing", "dpt": "depth", "dpth": "depth",
     "dep": "depth", "alt": "altitude", "spd": "speed", "ext": "extent", "rad": "radius", "dia": "diameter",
-    "diam": "diameter", "lm": "lawnmower", "circ": "circle", "loit": "loiter", "ltr": "loiter", "orb": "orbit", "spir": "spiral",
+    "diam": "diameter", "lm": "lawnmower", "circ": "circle", "circs": "circles", "orbs": "orbits", "loit": "loiter", "ltr": "loiter", "orb": "orbit", "spir": "spiral",
     "trk": "track", "mv": "move", "lt": "left", "rt": "right", "stbd": "right", "port": "left",
     "starboard": "right", "ea": "each", "spc": "spacing", "btm": "bottom", "bot": "bottom", "sprl": "spiral",
     "spirl": "spiral", "hex": "hexagon", "pent": "pentagon", "oct": "octagon", "tri": "triangle", "lnch": "launch at",
@@ -228,16 +228,24 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"\banti[\s-]?clk\b", "counterclockwise", t)
     t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(" + "|".join(_LABEL_AFTER) + r")\b",
                lambda m: f"{_LABEL_AFTER[m.group(2)]} {m.group(1)}", t)
+    t = re.sub(r"(?<![\w.])(\d+)t\b", r"\1 turns", t)  # "circ 1t r20": turns
+    t = re.sub(r"(?<![\w.])(1|2|3|4|5|6|7|8|9)(?:st|nd|rd|th)\b",
+               lambda m: ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth")[
+                   int(m.group(1)) - 1], t)  # "dpt20 on 1st": an ordinal, not a start
     t = re.sub(r"(?<=\d)(?=[a-z°])", " ", t)  # units glued to numbers: 900ft, 2.5kts, 20m
     t = re.sub(r"\b(ext|rad|dpt|dpth|dep|dp|alt|hdg|hd|brg|crs|spd|spc|ls|dia|diam|depth|radius|heading|bearing|course"
                r"|x)(?=\d)",
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
+    t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
     t = re.sub(r"\b(sp|r)\s*(?=\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
+    # "@1.5": a bare number after "@" is a speed, in the language's unit
+    t = re.sub(r"@\s*(\d+(?:\.\d+)?)(?![\d.])(?!\s*(?:[°'\"]|(?:m|ms|mps|ft|feet|foot|kn|kns|kt|kts|knots?|km|kph|kmh|nmi|nm"
+               r"|yd|yds|yards?|meters?|metres?|cm|mph|[nsew])\b))", r" at \1 m/s ", t)
     t = t.replace("@", " at ")
-    t = re.sub(r"(?<=\d)\s*/\s*(?=\d)", " , ", t)  # r10/20/30: a list, not two commands
+    t = re.sub(r"(?<=\d)/(?=\d)", " , ", t)  # r10/20/30: a list, not two commands ("alt4 / 135 250m" is)
     t = re.sub(r"\b(\d+)\s*x\b(?!\s*\d)", r" \1 times ", t)  # 3x (but not "100 x 200 m")
     # S and E as command letters right before a position that carries its own hemispheres
     t = re.sub(r"(?<![\w.])([se])\s*[:=]?\s*(?=-?\d+(?:\.\d+)?\s*°?\s*[ns]\b)",

@@ -479,7 +479,7 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             gap_before_next = nxt.pos - own_post[0] - 1
             closer_to_this = gap_after_this < gap_before_next
             if fits_next and not closer_to_this and (
-                    not nxt_has_other or own_pre or not _fits_unit(own_post[1], unit)):
+                    not nxt_has_other or (own_pre and _fits_unit(own_pre[1], unit)) or not _fits_unit(own_post[1], unit)):
                 own_post = None
         choices: list[str] = []
         cue_word = ""
