@@ -120,8 +120,9 @@ _PAIR_BARE = re.compile(
     r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark"
     r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec)"
     r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
-    r"(?!\.?\d)(?!\s*(?:,\s*-?\d|and\s+-?\d|m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
+    r"(?!\.?\d)(?!\s*(?:m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )
+_LIST_GOES_ON = re.compile(r"\s*(?:,\s*-?\d|and\s+-?\d)")
 
 
 class CoordinateError(ValueError):
@@ -379,6 +380,8 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
             return m.group(0)  # "at 10, 20" is more likely two values than a position
         if not m.group("comma") and not all(len(x.partition(".")[2]) >= 2 for x in (a, b)):
             return m.group(0)  # without a comma only precise decimals ("38.7969 -75.1538") make a position
+        if _LIST_GOES_ON.match(m.string, m.end()) and not all(len(x.partition(".")[2]) >= 3 for x in (a, b)):
+            return m.group(0)  # "radii of 27.8, 55.6 and 83.4 m"; but "from -0.7794, -89.5213, 4 m off …" is one
         return m.group("cue") + pair(round(float(a), 7), round(float(b), 7))
 
     t = _PAIR_KEYWORD.sub(keyed, t)
