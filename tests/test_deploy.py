@@ -49,9 +49,9 @@ def test_init_refuses_to_replace_a_ca_and_check_names_what_is_missing(certs, tmp
 
 def test_profiles_say_what_runs_where(certs):
     local = load("local", env={})
-    assert local.services == ("recorder", "translator", "planner", "asr", "ui") and not local.secure
+    assert local.services == ("recorder", "translator", "planner", "vehicle", "asr", "ui") and not local.secure
     vessel = load("vessel", env={"W2W_CERTS": str(certs), "W2W_SHORE": "tls/198.18.0.1:7447"})
-    assert vessel.services == ("recorder", "planner", "asr", "ui") and vessel.router_connect == ("tls/198.18.0.1:7447",)
+    assert vessel.services == ("recorder", "planner", "vehicle", "asr", "ui") and vessel.router_connect == ("tls/198.18.0.1:7447",)
     assert vessel.peers == ("shore-router",) and vessel.lease_ms == 3000 and "launcher" in vessel.clients
     shore = load("shore", env={"W2W_CERTS": str(certs)})
     assert shore.services == ("translator",) and shore.router_identity == "shore-router" and shore.peers == ("router",)
@@ -117,7 +117,17 @@ def test_the_acl_grants_each_service_only_its_own_keys():
     assert subjects["shore-router"] == {"id": "shore-router", "cert_common_names": ["shore-router"]}
     with pytest.raises(ValueError, match="no access rules for kitchen"):
         access_control("v", ["kitchen"], [])
-    assert set(grants("v")) == {"translator", "planner", "asr", "ui", "launcher", "recorder"}
+    assert set(grants("v")) == {"translator", "planner", "vehicle", "asr", "ui", "launcher", "recorder"}
+
+    def keys(who, message, flow):
+        return {k for g in grants("v")[who] if message in g.messages and g.flow == flow for k in g.keys}
+
+    # the vehicle service alone publishes what the vehicle does; the planner only asks it to load
+    assert {"w2w/v/vehicle/state", "w2w/v/vehicle/progress", "w2w/v/vehicle/position"} <= keys("vehicle", "put", "ingress")
+    assert not keys("planner", "put", "ingress") & {"w2w/v/vehicle/state", "w2w/v/vehicle/position"}
+    assert "w2w/v/vehicle/mission/load" in keys("planner", "query", "ingress") & keys("vehicle", "declare_queryable",
+                                                                                     "ingress")
+    assert "w2w/v/vehicle/command" in keys("ui", "query", "ingress") - keys("planner", "query", "ingress")
     planner = {k for g in grants("v")["planner"] if "put" in g.messages and g.flow == "ingress" for k in g.keys}
     assert "w2w/v/planner/draft/current" in planner and not any(k.startswith("w2w/v/asr/") for k in planner)
     json.dumps(acl)  # plain data, as zenohd reads it

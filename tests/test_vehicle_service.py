@@ -279,3 +279,67 @@ def test_link_loss_is_said_within_three_seconds_and_recovery_without_a_restart(f
     seen.wait(VehicleState, lambda s: s.link == "connecting", 5)
     seen.wait(VehicleState, lambda s: s.link == "ok", 15)
     assert load_and_wait(link, client, seen).state == "done"
+
+
+class FakeLink:
+    """A link whose vehicle answers at once, except that an upload waits for ``release``: what the
+    vehicle service does with commands queued behind it."""
+
+    def __init__(self, url: str) -> None:
+        self.url, self.on_message, self.peer_closed, self.target_system = url, None, False, 1
+        self.release, self.sent, self.uploads = threading.Event(), [], 0
+        self.wire = Wire(1)
+
+    def connect(self, timeout_s: float) -> None:
+        self.poll(0)
+
+    def request_streams(self, rate_hz: int) -> None:
+        pass
+
+    def poll(self, timeout_s: float) -> None:
+        self.on_message(self.wire(heartbeat(armed=True, mode=19)))  # alive, armed, not in AUTO
+        time.sleep(min(timeout_s, 0.02))  # stands in for the wait on the serial line
+
+    def upload(self, items, progress):
+        from services.planner.vehicle.base import UploadResult
+
+        self.uploads += 1
+        if self.uploads > 1:
+            assert self.release.wait(10)
+        return UploadResult(True, "MAV_MISSION_ACCEPTED", "done", len(items))
+
+    def set_mode(self, mode: str) -> None:
+        self.sent.append(mode)
+
+    def arm(self) -> None:
+        self.sent.append("arm")
+
+    def close(self) -> None:
+        pass
+
+
+def test_a_command_that_timed_out_behind_an_upload_is_never_sent_later(monkeypatch):
+    from services.vehicle import link as link_module
+    from services.vehicle.link import VehicleLink
+    from shared.bus import MemoryBus
+
+    monkeypatch.setattr(link_module, "COMMAND_TIMEOUT_S", 0.3)
+    fakes = []
+    link = VehicleLink(MemoryBus("v"), "tcp:fake:1", open_link=lambda url: fakes.append(FakeLink(url)) or fakes[-1])
+    link.start()
+    try:
+        while link.link() != "ok":
+            assert not link._stop.wait(0.02)
+        assert link.load(mission_load(approved_draft(), "sup", None)).state == "pending"
+        while link.mission is None:
+            assert not link._stop.wait(0.02)
+        link.load(mission_load(approved_draft(), "sup", None))  # this one hangs in the vehicle
+        reply = link.command(VehicleCommand(action="start", version=3, author="sup"))
+        assert not reply.accepted and "did not answer within 0.3 s" in reply.message
+        fakes[0].release.set()
+        while link._uploading.is_set():
+            assert not link._stop.wait(0.02)
+        assert link.command(VehicleCommand(action="abort", version=3, author="sup")).accepted
+        assert fakes[0].sent == ["SURFACE"]  # the start that timed out was dropped, not sent late
+    finally:
+        link.close()

@@ -111,30 +111,54 @@ class VehicleLink:
                 with self._lock:
                     self._link = link
             try:
-                fn, done = self._ops.get_nowait()
-            except queue.Empty:
-                self._link.poll(0.1)
-            else:
-                try:
-                    done.set_result(fn(self._link))
-                except Exception as exc:  # handed to the one waiting; the link goes on
-                    done.set_exception(exc)
+                self._serve_once()
+            except Exception as exc:  # a serial port unplugged, a socket gone: reopen, never stop
+                log.exception("the link to %s failed", self.url)
+                self._reopen(f"it failed: {exc}")
+                continue
             now = time.monotonic()
             with self._lock:
                 silent = self.t.last_heartbeat_s is None or now - self.t.last_heartbeat_s > RECONNECT_AFTER_S
                 closed = self._link.peer_closed
             if closed or silent:
-                log.warning("reopening the link to %s: %s", self.url,
-                            "the vehicle closed it" if closed else f"silent for over {RECONNECT_AFTER_S:g} s")
-                with self._lock:
-                    link, self._link = self._link, None
-                    self.detail = f"reconnecting to {self.url}"
-                link.close()
+                self._reopen("the vehicle closed it" if closed else f"silent for over {RECONNECT_AFTER_S:g} s")
+
+    def _serve_once(self) -> None:
+        """Run the next queued upload or command, or read the link for a moment."""
+        try:
+            fn, done = self._ops.get_nowait()
+        except queue.Empty:
+            self._link.poll(0.1)
+            return
+        if not done.set_running_or_notify_cancel():
+            return  # its caller gave up waiting: a start sent late would surprise everyone
+        try:
+            done.set_result(fn(self._link))
+        except Exception as exc:  # handed to the one waiting; the link goes on
+            done.set_exception(exc)
+
+    def _reopen(self, why: str) -> None:
+        log.warning("reopening the link to %s: %s", self.url, why)
+        with self._lock:
+            link, self._link = self._link, None
+            self.detail = f"reconnecting to {self.url}"
+        link.close()
+        while True:  # what was queued for the old link is not sent on the new one
+            try:
+                _, done = self._ops.get_nowait()
+            except queue.Empty:
+                break
+            if done.set_running_or_notify_cancel():
+                done.set_exception(VehicleError(f"the link to the vehicle was reopened ({why}) before it was sent"))
 
     def _run(self, fn, timeout_s: float):
         done: Future = Future()
         self._ops.put((fn, done))
-        return done.result(timeout=timeout_s)
+        try:
+            return done.result(timeout=timeout_s)
+        except TimeoutError:
+            done.cancel()  # not sent, if it has not started: the link thread skips it
+            raise
 
     # -- the bus's requests ----------------------------------------------------------------------
     def load(self, req: MissionLoad) -> UploadStatus:
@@ -233,13 +257,19 @@ class VehicleLink:
     def _publish_loop(self) -> None:
         period = 1.0 / self.rate_hz
         while not self._stop.wait(period):
-            state, progress = self.state(), self.progress()
-            if state.link != self._said:
-                (log.warning if state.link == "lost" else log.info)("vehicle link %s: %s", state.link,
-                                                                     state.link_detail)
-                self._said = state.link
-            k = self.bus.keys
-            self.bus.publish(k.vehicle_state, state)
-            self.bus.publish(k.mission_progress, progress)
-            if state.lat is not None and state.depth_m is not None:
-                self.bus.publish(k.vehicle_position, VehiclePosition.at(state.lat, state.lon, state.depth_m))
+            try:
+                self._publish_once()
+            except Exception:  # a bus hiccup costs one tick, not the vehicle's state from then on
+                log.exception("could not publish the vehicle's state")
+
+    def _publish_once(self) -> None:
+        state, progress = self.state(), self.progress()
+        if state.link != self._said:
+            (log.warning if state.link == "lost" else log.info)("vehicle link %s: %s", state.link,
+                                                                 state.link_detail)
+            self._said = state.link
+        k = self.bus.keys
+        self.bus.publish(k.vehicle_state, state)
+        self.bus.publish(k.mission_progress, progress)
+        if state.lat is not None and state.depth_m is not None:
+            self.bus.publish(k.vehicle_position, VehiclePosition.at(state.lat, state.lon, state.depth_m))
