@@ -129,6 +129,13 @@ def test_a_command_names_the_version_it_confirms_and_the_steps_follow_the_profil
     assert "version 2 is not the mission on the vehicle (version 3 is)" in control.refusal(
         cmd, mission, Telemetry(), "ok", "", "loaded")
     assert "upload one first" in control.refusal(cmd, None, Telemetry(), "ok", "", None)
+    # a mission this service did not load (it restarted mid-mission) can still be held or aborted
+    running = Telemetry(armed=True, mode="AUTO")
+    for action in ("pause", "abort"):
+        assert control.refusal(VehicleCommand(action=action, version=9, author="sup"), None, running, "ok", "",
+                               None) is None
+    assert control.done_message(VehicleCommand(action="abort", version=9, author="sup"), "hold", known=False) == \
+        "aborted: holding position (POSHOLD); the mission on the vehicle was not loaded through this service"
     start = VehicleCommand(action="start", version=3, author="sup")
     assert control.refusal(start, mission, Telemetry(armed=False, mode="MANUAL"), "ok", "", "loaded") is None
     assert control.steps(start, Telemetry(armed=False), "surface") == [("arm",), ("mode", "AUTO")]

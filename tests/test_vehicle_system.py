@@ -147,3 +147,27 @@ def test_the_cli_shows_the_vehicle_once_a_second_and_commands_it(flying):
     assert r.returncode == 0 and r.stdout.strip() == "aborted: surfacing (SURFACE)", r
     assert poll(stack, lambda v: v["last_command"]["author"] == "cli-sue", 5, "the CLI's abort")["last_command"][
         "action"] == "abort"
+
+
+def test_a_restarted_vehicle_service_can_still_hold_and_abort_the_mission_in_flight(flying):
+    import os
+    import signal
+
+    stack, sim = flying
+    version = stack.call("GET", "/api/vehicle")[1]["progress"]["version"]
+    code, body = stack.call("POST", "/api/vehicle/start", {"version": version, "author": "sue"})
+    assert code == 200, body
+    poll(stack, lambda v: v["progress"]["state"] == "running", 5, "running again")
+    old = stack.process("vehicle/default")
+    os.kill(old.pid, signal.SIGKILL)
+    # the launcher restarts it; the new one knows the link but not which version it flies
+    back = poll(stack, lambda v: v["service_running"] and v["progress"] and v["progress"]["state"] == "none"
+                and v["state"]["link"] == "ok", 30, "the restarted vehicle service")
+    assert stack.process("vehicle/default").pid != old.pid and back["state"]["mode"] == "AUTO"
+    code, body = stack.call("POST", "/api/vehicle/start", {"version": version, "author": "sue"})
+    assert code == 409 and "upload one first" in body["message"]
+    code, body = stack.call("POST", "/api/vehicle/pause", {"version": version, "author": "sue"})
+    assert code == 200 and body["message"].endswith("not loaded through this service"), body
+    assert sim.mode == "POSHOLD"
+    code, body = stack.call("POST", "/api/vehicle/abort", {"version": version, "author": "sue"})
+    assert code == 200 and body["message"].startswith("aborted: surfacing (SURFACE)") and sim.mode == "SURFACE"

@@ -25,8 +25,11 @@ def refusal(cmd: VehicleCommand, mission: LoadedMission | None, t: Telemetry, li
                 "connecting": f"the vehicle link is not up yet ({detail})",
                 "lost": f"the link to the vehicle is lost ({detail})"}[link]
     if mission is None:
-        return "no mission has been loaded onto the vehicle through this service: upload one first"
-    if cmd.version != mission.version:
+        # Holding and aborting stay possible for a mission this service did not load (it was
+        # restarted, or someone else uploaded): they make the vehicle safer, whatever it flies.
+        if cmd.action == "start":
+            return "no mission has been loaded onto the vehicle through this service: upload one first"
+    elif cmd.version != mission.version:
         return (f"version {cmd.version} is not the mission on the vehicle (version {mission.version} is): "
                 "check the mission and confirm again")
     state = mission_state(mission, t, phase)
@@ -56,10 +59,13 @@ def steps(cmd: VehicleCommand, t: Telemetry, abort: AbortAction) -> list[Step]:
 DONE = {"start": "started: armed, AUTO", "pause": f"paused: holding position ({HOLD_MODE})"}
 
 
-def done_message(cmd: VehicleCommand, abort: AbortAction) -> str:
+def done_message(cmd: VehicleCommand, abort: AbortAction, known: bool = True) -> str:
+    """What was done; ``known``: the mission on the vehicle is one this service loaded."""
     if cmd.action == "abort":
-        return f"aborted: {'surfacing' if abort == 'surface' else 'holding position'} ({ABORT_MODES[abort]})"
-    return DONE[cmd.action] + f" (version {cmd.version})"
+        done = f"aborted: {'surfacing' if abort == 'surface' else 'holding position'} ({ABORT_MODES[abort]})"
+    else:
+        done = DONE[cmd.action] + (f" (version {cmd.version})" if known else "")
+    return done if known else f"{done}; the mission on the vehicle was not loaded through this service"
 
 
 PHASE_AFTER = {"start": "running", "pause": "paused", "abort": "aborted"}

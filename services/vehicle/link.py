@@ -221,7 +221,8 @@ class VehicleLink:
         if refusal is None:
             refusal = self._send_steps(cmd)
         accepted = refusal is None
-        message = control.done_message(cmd, self.abort) if accepted else f"{cmd.action} refused: {refusal}"
+        message = (control.done_message(cmd, self.abort, known=mission is not None) if accepted
+                   else f"{cmd.action} refused: {refusal}")
         reply = VehicleCommandReply(action=cmd.action, version=cmd.version, author=cmd.author, accepted=accepted,
                                     message=message)
         (log.info if accepted else log.warning)("%s by %s: %s", cmd.action, cmd.author, message)

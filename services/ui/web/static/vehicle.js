@@ -101,9 +101,17 @@ const w2wVehicle = (() => {
 
   function updateButtons() {
     const s = v.state, p = v.progress, up = s && s.link === "ok", loaded = p && p.version != null;
+    const flying = s && s.armed && s.mode === "AUTO";
     el("vehicle-start").disabled = !(up && loaded && ["loaded", "paused", "aborted"].includes(p.state));
-    el("vehicle-pause").disabled = !(up && loaded && p.state === "running");
-    el("vehicle-abort").disabled = !(up && loaded && p.state !== "done");
+    // holding and aborting stay open for a mission the service did not load (it restarted meanwhile)
+    el("vehicle-pause").disabled = !(up && (loaded ? p.state === "running" : flying));
+    el("vehicle-abort").disabled = !(up && (loaded ? p.state !== "done" : s.armed));
+  }
+
+  // the version a command confirms: the mission on the vehicle, else the one the page shows
+  function versionFor() {
+    const p = v.progress, d = v.ctx.draft();
+    return p && p.version != null ? p.version : d ? d.version : null;
   }
 
   const WHAT = { start: "arm the vehicle and start (or resume) the mission in AUTO",
@@ -111,13 +119,14 @@ const w2wVehicle = (() => {
                  abort: "abort the mission (the vehicle profile says whether it surfaces or holds)" };
 
   async function command(action) {
-    const p = v.progress;
-    if (!p || p.version == null || el(`vehicle-${action}`).disabled) return;
-    const ok = await v.ctx.confirm(`${action[0].toUpperCase()}${action.slice(1)} version ${p.version} on the vehicle: `
-                                   + `${WHAT[action]}, as ${v.ctx.author()}?`);
+    const version = versionFor(), known = v.progress && v.progress.version != null;
+    if (version == null || el(`vehicle-${action}`).disabled) return;
+    const what = known ? `version ${version} on the vehicle` : "the vehicle's mission (not loaded through this service)";
+    const ok = await v.ctx.confirm(`${action[0].toUpperCase()}${action.slice(1)} ${what}: ${WHAT[action]}, `
+                                   + `as ${v.ctx.author()}?`);
     if (!ok) return;
     try {
-      const r = await v.ctx.api("POST", `/api/vehicle/${action}`, { version: p.version, author: v.ctx.author() });
+      const r = await v.ctx.api("POST", `/api/vehicle/${action}`, { version, author: v.ctx.author() });
       v.ctx.showInfo(r.message);
     } catch (e) { v.ctx.showError(e.data && e.data.message ? e.data.message : `${action} failed: ${e.message}`); }
   }
