@@ -18,10 +18,11 @@ def free_port() -> int:
 
 
 class RunningStack:
-    def __init__(self, tmp: Path, translators=("default",), vessel="itest", env: dict[str, str] | None = None) -> None:
+    def __init__(self, tmp: Path, translators=("default",), vessel="itest", env: dict[str, str] | None = None,
+                 profile=None) -> None:
         self.stack = Stack(endpoint=f"tcp/127.0.0.1:{free_port()}", vessel=vessel, ui_port=free_port(),
                            recordings=tmp / "recordings", state=tmp / "state", translators=list(translators),
-                           extra_env=env or {})
+                           extra_env=env or {}, profile=profile)
         self.launcher = Launcher(self.stack, start_timeout_s=90)
         self.base = f"http://127.0.0.1:{self.stack.ui_port}"
 
