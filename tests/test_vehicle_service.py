@@ -350,3 +350,28 @@ def test_a_command_that_timed_out_behind_an_upload_is_never_sent_later(monkeypat
         assert fakes[0].sent == ["SURFACE"]  # the start that timed out was dropped, not sent late
     finally:
         link.close()
+
+
+def test_cli_status_links_to_a_vehicle_directly_one_line_a_second():
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    port = free_port()
+    sim = SimVehicle(port)
+    sim.start()
+    sim.ready.wait(5)
+    try:
+        r = subprocess.run([sys.executable, "-m", "services.cli", "vehicle", "status", "--to", f"tcp:127.0.0.1:{port}",
+                            "--count", "4"], cwd=ROOT, capture_output=True, text=True, timeout=60)
+        bad = subprocess.run([sys.executable, "-m", "services.cli", "vehicle", "status", "--to", "http://x"], cwd=ROOT,
+                             capture_output=True, text=True, timeout=60)
+    finally:
+        sim.stop()
+        sim.join(5)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert len(lines) == 4 and "link ok" in lines[-1], lines
+    assert "38.80000, -75.10000 · depth 2.0 m · altitude 58.0 m" in lines[-1] and "MANUAL disarmed" in lines[-1]
+    assert bad.returncode == 2 and "'http://x' is not a vehicle address" in bad.stderr
