@@ -312,6 +312,20 @@ def _prepare(text: str) -> str:
     t = re.sub(r"(?<=[a-z]),|,(?=[a-z])", " , ", t)
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
     t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
+    # "right next to the boat", "right over the wreck": an intensifier, not a side
+    t = re.sub(r"\bright (?=(?:next|there|here|over|above|where|after|before|away|now|beside|behind|below|under|near"
+               r"|alongside|opposite)\b)", "", t)
+    # references and time words that carry no number: "does that spiral once more", "one after the
+    # other", "to finish, at 20 m depth, a spiral" (a last step, not the end position)
+    t = re.sub(r"\bonce (?:more|again)\b(?= *(?:[.,;:!?]|$|and\b|then\b|before\b|after\b|end\b))", " again ", t)
+    t = re.sub(r"\bone (?:after (?:the other|another)|by one|at a time)\b", " in turn ", t)
+    t = re.sub(r"\bto (?:finish|end|close|wrap up|come home|finish off|round off)(?: the (?:mission|dive|day|run))? ,",
+               " finally , ", t)
+    # surfacing is a depth change to 0 m: "bring it up to the surface", "surface it"; "on the
+    # surface" is a depth of 0 m for what is said with it
+    t = re.sub(r"\b(?:(?:comes?|coming|brings?|bringing|gets?|take|takes|goes|go|rises?|rising|returns?|heads?|climbs?"
+               r"|ascends?)(?: it| her| the vehicle| the auv)?(?: back)? )?up to the surface\b", " surface ", t)
+    t = re.sub(r"\b(?:on|at) the surface\b", " at 0 m depth ", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"

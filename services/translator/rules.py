@@ -152,6 +152,7 @@ class Cmd:
     compass: str | None = None
     doubts: list[str] = field(default_factory=list)
     distributive: str = ""  # the word that shares this command's values with its run ("both", "each" …)
+    surfacing: bool = False  # headed by "surface": a depth of 0 m unless one is said
     said: set[str] = field(default_factory=set)
 
 
@@ -296,9 +297,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w == "same" and not (i > 0 and words[i - 1] == "the" and (
                 nxt_word in ("there", "again", "here", "thing", "pattern", "") or (i + 1 < len(breaks) and breaks[i + 1]))):
             w = ""  # "the same speed", "of the same kind": a reference to a value, not a repeat
-        if w == "again" and brk == "," and (cur.compass or cur.values or cur.head) and (
-                nxt_word in ("at", "with", "in", "on", "cw", "ccw") or _is(nxt_word, "<n")):
-            w = ""  # "back west the same 120 m, again at 0.8 m/s": the same speed as before, no repeat
+        if w == "again" and cur.values and (cur.compass or cur.head or cur.verb):
+            w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values):
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
@@ -620,6 +620,7 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
         if seg.dirs:
             c.direction = seg.dirs[min(n, len(seg.dirs) - 1)]
         c.distributive = _distributive_word(seg.words)
+        c.surfacing = kind == "Az" and seg.head_word == "surface"
         c.said = set(c.values)
         cmds.append(c)
     placed = {k for ks in by_role.values() for k in ks} | {v.index for v in seg.values if v.role == "count"}
@@ -906,6 +907,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
                 raise TranslationError("survey lines without their side, spacing or extent")
             cmd = Track(side=c.side, spacing_m=v["spacing"], extent_m=v["extent"], **z)
         elif c.kind == "Az":
+            if not z and c.surfacing:
+                z = {"z_mode": "d", "z_m": 0.0}  # "bring it up to the surface"
             if not z:
                 raise TranslationError("a depth change without its depth")
             cmd = Adjust(**z)
