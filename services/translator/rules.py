@@ -124,6 +124,7 @@ class Segment:
     before_start: bool = False  # said before the start position: context ("the team wants one long run")
     head_word: str = ""
     ignored: list[int] = field(default_factory=list)  # numbers that describe a place, not the mission
+    leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -252,6 +253,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         elif brk == ",":
             cur.strong_after = False
         if w in STRONG_BREAKS:
+            i += 1
+            continue
+        if w in ("while", "whilst") and cur.head == "Az" and cur.values and not cur.compass:
+            cur.leads = True  # "dive to 10 m while heading west 200 m"
+            close(False)
             i += 1
             continue
         if _is(w, "<p"):
@@ -690,6 +696,15 @@ def _read(norm: Normalized) -> Reading:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
                 continue
+        nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        if seg.head == "Az" and seg.values and not seg.compass and not seg.strong_after and nxt is not None and (
+                seg.leads or _participle(seg)) and (nxt.compass or nxt.verb) and nxt.head is None:
+            # "going down to 10 m on the way, the vehicle runs north 300 m": the depth of that leg
+            for v in seg.values:
+                v.role = v.role if v.role in ("depth", "alt") else "depth"
+                used.add(v.index)
+            pending.append(seg)
+            continue
         kind = _kind(seg, prev, norm)
         like: Cmd | None = None  # the command an elliptical one repeats, but for what it says
         if kind is None:
@@ -800,6 +815,14 @@ def _read(norm: Normalized) -> Reading:
         reading.doubts[0] = "words before the start position were read as context, not as commands"
         reading.notes.add(0)  # the model reads no context better: not a guess that it should settle
     return reading
+
+
+PARTICIPLES = {"going", "diving", "descending", "dropping", "rising", "climbing", "ascending", "sinking", "coming",
+               "getting", "settling", "way"}  # "… on the way", "going down to 10 m"
+
+
+def _participle(seg: Segment) -> bool:
+    return bool(set(seg.words) & PARTICIPLES)
 
 
 def _z_in_force(cmds: list[Cmd]) -> tuple[str, float]:
