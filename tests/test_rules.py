@@ -98,6 +98,20 @@ def read(text: str) -> str:
     # a distance that says where a place is belongs to no command; "a long one" is no number
     (f"It's a long one. {START}, which is about 250 m north of the buoy. Run east 120 m, then sink to "
      f"18 m. {END}", "[Mv: 90, 120, 1, n, n] [Az: d, 18]"),
+    # shorthand speeds after "@", glued depth letters and turn counts
+    ("st 38.7969N 75.1538W | NE 300m @1.3 d15 | circ 1t r20 cw | fin 38.7968N 75.1535W",
+     "[Mv: 45, 300, 1.3, d, 15] [Cr: 1, 20, cw, n, n]"),
+    # a depth change said while the next leg runs is that leg's depth; surfacing is a depth of 0 m
+    (f"{START} Descending to 12 m on the way, it heads west 200 m. Then bring it up to the surface. {END}",
+     "[Mv: 270, 200, 1, d, 12] [Az: d, 0]"),
+    (f"{START} Sink to 6 m while heading south 90 m. {END}", "[Mv: 180, 90, 1, d, 6]"),
+    # "hold/keep it … off the bottom" before a leg is a command of its own
+    (f"{START} Keep it 3 m off the bottom, then drive north 70 m. {END}", "[Az: a, 3] [Mv: 0, 70, 1, n, n]"),
+    # circles said by their turns alone, one after another; "repeat … 5 m shallower" and "once more"
+    (f"{START} Go east 100 m at 20 m depth, then one lap at a 10 m radius anticlockwise, one at 20 m and one at "
+     f"30 m. Repeat that circle 5 m shallower. {END}",
+     "[Mv: 90, 100, 1, d, 20] [Cr: 1, 10, ccw, n, n] [Cr: 1, 20, ccw, n, n] [Cr: 1, 30, ccw, n, n] "
+     "[Cr: 1, 30, ccw, d, 15]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

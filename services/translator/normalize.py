@@ -318,7 +318,7 @@ def _prepare(text: str) -> str:
     # references and time words that carry no number: "does that spiral once more", "one after the
     # other", "to finish, at 20 m depth, a spiral" (a last step, not the end position)
     t = re.sub(r"\bonce (?:more|again)\b(?= *(?:[.,;:!?]|$|and\b|then\b|before\b|after\b|end\b))", " again ", t)
-    t = re.sub(r"\bone (?:after (?:the other|another)|by one|at a time)\b", " in turn ", t)
+    t = re.sub(r"\bone (?:after (?:the other|another)|by one|at a time)\b", " ", t)
     t = re.sub(r"\bto (?:finish|end|close|wrap up|come home|finish off|round off)(?: the (?:mission|dive|day|run))? ,",
                " finally , ", t)
     # surfacing is a depth change to 0 m: "bring it up to the surface", "surface it"; "on the
@@ -339,6 +339,7 @@ def _prepare(text: str) -> str:
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
+    t = re.sub(r"\b(?:a|one) single ((?:(?:cw|ccw) )?(?:circle|orbit|ring|loiter))\b", r"\1 1 times", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)
     t = re.sub(r"\bx ?(\d+)\b", r" \1 times ", t)
     # text2num reads "second" as the ordinal 2nd; as a unit it is always a second of time or arc.

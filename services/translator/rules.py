@@ -212,7 +212,7 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
             "depth", "altitude", "the", "to"):
         kind = "Az"  # "change altitude to 3 m", "set depth 10"
-    if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS or (
+    if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS | {"get", "gets", "getting"} or (
             words[i - 1] in ("it", "her", "vehicle", "auv") and i > 1 and words[i - 2] in (
                 "take", "bring", "get", "send", "put"))):
         kind = "Az"  # "go down to 5 m", "come up to 2 m"
@@ -343,6 +343,12 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
                     and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
+            elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
+                  and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
+                  and norm.units[int(words[end + 2][2:-1])] == "m" and any(
+                      x.end + 1 < len(words) and (words[x.end + 1] in TURN_WORDS or (
+                          not norm.units[x.index] and words[x.end + 1] in ("at", "with"))) for x in cur.values)):
+                close(False)  # "one turn at a 15 m radius, one at 30 m": the next circle
             if (not norm.units[k] and cur.head is None and _has_bearing(cur, norm) and _has_distance(cur, norm)
                     and _distance_follows(words, end, norm)):
                 close(False)  # "060 for 120 m, 150 for 80 m": the next bearing starts the next leg
@@ -524,6 +530,9 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
         return "Mv"
     if seg.dirs and prev is not None and prev.kind in ("Cr", "Sp"):
         return prev.kind
+    if any(v.role == "turns" and v.cue in TURN_WORDS for v in seg.values) and any(
+            norm.units[v.index] == "m" for v in seg.values) and not (prev is not None and prev.kind in ("Cr", "Sp")):
+        return "Cr"  # "… north 300 m, then one turn at a 15 m radius clockwise": turns and a radius make a circle
     vals = [v for v in seg.values if v.role != "count"]
     for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
         if (not v.role and not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0
@@ -531,7 +540,8 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
             v.role = "bear"
             return "Mv"
     if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and norm.units[vals[1].index] == "m"
-            and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides):
+            and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides
+            and not {"at", "with"} & set(norm.words[vals[0].end + 1:vals[1].pos])):  # not "one at 20 m"
         vals[0].role = "bear"  # "/ 072 60m alt5 /", "060 for 120 m": a leg, bearing then distance
         return "Mv"
     roles = {v.role for v in seg.values if v.role}
