@@ -125,6 +125,7 @@ class Segment:
     head_word: str = ""
     ignored: list[int] = field(default_factory=list)  # numbers that describe a place, not the mission
     leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
+    sentence: int = 0  # which sentence of the text it is in
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -232,6 +233,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     segs: list[Segment] = []
     positions: list[int] = []
     cur = Segment()
+    sentence, start_sentence = 0, -1
 
     def close(next_strong: bool) -> None:
         nonlocal cur
@@ -239,12 +241,14 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.before_start = not positions
         if not cur.empty():
             segs.append(cur)
-        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [])
+        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [], sentence=sentence)
 
     i = 0
     while i < len(words):
         w = words[i]
         brk = breaks[i] if i < len(breaks) else ""
+        if brk == ";":
+            sentence += 1
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
@@ -261,7 +265,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             i += 1
             continue
         if _is(w, "<p"):
-            close(True)
+            if not positions:
+                start_sentence = sentence
+            nxt_brk = breaks[i + 1] if i + 1 < len(breaks) else ";"
+            if not (cur.head and not cur.values and not cur.repeat and not positions and nxt_brk != ";"):
+                close(True)  # … but "it spirals out from the start point, <p>, three turns …" goes on
             positions.append(int(w[2:-1]))
             i += 1
             continue
@@ -361,10 +369,15 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.words.append(w)
         i += 1
     close(True)
+    for seg in segs:
+        if seg.before_start and seg.sentence == start_sentence and seg.values and not set(seg.words) & STORY_WORDS:
+            seg.before_start = False  # "at 1.3 m/s and 25 m depth, starting from <p>, steer …": the mission's
     return segs, positions
 
 
 REPEAT_NOTE = "a repeat of an earlier command"
+# words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
+STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
 
