@@ -680,6 +680,10 @@ def _read(norm: Normalized) -> Reading:
     for s_i, seg in enumerate(segs):
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
+        nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
+                nxt.verb or nxt.compass) and nxt.head is None:
+            seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
         if seg.repeat and prev is not None:
             # "do the same spiral again": the last command of that kind; "go to the second reef and do
             # the same there": the pattern flown at the last place, not the leg that led here
@@ -719,7 +723,6 @@ def _read(norm: Normalized) -> Reading:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
                 continue
-        nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
         if seg.head == "Az" and seg.values and not seg.compass and not seg.strong_after and nxt is not None and (
                 seg.leads or _participle(seg)) and (nxt.compass or nxt.verb) and nxt.head is None:
             # "going down to 10 m on the way, the vehicle runs north 300 m": the depth of that leg
@@ -729,6 +732,12 @@ def _read(norm: Normalized) -> Reading:
             pending.append(seg)
             continue
         kind = _kind(seg, prev, norm)
+        if (kind == "Mv" and seg.head is None and not seg.verb and not seg.compass and not _has_distance(seg, norm)
+                and not seg.strong_after and nxt is not None and nxt.verb and nxt.head is None
+                and not _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
+            pending.append(seg)  # "on course 160, 6 m above the seabed, it should run 300 m": that leg's
+            used.update(v.index for v in seg.values)
+            continue
         like: Cmd | None = None  # the command an elliptical one repeats, but for what it says
         if kind is None:
             roles = {v.role for v in seg.values}
@@ -906,8 +915,9 @@ def _distribute(cmds: list[Cmd]) -> None:
             for n, c in enumerate(run):
                 if role in c.values:
                     continue
+                # "both legs": the two said with it, the giver and the one before (or, said with the first, after)
                 sharing = [g for g in givers if g.distributive and not (
-                    g.distributive == "both" and run.index(g) - n not in (0, 1))]  # "both legs": the two said
+                    g.distributive == "both" and n - run.index(g) not in ((0, 1) if run.index(g) == 0 else (0, -1)))]
                 if role in REQUIRED.get(c.kind, ()) or (shared and sharing) or (
                         shared and role not in ("depth", "alt", "speed")):
                     later = [g for g in run[n + 1:] if role in g.said and role in g.values]
