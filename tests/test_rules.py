@@ -112,6 +112,13 @@ def read(text: str) -> str:
      f"30 m. Repeat that circle 5 m shallower. {END}",
      "[Mv: 90, 100, 1, d, 20] [Cr: 1, 10, ccw, n, n] [Cr: 1, 20, ccw, n, n] [Cr: 1, 30, ccw, n, n] "
      "[Cr: 1, 30, ccw, d, 15]"),
+    # a bearing said before the verb is its leg's; "the same orbit" repeats; "at the same speed"
+    (f"{START} On course 200, 5 m above the seabed, it runs 400 m at 1.4 m/s, then circles once clockwise at "
+     f"15 m radius. Then east 80 m at the same speed and the same orbit. {END}",
+     "[Mv: 200, 400, 1.4, a, 5] [Cr: 1, 15, cw, n, n] [Mv: 90, 80, 1.4, n, n] [Cr: 1, 15, cw, n, n]"),
+    # a count said before the head noun is not its turns: "all three loops …, two laps each"
+    (f"{START} Then all three loops clockwise, two laps each, with radii of 5, 10 and 15 m. {END}",
+     "[Cr: 2, 5, cw, n, n] [Cr: 2, 10, cw, n, n] [Cr: 2, 15, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -182,3 +189,10 @@ def test_any_text_gives_a_reading_or_a_clear_refusal(words):
         assert str(exc)
         return
     assert r.mission.commands[0].kind == "S" and r.mission.commands[-1].kind == "E"
+
+
+def test_values_said_in_the_start_sentence_are_the_missions_and_a_story_is_not():
+    assert read(f"At 1.5 m/s and 12 m depth, starting from 38.7969 N, 75.1538 W, head east 300 m. {END}") == (
+        f"{S} [Mv: 90, 300, 1.5, d, 12] {E}")
+    assert read(f"It is a short test, so we keep it at 30 m depth: start at 38.7969 N, 75.1538 W, head east "
+                f"300 m. {END}") == f"{S} [Mv: 90, 300, 1, n, n] {E}"

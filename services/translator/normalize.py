@@ -119,7 +119,7 @@ _PAIR_KEYWORD = re.compile(
 _PAIR_BARE = re.compile(
     r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark"
     r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec)"
-    r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
+    r"\s*[:,]?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
     r"(?!\.?\d)(?!\s*(?:m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )
 _LIST_GOES_ON = re.compile(r"\s*(?:,\s*-?\d|and\s+-?\d)")
@@ -339,7 +339,7 @@ def _prepare(text: str) -> str:
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
-    t = re.sub(r"\b(?:a|one) single ((?:(?:cw|ccw) )?(?:circle|orbit|ring|loiter))\b", r"\1 1 times", t)
+    t = re.sub(r"\b(?:a|one) single\s+((?:(?:cw|ccw)\s+)?(?:circle|orbit|ring|loiter))\b", r"\1 1 times", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)
     t = re.sub(r"\bx ?(\d+)\b", r" \1 times ", t)
     # text2num reads "second" as the ordinal 2nd; as a unit it is always a second of time or arc.

@@ -52,6 +52,7 @@ STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subseque
                  "thereafter", "lastly"}
 LIGHT_VERBS = {"do", "does", "make", "run", "fly", "perform", "complete", "repeat", "again", "same"}
 REPEAT_WORDS = {"repeat", "repeats", "repeated", "repeating", "again", "redo", "another", "same"}
+SAME_VALUE = "same-value"  # "same" naming a value said before ("at the same speed"), not a command
 # after a compass word, a word that makes it a place: "north-west of the dock", "the west coast"
 PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner",
                "slope", "rim", "entrance", "breakwater", "quay", "pier", "harbour", "harbor", "mole"}
@@ -126,6 +127,7 @@ class Segment:
     ignored: list[int] = field(default_factory=list)  # numbers that describe a place, not the mission
     leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
     sentence: int = 0  # which sentence of the text it is in
+    kind_guess: str = ""  # why its kind was guessed, where no word said it
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -162,6 +164,7 @@ def _is(tok: str, prefix: str) -> bool:
     return tok.startswith(prefix) and tok.endswith(">")
 
 
+SUBJECTS = {"vehicle", "auv", "it", "she", "robot", "glider", "sub", "unit", "boat", "drone"}
 DETERMINERS = {"the", "every", "each", "that", "this", "those", "these", "our", "its", "all"}
 AFTER_WORDS = {"after", "once", "when", "following", "until", "before", "finishing", "completing", "past", "behind"}
 
@@ -173,9 +176,13 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
     j = i - 1
     while j >= 0 and i - j <= 3 and words[j] not in DETERMINERS and not words[j].startswith("<") and (
             words[j] not in KIND_OF_HEAD and words[j] not in MOVE_VERBS and words[j] not in LIGHT_VERBS):
+        if words[j] in SUBJECTS:
+            return False  # "the vehicle spirals out …": a verb with its subject
         j -= 1
     if j < 0 or words[j] not in DETERMINERS or any(breaks[k] for k in range(j + 1, i + 1)):
         return False
+    if {"same", "identical"} & set(words[j + 1:i]):
+        return False  # "and the same orbit": a repeat, read as one
     if j > 0 and words[j - 1] in AFTER_WORDS:
         return True
     if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
@@ -309,8 +316,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         nxt_word = words[i + 1] if i + 1 < len(words) else ""
         if w == "same" and not (i > 0 and words[i - 1] == "the" and (
-                nxt_word in ("there", "again", "here", "thing", "pattern", "") or (i + 1 < len(breaks) and breaks[i + 1]))):
-            w = ""  # "the same speed", "of the same kind": a reference to a value, not a repeat
+                nxt_word in ("there", "again", "here", "thing", "pattern", "") or nxt_word in KIND_OF_HEAD or (
+                    i + 1 < len(breaks) and breaks[i + 1]))):
+            w = SAME_VALUE  # "the same speed", "of the same kind": a reference to a value, not a repeat
+        if w == "identical" and nxt_word in KIND_OF_HEAD:
+            w = "same"  # "one last identical orbit"
         if w == "again" and cur.values and (cur.compass or cur.head or cur.verb):
             w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
@@ -349,7 +359,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
-                    and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
+                    and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS
+                            and not (cur.head and words[x.end + 1] == cur.head_word) for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
             elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
                   and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
@@ -545,6 +556,7 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
         return prev.kind
     if any(v.role == "turns" and v.cue in TURN_WORDS for v in seg.values) and any(
             norm.units[v.index] == "m" for v in seg.values) and not (prev is not None and prev.kind in ("Cr", "Sp")):
+        seg.kind_guess = "no command word: a circle assumed from its turns and radius"
         return "Cr"  # "… north 300 m, then one turn at a 15 m radius clockwise": turns and a radius make a circle
     vals = [v for v in seg.values if v.role != "count"]
     for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
@@ -796,9 +808,12 @@ def _read(norm: Normalized) -> Reading:
         pending = []
         new, placed = _assign(kind, seg, norm)
         used |= placed
-        if "same" in seg.words and "speed" in seg.words and prev is not None and "speed" in prev.values:
+        for c in new if seg.kind_guess else ():
+            c.doubts.append(seg.kind_guess)
+        fast = next((c for c in reversed(cmds) if "speed" in c.values), None)
+        if SAME_VALUE in seg.words and "speed" in seg.words and fast is not None:
             for c in new:
-                c.values.setdefault("speed", prev.values["speed"])  # "at the same speed"
+                c.values.setdefault("speed", fast.values["speed"])  # "at the same speed"
         for c in new if like is not None else ():
             c.direction = c.direction or like.direction
             c.side = c.side or like.side
