@@ -93,6 +93,9 @@ def test_words_are_canonical(text, words):
     ("once at 20 m, once at the buoy", "<n0> times at <n1> m once at the buoy", [1, 20], ["", "m"]),
     ("it's a long one.", "its a long thing", [], []),
     ("at 1.2 m/s the whole way", "at <n0> mps throughout", [1.2], ["mps"]),
+    # "right next to" is an intensifier; "to the right over 100 m" is a side
+    ("end right next to the boat", "end next to the boat", [], []),
+    ("to the right over 100 m", "to the right over <n0> m", [100], ["m"]),
 ])
 def test_shorthand_and_narrative_forms(text, words, numbers, units):
     n = normalize(text)
