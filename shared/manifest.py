@@ -79,6 +79,7 @@ SERVICES: tuple[Service, ...] = (
             publishes=lambda k: (k.vehicle_state, k.mission_progress, k.vehicle_position, k.upload_status,
                                  k.vehicle_event),
             serves=lambda k: (k.vehicle_load, k.vehicle_command),
+            asks=lambda k: (k.draft_query,),  # after a restart: is the mission on the vehicle the approved one?
             # the vehicle's MAVLink address, from the host's environment (empty: no vehicle yet)
             compose={"environment": {"W2W_VEHICLE_URL": "${W2W_VEHICLE_URL:-}"}}),
     Service("asr", "services.asr.node:ASRSettings", "services.asr.node:main", profiles=("local", "vessel"),

@@ -294,7 +294,7 @@ class FakeLink:
 
     def __init__(self, url: str) -> None:
         self.url, self.on_message, self.peer_closed, self.target_system = url, None, False, 1
-        self.release, self.sent, self.uploads = threading.Event(), [], 0
+        self.release, self.sent, self.uploads, self.held = threading.Event(), [], 0, []
         self.wire = Wire(1)
 
     def connect(self, timeout_s: float) -> None:
@@ -310,6 +310,7 @@ class FakeLink:
     def upload(self, items, progress):
         from services.planner.vehicle.base import UploadResult
 
+        self.held = items
         self.uploads += 1
         if self.uploads > 1:
             assert self.release.wait(10)
@@ -317,6 +318,9 @@ class FakeLink:
 
     def set_mode(self, mode: str) -> None:
         self.sent.append(mode)
+
+    def download(self):
+        return self.held
 
     def arm(self) -> None:
         self.sent.append("arm")
@@ -375,3 +379,28 @@ def test_cli_status_links_to_a_vehicle_directly_one_line_a_second():
     assert len(lines) == 4 and "link ok" in lines[-1], lines
     assert "38.80000, -75.10000 · depth 2.0 m · altitude 58.0 m" in lines[-1] and "MANUAL disarmed" in lines[-1]
     assert bad.returncode == 2 and "'http://x' is not a vehicle address" in bad.stderr
+
+
+def test_a_restarted_service_recognises_the_approved_mission_on_the_vehicle_and_nothing_else():
+    from services.planner.mission_items import MissionItem
+    from services.vehicle.link import VehicleLink
+    from shared.bus import MemoryBus
+
+    load = mission_load(approved_draft(7), "sue", None)
+    items = [MissionItem(i.command, i.frame, tuple(i.params), i.lat, i.lon, i.alt) for i in load.items]
+    for held, recognised in ((items, True), (items[:-1], False)):
+        fake = FakeLink("tcp:fake:1")
+        fake.held = held
+        link = VehicleLink(MemoryBus("v"), "tcp:fake:1", open_link=lambda url: fake, recall=lambda: load)
+        link.start()
+        try:
+            while link.link() != "ok":
+                assert not link._stop.wait(0.02)
+            link._stop.wait(0.2)  # it reads the mission back as soon as it is linked
+            progress = link.progress()
+        finally:
+            link.close()
+        if recognised:  # armed, not in AUTO: a mission that was started and is held
+            assert (progress.version, progress.state) == (7, "paused")
+        else:
+            assert (progress.version, progress.state) == (None, "none")

@@ -51,12 +51,13 @@ def test_an_approved_mission_is_uploaded_started_flown_paused_and_aborted(flying
     version = draft["version"]
     code, body = stack.call("POST", "/api/vehicle/start", {"version": version, "author": "sue"})
     assert code == 409 and "upload one first" in body["message"], body  # nothing loaded yet
-    code, body = stack.call("POST", "/api/upload", {"version": version, "author": "sue"})
-    assert code == 409 and "not approved" in body["message"], body
+    code, refused = stack.call("POST", "/api/upload", {"version": version, "author": "sue"})
+    assert code == 409 and "not approved" in refused["message"], refused
     assert stack.call("POST", "/api/approve", {"version": version, "author": "sue"})[0] == 200
     code, body = stack.call("POST", "/api/upload", {"version": version, "author": "sue"})
     assert code == 202, body
-    done = poll(stack, lambda v: v["upload"] and v["upload"]["state"] in ("done", "failed"), 30, "the upload")
+    done = poll(stack, lambda v: v["upload"] and v["upload"] != refused and v["upload"]["state"] in ("done", "failed"),
+                30, "the upload")
     assert done["upload"]["state"] == "done" and done["upload"]["author"] == "sue", done["upload"]
     loaded = poll(stack, lambda v: v["progress"] and v["progress"]["state"] == "loaded", 5, "the mission loaded")
     assert loaded["progress"]["version"] == version
@@ -149,25 +150,28 @@ def test_the_cli_shows_the_vehicle_once_a_second_and_commands_it(flying):
         "action"] == "abort"
 
 
-def test_a_restarted_vehicle_service_can_still_hold_and_abort_the_mission_in_flight(flying):
+def test_a_restarted_vehicle_service_recognises_the_mission_in_flight(flying):
     import os
     import signal
 
     stack, sim = flying
+    sim.time_scale = 1.0  # real time: what is left of the mission must outlast the restart
     version = stack.call("GET", "/api/vehicle")[1]["progress"]["version"]
     code, body = stack.call("POST", "/api/vehicle/start", {"version": version, "author": "sue"})
     assert code == 200, body
     poll(stack, lambda v: v["progress"]["state"] == "running", 5, "running again")
     old = stack.process("vehicle/default")
     os.kill(old.pid, signal.SIGKILL)
-    # the launcher restarts it; the new one knows the link but not which version it flies
-    back = poll(stack, lambda v: v["service_running"] and v["progress"] and v["progress"]["state"] == "none"
-                and v["state"]["link"] == "ok", 30, "the restarted vehicle service")
-    assert stack.process("vehicle/default").pid != old.pid and back["state"]["mode"] == "AUTO"
+    killed_at = time.time()
+    # the launcher restarts it; it reads the mission back and finds the approved version in it
+    back = poll(stack, lambda v: v["state"]["at_s"] > killed_at and v["state"]["link"] == "ok"
+                and v["progress"]["at_s"] > killed_at and v["progress"]["version"] == version, 30,
+                "the restarted vehicle service, knowing the mission")
+    assert stack.process("vehicle/default").pid != old.pid
+    assert back["progress"]["state"] == "running" and back["state"]["mode"] == "AUTO"
     code, body = stack.call("POST", "/api/vehicle/start", {"version": version, "author": "sue"})
-    assert code == 409 and "upload one first" in body["message"]
+    assert code == 409 and "already running" in body["message"]
     code, body = stack.call("POST", "/api/vehicle/pause", {"version": version, "author": "sue"})
-    assert code == 200 and body["message"].endswith("not loaded through this service"), body
-    assert sim.mode == "POSHOLD"
+    assert code == 200 and body["message"] == f"paused: holding position (POSHOLD) (version {version})", body
     code, body = stack.call("POST", "/api/vehicle/abort", {"version": version, "author": "sue"})
-    assert code == 200 and body["message"].startswith("aborted: surfacing (SURFACE)") and sim.mode == "SURFACE"
+    assert code == 200 and body["message"] == "aborted: surfacing (SURFACE)" and sim.mode == "SURFACE"

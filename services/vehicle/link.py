@@ -15,7 +15,8 @@ from typing import Callable
 from services.planner.mission_items import MissionItem
 from services.planner.vehicle.base import UploadProgress, VehicleError
 from services.planner.vehicle.mavlink import MAVLinkVehicle
-from shared.bus import Bus
+from services.planner.vehicle.verify import compare_items
+from shared.bus import Bus, BusError
 from shared.messages import (MissionLoad, UploadStatus, VehicleCommand, VehicleCommandReply, VehiclePosition,
                              VehicleState)
 
@@ -32,9 +33,12 @@ STREAM_RATE_HZ = 4
 
 class VehicleLink:
     def __init__(self, bus: Bus, url: str | None, abort: control.AbortAction = "surface", rate_hz: float = 4.0,
-                 open_link: Callable[[str], MAVLinkVehicle] = MAVLinkVehicle) -> None:
+                 open_link: Callable[[str], MAVLinkVehicle] = MAVLinkVehicle,
+                 recall: Callable[[], MissionLoad | None] | None = None) -> None:
         self.bus, self.url, self.abort, self.rate_hz = bus, url, abort, rate_hz
         self._open_link = open_link
+        # what the planner says was approved last: recognised on the vehicle after a restart
+        self._recall = recall
         self.t = Telemetry()
         self.mission: LoadedMission | None = None
         self.phase: Phase | None = None
@@ -110,6 +114,8 @@ class VehicleLink:
                 backoff = 0.5
                 with self._lock:
                     self._link = link
+                if self.mission is None and self._recall is not None:
+                    self._recognise(link)
             try:
                 self._serve_once()
             except Exception as exc:  # a serial port unplugged, a socket gone: reopen, never stop
@@ -122,6 +128,27 @@ class VehicleLink:
                 closed = self._link.peer_closed
             if closed or silent:
                 self._reopen("the vehicle closed it" if closed else f"silent for over {RECONNECT_AFTER_S:g} s")
+
+    def _recognise(self, link: MAVLinkVehicle) -> None:
+        """A restarted service does not know which version the vehicle flies: if the mission it
+        holds is, item by item, the one the planner has approved, it is that version again."""
+        try:
+            expected = self._recall()
+            if expected is None:
+                return
+            held = link.download()
+        except (BusError, VehicleError) as exc:
+            log.info("could not tell which mission the vehicle holds: %s", exc)
+            return
+        problems = compare_items([MissionItem(i.command, i.frame, tuple(i.params), i.lat, i.lon, i.alt)
+                                  for i in expected.items], held)
+        if problems:
+            log.info("the vehicle holds another mission than approved version %d: %s", expected.version, problems[0])
+            return
+        with self._lock:
+            self.mission = LoadedMission.of(expected)
+            self.phase = "running" if self.t.armed and self.t.mode == "AUTO" else "paused" if self.t.armed else "loaded"
+        log.info("the vehicle holds approved version %d (%s)", expected.version, self.phase)
 
     def _serve_once(self) -> None:
         """Run the next queued upload or command, or read the link for a moment."""

@@ -9,9 +9,10 @@ from pydantic import Field, field_validator
 
 from services.planner.profile import load_profile
 from services.planner.vehicle.base import VehicleError
+from services.planner.upload import mission_load
 from services.planner.vehicle.mavlink import check_url
 from shared.bus import Bus
-from shared.messages import MissionLoad, ServiceStatus, VehicleCommand
+from shared.messages import DraftQuery, MissionLoad, PlanReply, ServiceStatus, VehicleCommand
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
@@ -35,8 +36,17 @@ class VehicleSettings(ServiceSettings):
             raise ValueError(str(exc)) from None
 
 
+def approved_mission(bus: Bus) -> MissionLoad | None:
+    """The planner's current version as a mission to load, if it is approved (None otherwise)."""
+    draft = bus.request_one(bus.keys.draft_query, DraftQuery(), PlanReply, timeout_s=5.0).draft
+    if draft is None or not draft.approved or draft.plan is None or not draft.plan.waypoints:
+        return None
+    return mission_load(draft, draft.approved_by or "", None)
+
+
 def wire(bus: Bus, settings: VehicleSettings, abort: str):
-    link = VehicleLink(bus, settings.vehicle_url, abort=abort, rate_hz=settings.state_hz)
+    link = VehicleLink(bus, settings.vehicle_url, abort=abort, rate_hz=settings.state_hz,
+                       recall=lambda: approved_mission(bus))
     bus.serve(bus.keys.vehicle_load, MissionLoad, lambda _k, req: link.load(req))
     # commands wait for the vehicle's acknowledgements (seconds), not for a stuck loop
     bus.serve(bus.keys.vehicle_command, VehicleCommand, lambda _k, req: link.command(req))
