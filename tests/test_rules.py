@@ -119,6 +119,13 @@ def read(text: str) -> str:
     # a count said before the head noun is not its turns: "all three loops …, two laps each"
     (f"{START} Then all three loops clockwise, two laps each, with radii of 5, 10 and 15 m. {END}",
      "[Cr: 2, 5, cw, n, n] [Cr: 2, 10, cw, n, n] [Cr: 2, 15, cw, n, n]"),
+    # a list said with "then": "headings 30 then 90 then 150", "at 10 m radius then 20 then 30"
+    ("start at thirty eight point seven nine six nine north seventy five point one five three eight west square "
+     "fifty meters each side headings ten then one hundred then one ninety end at thirty eight point seven nine "
+     "six eight north seventy five point one five three five west",
+     "[Mv: 10, 50, 1, n, n] [Mv: 100, 50, 1, n, n] [Mv: 190, 50, 1, n, n]"),
+    (f"{START} Then two circles clockwise, one turn each, at 10 m radius then 20. {END}",
+     "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -256,6 +256,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         brk = breaks[i] if i < len(breaks) else ""
         if brk == ";":
             sentence += 1
+        if w == "then" and _list_goes_on(words, breaks, i, norm):
+            cur.words.append("then")  # "at 15 m radius then 30 then 45": one list, said with "then"
+            i += 1
+            continue
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
@@ -365,8 +369,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
                   and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
                   and norm.units[int(words[end + 2][2:-1])] == "m" and any(
-                      x.end + 1 < len(words) and (words[x.end + 1] in TURN_WORDS or (
-                          not norm.units[x.index] and words[x.end + 1] in ("at", "with"))) for x in cur.values)):
+                      _counts_turns(words, x.end) or (
+                          not norm.units[x.index] and words[x.end + 1] in ("at", "with")) for x in cur.values)):
                 close(False)  # "one turn at a 15 m radius, one at 30 m": the next circle
             if (not norm.units[k] and cur.head is None and _has_bearing(cur, norm) and _has_distance(cur, norm)
                     and _distance_follows(words, end, norm)):
@@ -389,6 +393,29 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
 REPEAT_NOTE = "a repeat of an earlier command"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
+def _counts_turns(words: list[str], end: int) -> bool:
+    """Whether the number ending at ``end`` counts turns: "2 turns", "2 ccw turns"."""
+    j = end + 1
+    while j < len(words) and _is(words[j], "<w"):
+        j += 1
+    return j < len(words) and words[j] in TURN_WORDS
+
+
+def _list_goes_on(words: list[str], breaks: list[str], i: int, norm: Normalized) -> bool:
+    """Whether "then" at ``i`` joins a list of bare numbers ("headings 30 then 90 then 150") rather
+    than starting the next command: a number with a unit or a role word before it, then only a bare
+    number and another joiner or the end of the sentence."""
+    if not (i > 0 and i + 1 < len(words) and _is(words[i + 1], "<n") and not norm.units[int(words[i + 1][2:-1])]):
+        return False
+    before = words[i - 1]
+    if not (_is(before, "<n") or (before in ("m", "mps", "deg") and i > 1 and _is(words[i - 2], "<n")) or (
+            before in CUE_ROLES and any(_is(w, "<n") for w in words[max(0, i - 4):i - 1]))):
+        return False  # "headings 30 then 90", "at 15 m then 30", "at 15 m radius then 30"
+    after = words[i + 2] if i + 2 < len(words) else ""
+    return after in ("then", "and", "end", "") or after.startswith("<p") or bool(
+        i + 2 < len(breaks) and breaks[i + 2])
+
+
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
 
@@ -539,7 +566,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
     for a, b in zip(values, values[1:]):
         joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
         if joined and not any(sentence_break(j) for j in range(a.end + 1, b.pos + 1)):
-            if a.role and not b.role and norm.units[a.index] == norm.units[b.index]:
+            # the unit may be said with the first only: "at 15 m radius then 30 then 45"
+            if a.role and not b.role and norm.units[b.index] in (norm.units[a.index], ""):
                 b.role, b.cue = a.role, a.cue
 
 
