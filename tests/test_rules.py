@@ -126,6 +126,11 @@ def read(text: str) -> str:
      "[Mv: 10, 50, 1, n, n] [Mv: 100, 50, 1, n, n] [Mv: 190, 50, 1, n, n]"),
     (f"{START} Then two circles clockwise, one turn each, at 10 m radius then 20. {END}",
      "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n]"),
+    # "the same again: another …" says what it repeats; "again at 2 m/s" after a leg is that leg's speed
+    (f"{START} Go 100 m on bearing 045 and spiral out clockwise, two turns, to 20 m. Then the same again: "
+     f"another 100 m on 045 and the same spiral. Back on bearing 225 the same 200 m, again at 1.5 m/s. {END}",
+     "[Mv: 45, 100, 1, n, n] [Sp: 2, 20, cw, n, n] [Mv: 45, 100, 1, n, n] [Sp: 2, 20, cw, n, n] "
+     "[Mv: 225, 200, 1.5, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -724,6 +724,13 @@ def _read(norm: Normalized) -> Reading:
         if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
                 nxt.verb or nxt.compass) and nxt.head is None:
             seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
+        if seg.repeat and seg.head is None and prev is not None and seg.values and (
+                (prev.kind != "Mv" and any(norm.units[v.index] == "m" and v.role not in ("depth", "alt")
+                                           for v in seg.values))
+                or (not seg.strong_before and all(v.role in ("speed", "depth", "alt") for v in seg.values))):
+            # "then the same again: another 150 m on 060 …" says what it repeats; "… the same 1200 m,
+            # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
+            seg.repeat = False
         if seg.repeat and prev is not None:
             # "do the same spiral again": the last command of that kind; "go to the second reef and do
             # the same there": the pattern flown at the last place, not the leg that led here
