@@ -28,6 +28,10 @@ from services.translator.slips import repair
     ("move east forty-five meters", "move east forty five meters"),
     ("move east fortyfive meters", "move east forty five meters"),
     ("move east six ty meters then fif teen meters north", "move east sixty meters then fifteen meters north"),
+    # counts heard as words before a count noun, "extend" for "extent"
+    ("ripple at three meters altitude for circles counterclockwise to turn each",
+     "ripple at three meters altitude four circles counterclockwise two turns each"),
+    ("spacing, and a hundred meter, extend", "spacing, and a hundred meter, extent"),
 ])
 def test_slips_are_repaired(heard, meant):
     assert repair(heard) == meant
@@ -45,6 +49,7 @@ def test_slips_are_repaired(heard, meant):
     "Start at N 60.3921, E 5.3105. Move 120 m heading 315.",  # a full stop after a number ends a sentence
     "st -33.8480,151.2650 | hdg 270 150m",  # a pair written without a space is not 1,000
     "1. Start 38.7969 N, 75.1538 W\n2. Move south  30 m",  # lines and spacing kept
+    "turn to the left to extend the survey",  # "to" before no count noun; "extend" a verb, not after a length
 ])
 def test_typed_text_is_left_as_it_was(typed):
     assert repair(typed) == typed

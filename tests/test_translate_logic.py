@@ -150,3 +150,16 @@ def test_only_one_reading_marks_every_command_between_start_and_end():
     t = combined(("S <p0> Mv <w0>", -0.05), text=TEXT)  # the model gives nothing valid
     assert t.reader == "rules" and [d.index for d in t.uncertain] == [1, 2]
     assert all("model found no reading" in d.reason for d in t.uncertain)
+
+
+def test_a_length_without_its_unit_is_doubted_in_a_transcript_however_sure_both_readings_are():
+    # "a fifty foot radius" heard as "fifty four radius": both readings agree on a radius of 54
+    heard = ("start at thirty eight point seven nine six nine north seventy five point one five three eight west "
+             "move south thirty meters then circle clockwise twice with a fifty four radius end at thirty eight "
+             "point seven nine six eight north seventy five point one five three five west")
+    t = combined((GOOD, -0.001), text=heard)
+    assert "[Cr: 2, 54, cw, n, n]" in t.tokens and [d.index for d in t.uncertain] == [2]
+    assert "54 has no unit" in t.uncertain[0].reason
+    # typed with digits, the same reading is a shorthand's normal "radius 54": not doubted
+    typed = combined((GOOD, -0.001), text=TEXT.replace("at 10 m", "radius 54"))
+    assert "[Cr: 2, 54, cw, n, n]" in typed.tokens and typed.uncertain == []

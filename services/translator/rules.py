@@ -92,6 +92,7 @@ FILLER = {"of", "a", "an", "the", "to", "at", "is", "about", "approximately", "r
 ROLES_OF = {"Mv": ("bear", "dist", "speed", "depth", "alt"), "Tr": ("spacing", "extent", "depth", "alt"),
             "Az": ("depth", "alt"), "Cr": ("turns", "radius", "depth", "alt"), "Sp": ("turns", "radius", "depth", "alt")}
 REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp": ("radius",), "Az": ()}
+LENGTH_ROLES = {"dist", "depth", "alt", "spacing", "extent", "radius"}
 UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
@@ -143,6 +144,10 @@ class Reading:
     # guessed — and the model, which never saw such text, is no better judge of it
     notes: set[int] = field(default_factory=set)
 
+    # commands with a length said without its unit ("radius 20"): normal in shorthand, and in a
+    # transcript, where every unit is said, the mark of a slip ("fifty foot" heard "fifty four")
+    unitless: dict[int, str] = field(default_factory=dict)
+
     def guessed(self) -> bool:
         return any(i not in self.notes for i in self.doubts)
 
@@ -158,6 +163,7 @@ class Cmd:
     distributive: str = ""  # the word that shares this command's values with its run ("both", "each" …)
     surfacing: bool = False  # headed by "surface": a depth of 0 m unless one is said
     said: set[str] = field(default_factory=set)
+    unitless: list[str] = field(default_factory=list)  # lengths said without their unit
 
 
 def _is(tok: str, prefix: str) -> bool:
@@ -675,6 +681,9 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
     for n in range(count):
         c = Cmd(kind=kind, doubts=list(doubts))
         for role, ks in by_role.items():
+            k = ks[n] if len(ks) == count else ks[0] if len(ks) == 1 else ks[n] if n < len(ks) else None
+            if k is not None and role in LENGTH_ROLES and not norm.units[k]:
+                c.unitless.append(f"{norm.numbers[k]:g} has no unit; read as the {role}")
             if len(ks) == count:
                 c.values[role] = norm.numbers[ks[n]]
             elif len(ks) == 1:
@@ -993,6 +1002,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
     out = []
     doubts: dict[int, str] = {}
     notes: set[int] = set()
+    unitless: dict[int, str] = {}
     lat, lon = norm.coords[positions[0]]
     out.append(Start(lat_deg=lat, lon_deg=lon))
     for c in cmds:
@@ -1031,6 +1041,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
             if set(c.doubts) == {REPEAT_NOTE}:
                 notes.add(len(out))
+        if c.unitless:
+            unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
         out.append(cmd)
     if len(positions) >= 2:
         if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
@@ -1050,4 +1062,4 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if v == int(v) and 1 <= v <= 20 and kinds and max(kinds.count(x) for x in set(kinds)) >= v:
             continue  # a count: "three circles of 10, 20 and 30 m"
         raise TranslationError(f"the text says {v:g} but no command uses it")
-    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes)
+    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes, unitless=unitless)

@@ -14,6 +14,8 @@ reading is the one a mission can have, and leaves anything else as it was.
   the end of a sentence, which it is in typed text.
 - Number words written together or apart: "forty-five", "fortyfive" (forty five), "six ty",
   "fif teen" (sixty, fifteen).
+- Counts heard as words: "for circles" (four), "to turns each" (two), where a count noun follows;
+  "extend" for "extent" after a length ("a hundred meter, extend").
 """
 
 from __future__ import annotations
@@ -120,8 +122,19 @@ def _repair_line(line: str) -> str:
     return " ".join(words)
 
 
+_COUNT_NOUNS = r"(?:circles|rings|loops|legs|turns|laps|orbits|spirals|passes|lines|sides|revolutions)"
+
+
+def _counts_and_words(text: str) -> str:
+    text = re.sub(rf"\bfor (?={_COUNT_NOUNS}\b)", "four ", text, flags=re.I)
+    text = re.sub(rf"\b(?:to|too) (?={_COUNT_NOUNS}\b)", "two ", text, flags=re.I)
+    text = re.sub(r"\b(?:to|too) (turn|lap) each\b", r"two \1s each", text, flags=re.I)
+    # "fourteen meters, spacing, and a hundred meter, extend": the survey's extent
+    return re.sub(r"\b(meters?|metres?|m|feet|foot|ft|yards?)\b(,?) extend\b", r"\1\2 extent", text, flags=re.I)
+
+
 def repair(text: str) -> str:
     """The text with the recogniser slips above repaired; typed text comes back as it was (its
     lines too: a line break is a command break to the normaliser)."""
-    text = _whisper_writing(_split_number_words(_glued_number_words(text)))
+    text = _counts_and_words(_whisper_writing(_split_number_words(_glued_number_words(text))))
     return _and_at_is_end_at("\n".join(_repair_line(line) for line in text.split("\n")))

@@ -184,6 +184,11 @@ class Translator:
                                              for i in range(1, len(model.mission.commands) - 1)])
             return model
         doubts = [Doubt(i, why) for i, why in sorted(reading.doubts.items())]
+        # a transcript says every number in words and its unit with it: a length without its unit
+        # there is how a slip looks ("a fifty foot radius" heard "fifty four radius"), however sure
+        # both readings are; in typed text ("r20", "spacing 20") it is normal
+        heard = [Doubt(i, why) for i, why in sorted(reading.unitless.items())] if not any(
+            ch.isdigit() for ch in str(text)) else []
         if model is None:
             doubts = _merge_doubts(doubts, [Doubt(i, "the model found no reading of this text")
                                             for i in range(1, len(reading.mission.commands) - 1)])
@@ -191,7 +196,7 @@ class Translator:
                                compact=[], rank=-1, rejected=[model_error], uncertain=doubts, reader="rules")
         if missions_match(reading.mission, model.mission):
             sure = min(model.confidence, default=0) >= SURE
-            model.uncertain = _merge_doubts([] if sure else doubts, _low_confidence(model))
+            model.uncertain = _merge_doubts([] if sure else doubts, _low_confidence(model), heard)
             return model
         # They differ. A rule reading with no doubt of its own is right far more often than the model
         # on text unlike the generator's; one that had to guess loses to a model that is sure.
@@ -199,7 +204,7 @@ class Translator:
             model.uncertain = _merge_doubts(_differences(model.mission, reading.mission, "the rule reader"),
                                             _low_confidence(model))
             return model
-        doubts = _merge_doubts(doubts, _differences(reading.mission, model.mission, "the model"))
+        doubts = _merge_doubts(doubts, _differences(reading.mission, model.mission, "the model"), heard)
         return Translation(tokens=print_mission(reading.mission), mission=reading.mission, confidence=[],
                            compact=model.compact, rank=model.rank, rejected=model.rejected, uncertain=doubts,
                            reader="rules")
@@ -241,10 +246,10 @@ def _low_confidence(t: Translation) -> list[Doubt]:
     return [Doubt(i, f"the model is unsure ({c:.0%})") for i, c in enumerate(t.confidence) if c < LOW_CONFIDENCE]
 
 
-def _merge_doubts(a: list[Doubt], b: list[Doubt]) -> list[Doubt]:
+def _merge_doubts(*lists: list[Doubt]) -> list[Doubt]:
     """One doubt per command, reasons joined, in command order."""
     by: dict[int, list[str]] = {}
-    for d in [*a, *b]:
+    for d in [d for ds in lists for d in ds]:
         by.setdefault(d.index, [])
         if d.reason not in by[d.index]:
             by[d.index].append(d.reason)
