@@ -129,6 +129,7 @@ class Segment:
     leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
     sentence: int = 0  # which sentence of the text it is in
     kind_guess: str = ""  # why its kind was guessed, where no word said it
+    repeat_pos: int = -1  # where its repeat word is
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -164,6 +165,7 @@ class Cmd:
     surfacing: bool = False  # headed by "surface": a depth of 0 m unless one is said
     said: set[str] = field(default_factory=set)
     unitless: list[str] = field(default_factory=list)  # lengths said without their unit
+    sentence: int = 0  # the sentence it was said in
 
 
 def _is(tok: str, prefix: str) -> bool:
@@ -294,7 +296,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
-            if cur.repeat and not cur.values:
+            if cur.repeat and not cur.values and i - cur.repeat_pos > 3:
+                pass  # "the same again so that it zig-zags": a description, not what is repeated
+            elif cur.repeat and not cur.values:
                 cur.head, cur.head_word = kind, w  # "repeat that circle": the repeat names what it repeats
             elif cur.head is None and not cur.verb:
                 cur.head, cur.head_word = kind, w
@@ -337,6 +341,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if w != "another" and (cur.compass or cur.values):
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
             cur.repeat = w != "another"
+            cur.repeat_pos = i
             cur.words.append(w)
             i += 1
             continue
@@ -747,6 +752,15 @@ def _read(norm: Normalized) -> Reading:
                 prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev)
             elif prev.kind == "Mv" and set(seg.words) & {"there", "here"}:
                 prev = next((c for c in reversed(cmds) if c.kind != "Mv"), prev)
+            group = [c for c in cmds if c.sentence == seg.sentence] or [c for c in cmds if c.sentence == cmds[-1].sentence]
+            if (seg.head is None and not seg.values and not seg.dirs and {"same", "again"} <= set(seg.words)
+                    and not {"there", "here"} & set(seg.words) and len(group) >= 2):
+                # "run NE 150 m and then SE 150 m, then the same again": all that sentence said
+                for c in group:
+                    cmds.append(Cmd(kind=c.kind, values=dict(c.values), direction=c.direction, side=c.side,
+                                    compass=c.compass, doubts=[REPEAT_NOTE], said=set(c.values),
+                                    sentence=seg.sentence))
+                continue
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
                        direction=seg.dirs[-1] if seg.dirs else prev.direction,
                        doubts=[REPEAT_NOTE])
@@ -852,6 +866,8 @@ def _read(norm: Normalized) -> Reading:
         pending = []
         new, placed = _assign(kind, seg, norm)
         used |= placed
+        for c in new:
+            c.sentence = seg.sentence
         for c in new if seg.kind_guess else ():
             c.doubts.append(seg.kind_guess)
         fast = next((c for c in reversed(cmds) if "speed" in c.values), None)
