@@ -92,6 +92,7 @@ FILLER = {"of", "a", "an", "the", "to", "at", "is", "about", "approximately", "r
 ROLES_OF = {"Mv": ("bear", "dist", "speed", "depth", "alt"), "Tr": ("spacing", "extent", "depth", "alt"),
             "Az": ("depth", "alt"), "Cr": ("turns", "radius", "depth", "alt"), "Sp": ("turns", "radius", "depth", "alt")}
 REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp": ("radius",), "Az": ()}
+LENGTH_ROLES = {"dist", "depth", "alt", "spacing", "extent", "radius"}
 UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
@@ -128,6 +129,7 @@ class Segment:
     leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
     sentence: int = 0  # which sentence of the text it is in
     kind_guess: str = ""  # why its kind was guessed, where no word said it
+    repeat_pos: int = -1  # where its repeat word is
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -142,6 +144,10 @@ class Reading:
     # shallower") or tells a story before the start. The operator should look, but nothing was
     # guessed — and the model, which never saw such text, is no better judge of it
     notes: set[int] = field(default_factory=set)
+
+    # commands with a length said without its unit ("radius 20"): normal in shorthand, and in a
+    # transcript, where every unit is said, the mark of a slip ("fifty foot" heard "fifty four")
+    unitless: dict[int, str] = field(default_factory=dict)
 
     def guessed(self) -> bool:
         return any(i not in self.notes for i in self.doubts)
@@ -158,6 +164,8 @@ class Cmd:
     distributive: str = ""  # the word that shares this command's values with its run ("both", "each" …)
     surfacing: bool = False  # headed by "surface": a depth of 0 m unless one is said
     said: set[str] = field(default_factory=set)
+    unitless: list[str] = field(default_factory=list)  # lengths said without their unit
+    sentence: int = 0  # the sentence it was said in
 
 
 def _is(tok: str, prefix: str) -> bool:
@@ -256,6 +264,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         brk = breaks[i] if i < len(breaks) else ""
         if brk == ";":
             sentence += 1
+        if w == "then" and _list_goes_on(words, breaks, i, norm):
+            cur.words.append("then")  # "at 15 m radius then 30 then 45": one list, said with "then"
+            i += 1
+            continue
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
@@ -284,7 +296,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
-            if cur.repeat and not cur.values:
+            if cur.repeat and not cur.values and i - cur.repeat_pos > 3:
+                pass  # "the same again so that it zig-zags": a description, not what is repeated
+            elif cur.repeat and not cur.values:
                 cur.head, cur.head_word = kind, w  # "repeat that circle": the repeat names what it repeats
             elif cur.head is None and not cur.verb:
                 cur.head, cur.head_word = kind, w
@@ -327,6 +341,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if w != "another" and (cur.compass or cur.values):
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
             cur.repeat = w != "another"
+            cur.repeat_pos = i
             cur.words.append(w)
             i += 1
             continue
@@ -365,8 +380,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
                   and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
                   and norm.units[int(words[end + 2][2:-1])] == "m" and any(
-                      x.end + 1 < len(words) and (words[x.end + 1] in TURN_WORDS or (
-                          not norm.units[x.index] and words[x.end + 1] in ("at", "with"))) for x in cur.values)):
+                      _counts_turns(words, x.end) or (
+                          not norm.units[x.index] and words[x.end + 1] in ("at", "with")) for x in cur.values)):
                 close(False)  # "one turn at a 15 m radius, one at 30 m": the next circle
             if (not norm.units[k] and cur.head is None and _has_bearing(cur, norm) and _has_distance(cur, norm)
                     and _distance_follows(words, end, norm)):
@@ -389,6 +404,29 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
 REPEAT_NOTE = "a repeat of an earlier command"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
+def _counts_turns(words: list[str], end: int) -> bool:
+    """Whether the number ending at ``end`` counts turns: "2 turns", "2 ccw turns"."""
+    j = end + 1
+    while j < len(words) and _is(words[j], "<w"):
+        j += 1
+    return j < len(words) and words[j] in TURN_WORDS
+
+
+def _list_goes_on(words: list[str], breaks: list[str], i: int, norm: Normalized) -> bool:
+    """Whether "then" at ``i`` joins a list of bare numbers ("headings 30 then 90 then 150") rather
+    than starting the next command: a number with a unit or a role word before it, then only a bare
+    number and another joiner or the end of the sentence."""
+    if not (i > 0 and i + 1 < len(words) and _is(words[i + 1], "<n") and not norm.units[int(words[i + 1][2:-1])]):
+        return False
+    before = words[i - 1]
+    if not (_is(before, "<n") or (before in ("m", "mps", "deg") and i > 1 and _is(words[i - 2], "<n")) or (
+            before in CUE_ROLES and any(_is(w, "<n") for w in words[max(0, i - 4):i - 1]))):
+        return False  # "headings 30 then 90", "at 15 m then 30", "at 15 m radius then 30"
+    after = words[i + 2] if i + 2 < len(words) else ""
+    return after in ("then", "and", "end", "") or after.startswith("<p") or bool(
+        i + 2 < len(breaks) and breaks[i + 2])
+
+
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
 
@@ -539,7 +577,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
     for a, b in zip(values, values[1:]):
         joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
         if joined and not any(sentence_break(j) for j in range(a.end + 1, b.pos + 1)):
-            if a.role and not b.role and norm.units[a.index] == norm.units[b.index]:
+            # the unit may be said with the first only: "at 15 m radius then 30 then 45"
+            if a.role and not b.role and norm.units[b.index] in (norm.units[a.index], ""):
                 b.role, b.cue = a.role, a.cue
 
 
@@ -647,6 +686,9 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
     for n in range(count):
         c = Cmd(kind=kind, doubts=list(doubts))
         for role, ks in by_role.items():
+            k = ks[n] if len(ks) == count else ks[0] if len(ks) == 1 else ks[n] if n < len(ks) else None
+            if k is not None and role in LENGTH_ROLES and not norm.units[k]:
+                c.unitless.append(f"{norm.numbers[k]:g} has no unit; read as the {role}")
             if len(ks) == count:
                 c.values[role] = norm.numbers[ks[n]]
             elif len(ks) == 1:
@@ -696,6 +738,13 @@ def _read(norm: Normalized) -> Reading:
         if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
                 nxt.verb or nxt.compass) and nxt.head is None:
             seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
+        if seg.repeat and seg.head is None and prev is not None and seg.values and (
+                (prev.kind != "Mv" and any(norm.units[v.index] == "m" and v.role not in ("depth", "alt")
+                                           for v in seg.values))
+                or (not seg.strong_before and all(v.role in ("speed", "depth", "alt") for v in seg.values))):
+            # "then the same again: another 150 m on 060 …" says what it repeats; "… the same 1200 m,
+            # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
+            seg.repeat = False
         if seg.repeat and prev is not None:
             # "do the same spiral again": the last command of that kind; "go to the second reef and do
             # the same there": the pattern flown at the last place, not the leg that led here
@@ -703,6 +752,15 @@ def _read(norm: Normalized) -> Reading:
                 prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev)
             elif prev.kind == "Mv" and set(seg.words) & {"there", "here"}:
                 prev = next((c for c in reversed(cmds) if c.kind != "Mv"), prev)
+            group = [c for c in cmds if c.sentence == seg.sentence] or [c for c in cmds if c.sentence == cmds[-1].sentence]
+            if (seg.head is None and not seg.values and not seg.dirs and {"same", "again"} <= set(seg.words)
+                    and not {"there", "here"} & set(seg.words) and len(group) >= 2):
+                # "run NE 150 m and then SE 150 m, then the same again": all that sentence said
+                for c in group:
+                    cmds.append(Cmd(kind=c.kind, values=dict(c.values), direction=c.direction, side=c.side,
+                                    compass=c.compass, doubts=[REPEAT_NOTE], said=set(c.values),
+                                    sentence=seg.sentence))
+                continue
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
                        direction=seg.dirs[-1] if seg.dirs else prev.direction,
                        doubts=[REPEAT_NOTE])
@@ -808,6 +866,8 @@ def _read(norm: Normalized) -> Reading:
         pending = []
         new, placed = _assign(kind, seg, norm)
         used |= placed
+        for c in new:
+            c.sentence = seg.sentence
         for c in new if seg.kind_guess else ():
             c.doubts.append(seg.kind_guess)
         fast = next((c for c in reversed(cmds) if "speed" in c.values), None)
@@ -958,6 +1018,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
     out = []
     doubts: dict[int, str] = {}
     notes: set[int] = set()
+    unitless: dict[int, str] = {}
     lat, lon = norm.coords[positions[0]]
     out.append(Start(lat_deg=lat, lon_deg=lon))
     for c in cmds:
@@ -996,6 +1057,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
             if set(c.doubts) == {REPEAT_NOTE}:
                 notes.add(len(out))
+        if c.unitless:
+            unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
         out.append(cmd)
     if len(positions) >= 2:
         if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
@@ -1015,4 +1078,4 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if v == int(v) and 1 <= v <= 20 and kinds and max(kinds.count(x) for x in set(kinds)) >= v:
             continue  # a count: "three circles of 10, 20 and 30 m"
         raise TranslationError(f"the text says {v:g} but no command uses it")
-    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes)
+    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes, unitless=unitless)
