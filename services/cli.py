@@ -452,7 +452,7 @@ def cmd_vehicle_status(args: argparse.Namespace) -> int:
         from services.planner.vehicle.mavlink import check_url
         from services.vehicle.link import VehicleLink
 
-        bus, link = MemoryBus("local"), None
+        bus = MemoryBus("local")  # its own link, published in-process to this loop
         link = VehicleLink(bus, check_url(args.to))
     else:
         settings = _bus_settings(args)

@@ -201,13 +201,16 @@ class VehicleLink:
             refusal = f"the vehicle link is {link} ({self.state().link_detail})"
         elif self.t.armed and self.t.mode == "AUTO":
             refusal = "the vehicle is running a mission: pause or abort it before loading another"
-        elif self._uploading.is_set():
-            refusal = "an upload is already in progress"
+        else:
+            with self._lock:  # two loads asked at once: one goes
+                busy = self._uploading.is_set()
+                self._uploading.set()
+            if busy:
+                refusal = "an upload is already in progress"
         if refusal is not None:
             status = UploadStatus(**base, state="failed", result="REFUSED", message=refusal)
             self.bus.publish(self.bus.keys.upload_status, status)
             return status
-        self._uploading.set()
         items = [MissionItem(i.command, i.frame, tuple(i.params), i.lat, i.lon, i.alt) for i in req.items]
 
         def report(status: UploadStatus) -> None:

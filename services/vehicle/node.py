@@ -8,8 +8,8 @@ from pathlib import Path
 from pydantic import Field, field_validator
 
 from services.planner.profile import load_profile
-from services.planner.vehicle.base import VehicleError
 from services.planner.upload import mission_load
+from services.planner.vehicle.base import VehicleError
 from services.planner.vehicle.mavlink import check_url
 from shared.bus import Bus
 from shared.messages import DraftQuery, MissionLoad, PlanReply, ServiceStatus, VehicleCommand
@@ -48,7 +48,7 @@ def wire(bus: Bus, settings: VehicleSettings, abort: str):
     link = VehicleLink(bus, settings.vehicle_url, abort=abort, rate_hz=settings.state_hz,
                        recall=lambda: approved_mission(bus))
     bus.serve(bus.keys.vehicle_load, MissionLoad, lambda _k, req: link.load(req))
-    # commands wait for the vehicle's acknowledgements (seconds), not for a stuck loop
+    # a command is answered once the vehicle has acknowledged it: seconds, well within the query budget
     bus.serve(bus.keys.vehicle_command, VehicleCommand, lambda _k, req: link.command(req))
     link.start()
 
