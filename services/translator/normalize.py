@@ -313,8 +313,8 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
     t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
     # "right next to the boat", "right over the wreck": an intensifier, not a side
-    t = re.sub(r"(?<!\bthe )(?<!\bto )(?<!\bits )(?<!\bher )\bright (?=(?:next|there|here|over|above|where|after|before|away|now|beside|behind|below|under|near"
-               r"|alongside|opposite)\b)", "", t)
+    t = re.sub(r"(?<!\bthe )(?<!\bto )(?<!\bits )(?<!\bher )\bright (?=(?:next to|there|here|over the|above the|where|beside|behind|below the|under the|near|alongside"
+               r"|opposite)\b)", "", t)
     # references and time words that carry no number: "does that spiral once more", "one after the
     # other", "to finish, at 20 m depth, a spiral" (a last step, not the end position)
     t = re.sub(r"\bonce (?:more|again)\b(?= *(?:[.,;:!?]|$|and\b|then\b|before\b|after\b|end\b))", " again ", t)
