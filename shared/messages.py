@@ -7,7 +7,7 @@ from these classes; no service defines its own wire format. Key expressions live
 from __future__ import annotations
 
 import time
-from typing import ClassVar, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -279,3 +279,70 @@ MESSAGE_TYPES: dict[str, type[Message]] = {
                 HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus,
                 VehiclePosition, DraftMap, ServiceStatus, StatusQuery, RecordingGap)
 }
+
+
+# ---------------------------------------------------------------------------------------
+# The UI's WebSocket events (server → browser): not bus messages, but defined here, once, beside
+# the messages they carry. Each is ``{"type": …, …}``; `UIEvent` is their discriminated union.
+# ---------------------------------------------------------------------------------------
+
+
+# one live service as the UI lists it (``/api/health``, the ``services`` event)
+class ServiceInfo(BaseModel):
+    service: str
+    name: str
+    state: str
+    detail: str = ""
+    model: str | None = None
+    device: str | None = None
+    restarts: int = Field(default=0, description="how often its supervisor restarted it")
+    last_exit: int | None = Field(default=None, description="exit status of its previous run (negative: the signal)")
+
+
+class Speaking(BaseModel):
+    """Someone else's microphone is on: who, and whether that utterance has ended."""
+
+    operator: str
+    final: bool
+    stream_id: str
+
+
+class ServicesEvent(BaseModel):
+    type: Literal["services"] = "services"
+    data: list[ServiceInfo]
+
+
+class DraftEvent(BaseModel):
+    type: Literal["draft"] = "draft"
+    data: Draft | None = Field(description="the current draft; null when the planner has none any more")
+
+
+class TranscriptEvent(BaseModel):
+    type: Literal["transcript"] = "transcript"
+    data: Transcript
+
+
+class SpeakingEvent(BaseModel):
+    type: Literal["speaking"] = "speaking"
+    data: Speaking
+
+
+class UploadEvent(BaseModel):
+    type: Literal["upload"] = "upload"
+    data: UploadStatus
+
+
+class PositionEvent(BaseModel):
+    type: Literal["position"] = "position"
+    data: VehiclePosition
+
+
+class ErrorEvent(BaseModel):
+    """A browser's message that was refused, and why."""
+
+    type: Literal["error"] = "error"
+    detail: str
+
+
+UIEvent = Annotated[ServicesEvent | DraftEvent | TranscriptEvent | SpeakingEvent | UploadEvent | PositionEvent
+                    | ErrorEvent, Field(discriminator="type")]

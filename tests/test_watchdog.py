@@ -9,7 +9,7 @@ import threading
 from services.cli import alive_verdict
 from services.ui.app import health_status
 from shared.bus import MemoryBus, MemoryHub
-from shared.messages import ServiceStatus, StatusQuery, TranslateRequest, TranslateResult
+from shared.messages import ServiceInfo, ServiceStatus, StatusQuery, TranslateRequest, TranslateResult
 from shared.service import run_service
 from shared.settings import ServiceSettings
 from shared.watchdog import Watchdog, degraded, stuck_queries
@@ -97,7 +97,8 @@ def test_a_blocked_handler_marks_the_service_degraded_then_ready_again():
         assert "/translate/fake has run" in answer.detail
         verdict, code = alive_verdict("planner", "default", "wd", True, answer)
         assert code == 1 and verdict.startswith("planner default is degraded: a query on ")
-        services = [{"service": "planner", "state": "degraded"}, {"service": "translator", "state": "ready"}]
+        services = [ServiceInfo(service="planner", name="default", state="degraded"),
+                    ServiceInfo(service="translator", name="default", state="ready")]
         assert health_status(services) == "degraded"
         release.set()
         asker.join(5)
@@ -122,7 +123,8 @@ def test_alive_verdicts():
 
 
 def test_health_is_ok_only_with_a_planner_and_a_translator_and_nothing_degraded():
-    ok = [{"service": "planner", "state": "ready"}, {"service": "translator", "state": "ready"}]
+    ok = [ServiceInfo(service="planner", name="default", state="ready"),
+          ServiceInfo(service="translator", name="default", state="ready")]
     assert health_status(ok) == "ok"
     assert health_status(ok[:1]) == "degraded"
-    assert health_status([*ok, {"service": "asr", "state": "degraded"}]) == "degraded"
+    assert health_status([*ok, ServiceInfo(service="asr", name="default", state="degraded")]) == "degraded"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from shared.messages import BASE_VERSION_HELP, Doubt, Draft
+from shared.messages import BASE_VERSION_HELP, Doubt, Draft, ServiceInfo
 from shared.plan import Plan
 
 
@@ -86,17 +86,6 @@ class TranslateResponse(BaseModel):
     uncertain: list[Doubt] = Field(default_factory=list,
                                    description="commands the translator is not sure of; the page asks an operator "
                                                "to confirm each before it approves")
-
-
-class ServiceInfo(BaseModel):
-    service: str
-    name: str
-    state: str
-    detail: str = ""
-    model: str | None = None
-    device: str | None = None
-    restarts: int = Field(default=0, description="how often its supervisor restarted it")
-    last_exit: int | None = Field(default=None, description="exit status of its previous run (negative: the signal)")
 
 
 class Health(BaseModel):

@@ -4,17 +4,17 @@ browsers to tell about changes. Fed by bus callbacks (any thread), read by the H
 from __future__ import annotations
 
 import asyncio
-import json
 import logging
 import threading
 
 from shared.bus import Bus, BusError
 from shared.keys import BadKeyName, Keys
-from shared.messages import (Draft, DraftQuery, PlanReply, ServiceStatus, StatusQuery, Transcript, UploadStatus,
-                             VehiclePosition)
+from shared.messages import (Draft, DraftEvent, DraftQuery, PlanReply, PositionEvent, ServiceInfo, ServicesEvent,
+                             ServiceStatus, Speaking, SpeakingEvent, StatusQuery, Transcript, TranscriptEvent, UIEvent,
+                             UploadEvent, UploadStatus, VehiclePosition)
 
 log = logging.getLogger("w2w.ui")
-Client = tuple[asyncio.AbstractEventLoop, asyncio.Queue]
+Client = tuple[asyncio.AbstractEventLoop, "asyncio.Queue[UIEvent]"]
 
 
 def newer(held: Draft | None, incoming: Draft) -> bool:
@@ -27,6 +27,14 @@ def newer(held: Draft | None, incoming: Draft) -> bool:
         return incoming.version > held.version
     # the same version: news only if it changed, and its approval never goes back
     return incoming != held and (incoming.approved or not held.approved)
+
+
+def service_info(service: str, name: str, status: ServiceStatus | None) -> ServiceInfo:
+    """A live service as listed: its last status, or ``unknown`` before one was heard."""
+    if status is None:
+        return ServiceInfo(service=service, name=name, state="unknown")
+    return ServiceInfo(service=service, name=name, state=status.state, detail=status.detail, model=status.model,
+                       device=status.device, restarts=status.restarts, last_exit=status.last_exit)
 
 
 class LiveState:
@@ -53,19 +61,19 @@ class LiveState:
                 self.seen.add((service, name))
             else:
                 self.alive.pop((service, name), None)
-        self.broadcast({"type": "services", "data": self.services()})
+        self.broadcast(ServicesEvent(data=self.services()))
 
     def on_status(self, _key: str, status: ServiceStatus) -> None:
         with self._lock:
             self.statuses[(status.service, status.name)] = status
-        self.broadcast({"type": "services", "data": self.services()})
+        self.broadcast(ServicesEvent(data=self.services()))
 
     def on_draft(self, _key: str | None, draft: Draft) -> None:
         with self._lock:
             if not newer(self.draft, draft):
                 return
             self.draft = draft
-        self.broadcast({"type": "draft", "data": json.loads(draft.model_dump_json())})
+        self.broadcast(DraftEvent(data=draft))
 
     def on_no_draft(self) -> None:
         """The planner (restarted on an empty database) has no draft: what was held is gone."""
@@ -73,7 +81,7 @@ class LiveState:
             if self.draft is None:
                 return
             self.draft = None
-        self.broadcast({"type": "draft", "data": None})
+        self.broadcast(DraftEvent(data=None))
 
     def own_stream(self, stream_id: str, client: Client, operator: str) -> None:
         with self._lock:
@@ -85,53 +93,46 @@ class LiveState:
         with self._lock:
             owner, operator = self._streams.get(t.stream_id, (None, ""))
             clients = list(self._clients)
-        words = {"type": "transcript", "data": t.model_dump()}
-        speaking = {"type": "speaking", "data": {"operator": operator, "final": t.final, "stream_id": t.stream_id}}
+        words = TranscriptEvent(data=t)
+        speaking = SpeakingEvent(data=Speaking(operator=operator, final=t.final, stream_id=t.stream_id))
         for client in clients:
             self._send(client, words if client == owner else speaking)
 
     def on_upload(self, _key: str, u: UploadStatus) -> None:
-        self.broadcast({"type": "upload", "data": u.model_dump()})
+        self.broadcast(UploadEvent(data=u))
 
     def on_position(self, _key: str, p: VehiclePosition) -> None:
-        self.broadcast({"type": "position", "data": p.model_dump()})
+        self.broadcast(PositionEvent(data=p))
 
     # --- read by handlers ---
-    def services(self) -> list[dict]:
+    def services(self) -> list[ServiceInfo]:
         with self._lock:
-            out = []
-            for (service, name) in sorted(self.alive):
-                st = self.statuses.get((service, name))
-                out.append({"service": service, "name": name, "state": st.state if st else "unknown",
-                            "detail": st.detail if st else "", "model": st.model if st else None,
-                            "device": st.device if st else None, "restarts": st.restarts if st else 0,
-                            "last_exit": st.last_exit if st else None})
-            return out
+            return [service_info(service, name, self.statuses.get((service, name))) for service, name in sorted(self.alive)]
 
     def alive_names(self, service: str) -> list[str]:
         with self._lock:
             return sorted(n for (s, n) in self.alive if s == service)
 
     # --- browsers ---
-    def add_client(self, loop: asyncio.AbstractEventLoop) -> asyncio.Queue:
-        q: asyncio.Queue = asyncio.Queue(maxsize=256)
+    def add_client(self, loop: asyncio.AbstractEventLoop) -> "asyncio.Queue[UIEvent]":
+        q: asyncio.Queue[UIEvent] = asyncio.Queue(maxsize=256)
         with self._lock:
             self._clients.add((loop, q))
         return q
 
-    def remove_client(self, loop: asyncio.AbstractEventLoop, q: asyncio.Queue) -> None:
+    def remove_client(self, loop: asyncio.AbstractEventLoop, q: "asyncio.Queue[UIEvent]") -> None:
         with self._lock:
             self._clients.discard((loop, q))
             for stream in [s for s, (c, _) in self._streams.items() if c == (loop, q)]:
                 del self._streams[stream]
 
-    def broadcast(self, event: dict) -> None:
+    def broadcast(self, event: UIEvent) -> None:
         with self._lock:
             clients = list(self._clients)
         for client in clients:
             self._send(client, event)
 
-    def _send(self, client: Client, event: dict) -> None:
+    def _send(self, client: Client, event: UIEvent) -> None:
         loop, q = client
         try:
             loop.call_soon_threadsafe(_offer, q, event)
@@ -139,7 +140,7 @@ class LiveState:
             self.remove_client(loop, q)
 
 
-def _offer(q: asyncio.Queue, event: dict) -> None:
+def _offer(q: "asyncio.Queue[UIEvent]", event: UIEvent) -> None:
     if q.full():  # a stalled browser loses its oldest events, never the service's memory
         q.get_nowait()
     q.put_nowait(event)
