@@ -8,7 +8,8 @@ import os
 import sys
 from pathlib import Path
 
-from shared.language import W2WError, print_command
+from shared.errors import W2WError
+from shared.language import print_command
 
 
 def _write(text: str, output: str | None) -> None:

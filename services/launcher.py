@@ -27,7 +27,7 @@ from pydantic import Field, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from shared.bus import ZenohBus
-from shared.language import W2WError
+from shared.errors import W2WError
 from shared.messages import ServiceStatus
 from shared.profiles import Profile
 from services.router.node import READY_LINE

@@ -11,7 +11,8 @@ import argparse
 from pydantic import ValidationError
 from pydantic_settings import BaseSettings
 
-from shared.language import W2WError, first_problem
+from shared.errors import W2WError
+from shared.language import first_problem
 
 
 class SettingsError(W2WError):

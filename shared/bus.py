@@ -1,9 +1,11 @@
-"""The one bus wrapper every service uses: publish, subscribe, query/reply, liveliness.
+"""The one bus every service uses: publish, subscribe, query/reply, liveliness.
 
-`ZenohBus` runs on a real Zenoh session; `MemoryBus` is an in-process transport with the same
-behaviour for unit tests of node wiring. Both decode with the shared codec: a malformed message
-is logged and dropped (subscribers) or answered with an error (queryables); it never kills the
-service.
+`Bus` is the contract and the transport-independent part (typed decoding, error replies,
+tracing); `ZenohBus` runs it on a real Zenoh session, `MemoryBus` in one process for unit tests
+of node wiring. `tests/test_bus_contract.py` runs one suite against both. A malformed message is
+logged and dropped (subscribers); a query that cannot be decoded, or whose handler fails, is
+answered with an error reply (the request's codec error, the handler's `W2WError`, or "internal
+error" for anything else); neither kills the service. A bus is a context manager that closes it.
 """
 
 from __future__ import annotations
@@ -13,13 +15,15 @@ import json
 import logging
 import threading
 import time
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Callable, TypeVar
+from types import TracebackType
+from typing import Any, Callable, Protocol, TypeVar
 
 from shared.certs import Identity
 from shared.codec import CodecError, decode, encode
 from shared.keys import Keys
-from shared.language import W2WError
+from shared.errors import W2WError
 from shared.messages import Message
 
 log = logging.getLogger("w2w.bus")
@@ -43,47 +47,81 @@ class RawSample:
     timestamp_ns: int
 
 
-class Bus:
-    """Transport-independent part: typed decoding, error handling, query tracing."""
+@dataclass(frozen=True)
+class RawReply:
+    """What a served query answers: a payload (``ok``), or an error's text."""
+
+    ok: bool
+    data: bytes
+    encoding: str
+
+
+class Declared(Protocol):
+    """A subscription, queryable or liveliness token: ``undeclare()`` withdraws it."""
+
+    def undeclare(self) -> None: ...
+
+
+class Watchdog(Protocol):
+    def watch(self, key: str, work: Callable[[], Message]) -> Message: ...
+
+
+RawHandler = Callable[[str, bytes, str], RawReply]
+
+
+class Bus(ABC):
+    """The contract both transports keep, and what they share: typed decoding, error replies,
+    query tracing. A transport provides the raw methods; a raw handler never raises."""
 
     def __init__(self, vessel: str) -> None:
         self.keys = Keys(vessel)
         self._lock = threading.Lock()
         self.dropped = 0  # malformed messages seen and dropped
         # set by `run_service` before wiring: every served query is timed against its budget
-        self.watchdog = None
+        self.watchdog: Watchdog | None = None
 
-    # -- to be provided by a transport ------------------------------------------------
-    def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
-        raise NotImplementedError
+    def __enter__(self) -> "Bus":
+        return self
 
-    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]):
-        raise NotImplementedError
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
 
-    def _serve_raw(self, key: str, handler: Callable[[str, bytes, str], tuple[bytes, str]]):
-        raise NotImplementedError
+    # -- provided by a transport ---------------------------------------------------------
+    @abstractmethod
+    def publish_raw(self, key: str, data: bytes, encoding: str) -> None: ...
 
+    @abstractmethod
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]) -> Declared: ...
+
+    @abstractmethod
+    def _serve_raw(self, key: str, handler: RawHandler) -> Declared:
+        """Answer queries on ``key`` with ``handler(key it answers as, payload, encoding)``."""
+
+    @abstractmethod
     def query_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
-        raise NotImplementedError
+        """Every reply within ``timeout_s``: (key, payload or error text, encoding, ok)."""
 
-    def declare_alive(self, key: str):
-        raise NotImplementedError
+    @abstractmethod
+    def declare_alive(self, key: str) -> Declared: ...
 
-    def alive(self, pattern: str) -> list[str]:
-        raise NotImplementedError
+    @abstractmethod
+    def alive(self, pattern: str) -> list[str]: ...
 
-    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]):
-        raise NotImplementedError
+    @abstractmethod
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]) -> Declared:
+        """``callback(key, up)`` for each token that appears (those alive now first) or goes."""
 
+    @abstractmethod
     def close(self) -> None:
-        raise NotImplementedError
+        """Undeclare everything this bus declared, then end its session."""
 
     # -- typed API ----------------------------------------------------------------------
     def publish(self, key: str, msg: Message) -> None:
         data, enc = encode(msg)
         self.publish_raw(key, data, enc)
 
-    def subscribe(self, key: str, cls: type[M], callback: Callable[[str, M], None]):
+    def subscribe(self, key: str, cls: type[M], callback: Callable[[str, M], None]) -> Declared:
         def on_sample(s: RawSample) -> None:
             try:
                 msg = decode(s.data, s.encoding, cls)
@@ -98,15 +136,16 @@ class Bus:
 
         return self.subscribe_raw(key, on_sample)
 
-    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message], watched: bool = True):
+    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message], watched: bool = True) -> Declared:
         """Answer queries on ``key``. The request and the reply are also published on the
         trace keys so that a recording holds the whole exchange. A ``watched`` handler runs under
         the bus's watchdog, if it has one (the status query is not: it must answer, and say
-        ``degraded``, while the worker is stuck)."""
+        ``degraded``, while the worker is stuck). A request that cannot be decoded, or a handler
+        that raises, is answered with an error reply; the service lives on."""
         watchdog = self.watchdog if watched else None
 
-        def on_query(qkey: str, data: bytes, enc: str) -> tuple[bytes, str]:
-            req = decode(data, enc, req_cls)  # CodecError becomes an error reply
+        def answer(qkey: str, data: bytes, enc: str) -> tuple[bytes, str]:
+            req = decode(data, enc, req_cls)
             reply = handler(qkey, req) if watchdog is None else watchdog.watch(qkey, lambda: handler(qkey, req))
             out = encode(reply)
             try:
@@ -115,6 +154,15 @@ class Bus:
             except Exception:  # tracing is best effort; the reply matters more
                 log.exception("could not trace a query on %s", qkey)
             return out
+
+        def on_query(qkey: str, data: bytes, enc: str) -> RawReply:
+            try:
+                return RawReply(True, *answer(qkey, data, enc))
+            except W2WError as exc:  # a codec refusal or the handler's own, meant for the caller
+                return RawReply(False, str(exc).encode(), "text/plain")
+            except Exception as exc:  # a bug: the caller learns that much, the log the rest
+                log.exception("handler for %s failed", qkey)
+                return RawReply(False, f"internal error in the service: {type(exc).__name__}".encode(), "text/plain")
 
         return self._serve_raw(key, on_query)
 
@@ -262,16 +310,11 @@ class ZenohBus(Bus):
             qkey = reply_key or str(query.key_expr)
             data = query.payload.to_bytes() if query.payload is not None else b""
             enc = str(query.encoding) if query.encoding is not None else ""
-            try:
-                out, out_enc = handler(qkey, data, enc)
-            except W2WError as exc:
-                query.reply_err(str(exc))
-                return
-            except Exception as exc:  # the service answers and lives on
-                log.exception("handler for %s failed", qkey)
-                query.reply_err(f"internal error in the service: {type(exc).__name__}")
-                return
-            query.reply(qkey, out, encoding=zenoh.Encoding(out_enc))
+            reply = handler(qkey, data, enc)
+            if reply.ok:
+                query.reply(qkey, reply.data, encoding=zenoh.Encoding(reply.encoding))
+            else:
+                query.reply_err(reply.data.decode())
 
         return self._keep(self.session.declare_queryable(key, on_query))
 
@@ -391,12 +434,9 @@ class MemoryBus(Bus):
         out = []
         deadline = time.monotonic() + timeout_s
 
-        def ask(qkey: str, h) -> None:
-            try:
-                rdata, renc = h(qkey, data, encoding)
-                out.append((qkey, rdata, renc, True))
-            except W2WError as exc:
-                out.append(("", str(exc).encode(), "text/plain", False))
+        def ask(qkey: str, h: RawHandler) -> None:
+            reply = h(qkey, data, encoding)
+            out.append((qkey, reply.data, reply.encoding, True) if reply.ok else ("", reply.data, reply.encoding, False))
 
         for pat, h in targets:
             # as over Zenoh, a reply later than the timeout is not delivered: the handler runs on

@@ -7,7 +7,8 @@ from typing import TypeVar
 
 from pydantic import ValidationError
 
-from shared.language import W2WError, first_problem
+from shared.errors import W2WError
+from shared.language import first_problem
 from shared.messages import MESSAGE_TYPES, Message
 
 M = TypeVar("M", bound=Message)

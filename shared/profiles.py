@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from shared.certs import ROUTERS, CertError, Identity, peer_routers
-from shared.language import W2WError
+from shared.errors import W2WError
 from shared.settings import LEASE_MS, check_endpoint, plain_endpoints
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -20,7 +20,7 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 from shared.codec import encoding_of, json_schema, schema_of
-from shared.language import W2WError
+from shared.errors import W2WError
 from shared.messages import MESSAGE_TYPES
 
 PROFILE = "w2w"

@@ -1,5 +1,5 @@
-"""Codec and bus behaviour on the in-memory transport (the Zenoh one is covered by the
-integration tests, which run real sessions)."""
+"""The codec, keys, and the in-memory transport's key matching (the bus's behaviour on both
+transports is `test_bus_contract.py`)."""
 
 import pytest
 
@@ -101,17 +101,6 @@ def test_memory_bus_pub_sub_query_liveliness_and_malformed_drop():
     b.close()
     with pytest.raises(NoReplier):
         a.request(a.keys.translate(), TranslateRequest(text="x"), TranslateResult)
-
-
-def test_handler_failure_is_an_error_reply_not_a_crash():
-    hub = MemoryHub()
-    a, b = MemoryBus("v", hub), MemoryBus("v", hub)
-    b.serve(b.keys.plan, TranslateRequest, lambda k, r: TranslateResult(translator="", model="", tokens="ok"))
-    from shared.bus import BusError
-
-    # the wrong request type is refused by the codec, answered as an error
-    with pytest.raises(BusError, match="expected w2w/translate/v1/TranslateRequest"):
-        a.request(a.keys.plan, ServiceStatus(service="s", name="n", state="ready"), TranslateResult)
 
 
 def test_draft_message_carries_a_plan():

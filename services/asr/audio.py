@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import soxr
 
-from shared.language import W2WError
+from shared.errors import W2WError
 
 RATE_HZ = 16_000
 

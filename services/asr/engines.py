@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
-from shared.language import W2WError
+from shared.errors import W2WError
 
 from .audio import RATE_HZ
 from .models import vosk_model_state

@@ -17,7 +17,7 @@ from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 
-from shared.language import W2WError
+from shared.errors import W2WError
 
 # ``PRAGMA application_id`` of every draft database ("W2WD"): tells ours from other SQLite files.
 APPLICATION_ID = 0x57325744

@@ -23,7 +23,8 @@ import zlib
 from contextlib import contextmanager
 from typing import Callable, Iterator
 
-from shared.language import W2WError, parse_mission
+from shared.errors import W2WError
+from shared.language import parse_mission
 from shared.messages import ApproveReply, Conflict, Draft, HistoryReply
 from shared.plan import Plan
 

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 from pyproj import Geod
 
-from shared.language import (DEFAULT_SPEED_MPS, Adjust, Circle, Command, End, Mission, Move, Start, W2WError,
-                             format_number)
+from shared.errors import W2WError
+from shared.language import DEFAULT_SPEED_MPS, Adjust, Circle, Command, End, Mission, Move, Start, format_number
 from shared.plan import Plan, Waypoint
 
 MAV_CMD_NAV_WAYPOINT = 16

@@ -7,7 +7,8 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from shared.language import W2WError, first_problem
+from shared.errors import W2WError
+from shared.language import first_problem
 
 DEFAULT_PROFILE_PATH = Path(__file__).with_name("default_vehicle.toml")
 

@@ -18,7 +18,8 @@ from __future__ import annotations
 
 import re
 
-from shared.language import Adjust, Circle, End, Mission, Move, Spiral, Start, Track, W2WError
+from shared.errors import W2WError
+from shared.language import Adjust, Circle, End, Mission, Move, Spiral, Start, Track
 
 from .normalize import COMPASS_DEG, Normalized
 

@@ -1,6 +1,6 @@
 """Errors of the translator, under the language's error root."""
 
-from shared.language import W2WError
+from shared.errors import W2WError
 
 
 class TranslationError(W2WError):

@@ -29,7 +29,7 @@ from pathlib import Path
 from argon2 import PasswordHasher
 from argon2.exceptions import InvalidHashError, VerificationError
 
-from shared.language import W2WError
+from shared.errors import W2WError
 
 log = logging.getLogger("w2w.ui.auth")
 ROLES = ("viewer", "operator", "supervisor")

@@ -1,10 +1,10 @@
-"""One error root for the mission language, with specific subclasses."""
+"""The mission language's errors, under the project's one root (`shared.errors.W2WError`)."""
 
 from __future__ import annotations
 
+from shared.errors import W2WError
 
-class W2WError(Exception):
-    """Root of every error raised by the mission language."""
+__all__ = ["W2WError", "ParseError", "NumberFormatError", "first_problem"]
 
 
 class ParseError(W2WError):
