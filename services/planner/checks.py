@@ -10,7 +10,7 @@ from typing import Iterator
 
 from pyproj import Geod
 
-from shared.language import Mission, format_number
+from shared.language import Mission, format_number, spec_of
 from shared.language.validate import Issue, Level, issue
 from shared.plan import Plan
 
@@ -34,21 +34,23 @@ def _vehicle(mission: Mission, p: VehicleProfile) -> Iterator[Issue]:
         if z_mode == "a" and z is not None and 0 <= z < p.min_altitude_m:
             yield issue(Level.ERROR, "VEHICLE_MIN_ALTITUDE", i, c,
                         f"altitude {_fmt(z)} m is below the vehicle's minimum altitude {_fmt(p.min_altitude_m)} m")
-        if c.kind == "Mv":
-            if c.speed_mps > p.max_speed_mps:
-                yield issue(Level.ERROR, "VEHICLE_MAX_SPEED", i, c,
-                            f"speed {_fmt(c.speed_mps)} m/s exceeds the maximum {_fmt(p.max_speed_mps)} m/s")
-            if 0 < c.speed_mps < p.min_speed_mps:
-                yield issue(Level.ERROR, "VEHICLE_MIN_SPEED", i, c,
-                            f"speed {_fmt(c.speed_mps)} m/s is below the minimum {_fmt(p.min_speed_mps)} m/s")
-            if c.distance_m > p.max_leg_m:
-                yield issue(Level.ERROR, "VEHICLE_MAX_LEG", i, c,
-                            f"leg of {_fmt(c.distance_m)} m exceeds the maximum leg {_fmt(p.max_leg_m)} m")
-        if c.kind in ("Cr", "Sp") and 0 < c.radius_m < p.min_turn_radius_m:
+        # checked by field, not by command: whatever command has a speed, a leg, a radius or a
+        # spacing is held to the vehicle's limits on it
+        speed, leg = getattr(c, "speed_mps", None), getattr(c, "distance_m", None)
+        if speed is not None and speed > p.max_speed_mps:
+            yield issue(Level.ERROR, "VEHICLE_MAX_SPEED", i, c,
+                        f"speed {_fmt(speed)} m/s exceeds the maximum {_fmt(p.max_speed_mps)} m/s")
+        if speed is not None and 0 < speed < p.min_speed_mps:
+            yield issue(Level.ERROR, "VEHICLE_MIN_SPEED", i, c,
+                        f"speed {_fmt(speed)} m/s is below the minimum {_fmt(p.min_speed_mps)} m/s")
+        if leg is not None and leg > p.max_leg_m:
+            yield issue(Level.ERROR, "VEHICLE_MAX_LEG", i, c,
+                        f"leg of {_fmt(leg)} m exceeds the maximum leg {_fmt(p.max_leg_m)} m")
+        if 0 < getattr(c, "radius_m", 0.0) < p.min_turn_radius_m:
             yield issue(Level.ERROR, "VEHICLE_TURN_RADIUS", i, c,
                         f"radius {_fmt(c.radius_m)} m is tighter than the minimum turning radius "
                         f"{_fmt(p.min_turn_radius_m)} m")
-        if c.kind == "Tr" and 0 < c.spacing_m < 2 * p.min_turn_radius_m:
+        if 0 < getattr(c, "spacing_m", 0.0) < 2 * p.min_turn_radius_m:
             yield issue(Level.WARNING, "VEHICLE_TRACK_TURN", i, c,
                         f"spacing {_fmt(c.spacing_m)} m is less than twice the minimum turning radius "
                         f"({_fmt(2 * p.min_turn_radius_m)} m): the vehicle will overshoot each turn")
@@ -58,7 +60,7 @@ def _end(mission: Mission, plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
     last = len(mission.commands) - 1
     end = mission.commands[last]
     previous, end_at = (plan.position_after(last - 1), plan.position_after(last)) if last >= 1 else (None, None)
-    if end.kind != "E" or previous is None or end_at is None:
+    if not spec_of(end).ends or previous is None or end_at is None:
         return
     (lat0, lon0), (lat1, lon1) = previous, end_at
     before = [w for w in plan.waypoints if w.command < last]

@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import singledispatch
 
 import numpy as np
 from pyproj import Geod
 
-from shared.language import DEFAULT_SPEED_MPS, Command, Mission, print_mission, validate_mission
+from shared.language import (DEFAULT_SPEED_MPS, Adjust, Circle, Command, End, Mission, Move, Spiral, Start, Track,
+                             print_mission, spec_of, validate_mission)
 from shared.language.validate import Issue
 from shared.plan import BoundingBox, Plan, PlanStats, Position, Waypoint
 
@@ -63,7 +65,44 @@ def _forward(lat: float, lon: float, az_deg, dist_m):
     return lats, lons
 
 
-def _circle(state: _State, c, index: int) -> None:
+@singledispatch
+def place(c: Command, state: _State, index: int) -> None:
+    """Each command's geometry step, registered per model class: where it puts the vehicle and
+    which waypoints it adds. Called only once a start has placed the vehicle."""
+    raise NotImplementedError(f"the planner has no geometry for {c.kind}: register one with @place.register")
+
+
+@place.register
+def _start(c: Start, state: _State, index: int) -> None:
+    state.lat, state.lon = c.lat_deg, c.lon_deg
+    state.z_mode, state.z_m = "d", 0.0
+    state.add(c.lat_deg, c.lon_deg, DEFAULT_SPEED_MPS, index)
+
+
+@place.register
+def _end(c: End, state: _State, index: int) -> None:
+    state.lat, state.lon = c.lat_deg, c.lon_deg
+    state.add(c.lat_deg, c.lon_deg, DEFAULT_SPEED_MPS, index)
+
+
+@place.register
+def _move(c: Move, state: _State, index: int) -> None:
+    state.apply_z(c)
+    lats, lons = _forward(state.lat, state.lon, [c.bearing_deg], c.distance_m)
+    state.lat, state.lon = float(lats[0]), float(lons[0])
+    state.bearing_deg, state.last_leg_m = c.bearing_deg % 360.0, c.distance_m
+    state.add(lats, lons, c.speed_mps, index)
+
+
+@place.register
+def _adjust(c: Adjust, state: _State, index: int) -> None:
+    state.apply_z(c)
+    state.add(state.lat, state.lon, DEFAULT_SPEED_MPS, index)
+
+
+@place.register
+def _circle(c: Circle, state: _State, index: int) -> None:
+    state.apply_z(c)
     steps = max(1, math.ceil(c.turns * 2 * math.pi / max_step_rad(c.radius_m)))
     sign = 1.0 if c.direction == "cw" else -1.0
     az = state.bearing_deg + sign * np.linspace(0.0, 360.0 * c.turns, steps + 1)
@@ -71,7 +110,9 @@ def _circle(state: _State, c, index: int) -> None:
     state.add(lats, lons, DEFAULT_SPEED_MPS, index)
 
 
-def _spiral(state: _State, c, index: int) -> None:
+@place.register
+def _spiral(c: Spiral, state: _State, index: int) -> None:
+    state.apply_z(c)
     total = 2 * math.pi * c.turns
     phis = [0.0]
     while phis[-1] < total:
@@ -85,7 +126,11 @@ def _spiral(state: _State, c, index: int) -> None:
     state.add(lats, lons, DEFAULT_SPEED_MPS, index)
 
 
-def _track(state: _State, c, index: int) -> None:
+@place.register
+def _track(c: Track, state: _State, index: int) -> None:
+    if state.last_leg_m is None:
+        return
+    state.apply_z(c)
     lines = math.floor(c.extent_m / c.spacing_m + 0.5)
     shift_az = state.bearing_deg + (-90.0 if c.side == "left" else 90.0)
     line_az = state.bearing_deg
@@ -107,36 +152,9 @@ def _track(state: _State, c, index: int) -> None:
 
 
 def _step(state: _State, c: Command, index: int) -> None:
-    if c.kind == "S":
-        state.lat, state.lon = c.lat_deg, c.lon_deg
-        state.z_mode, state.z_m = "d", 0.0
-        state.add(c.lat_deg, c.lon_deg, DEFAULT_SPEED_MPS, index)
-        return
-    if state.lat is None:
+    if state.lat is None and not spec_of(c).starts:
         return  # nothing can be placed before a valid start; the checks say why
-    if c.kind == "E":
-        state.lat, state.lon = c.lat_deg, c.lon_deg
-        state.add(c.lat_deg, c.lon_deg, DEFAULT_SPEED_MPS, index)
-    elif c.kind == "Mv":
-        state.apply_z(c)
-        lats, lons = _forward(state.lat, state.lon, [c.bearing_deg], c.distance_m)
-        state.lat, state.lon = float(lats[0]), float(lons[0])
-        state.bearing_deg, state.last_leg_m = c.bearing_deg % 360.0, c.distance_m
-        state.add(lats, lons, c.speed_mps, index)
-    elif c.kind == "Az":
-        state.apply_z(c)
-        state.add(state.lat, state.lon, DEFAULT_SPEED_MPS, index)
-    elif c.kind == "Tr":
-        if state.last_leg_m is None:
-            return
-        state.apply_z(c)
-        _track(state, c, index)
-    elif c.kind == "Cr":
-        state.apply_z(c)
-        _circle(state, c, index)
-    elif c.kind == "Sp":
-        state.apply_z(c)
-        _spiral(state, c, index)
+    place(c, state, index)
 
 
 def _stats(waypoints: list[Waypoint]) -> PlanStats:
@@ -189,7 +207,7 @@ def plan_mission(mission: Mission, limits: PlanLimits | None = None) -> Plan:
     positions: list[Position] = []
     for index, command in enumerate(mission.commands):
         if index in unplaceable:
-            if command.kind == "S":
+            if spec_of(command).starts:
                 state.lat = state.lon = None
         else:
             _step(state, command, index)

@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import singledispatch
 
-from shared.language import DEFAULT_SPEED_MPS, Mission, format_number
+from shared.language import (DEFAULT_SPEED_MPS, Adjust, Circle, Command, End, Mission, Move, Spiral, Start, Track,
+                             format_number, spec_of)
 from shared.language.validate import Issue, Level, issue
 
 DEFAULT_MAX_WAYPOINTS = 20_000
@@ -110,30 +112,48 @@ def _spiral_steps(turns: float, radius_m: float) -> float:
     return min(math.floor(min(integral, 1e300)) + 2.0, _arc_steps(turns, radius_m) + 1.0)
 
 
-def command_size(command, last_leg_m: float | None) -> Size:
-    """Closed-form size of one command as `geometry` would place it. ``last_leg_m`` is the
-    length of the last move placed before it (what a track's lines repeat), or None."""
-    k = command.kind
-    if k in ("S", "E", "Az"):
-        return Size(1.0)
-    if k == "Mv":
-        return Size(1.0, command.distance_m, command.distance_m / command.speed_mps)
-    if k == "Cr":
-        # the vehicle goes out from the centre to the circle, then round it
-        path = command.radius_m + 2 * math.pi * command.radius_m * command.turns
-        return Size(_arc_steps(command.turns, command.radius_m) + 1.0, path, path / DEFAULT_SPEED_MPS)
-    if k == "Sp":
-        # the length of an Archimedean spiral is at most its mean circumference times the turns
-        # plus its radius
-        path = math.pi * command.radius_m * command.turns + command.radius_m
-        return Size(_spiral_steps(command.turns, command.radius_m) + 1.0, path, path / DEFAULT_SPEED_MPS)
-    if k == "Tr":
-        if last_leg_m is None:
-            return Size()
-        lines = math.floor(min(command.extent_m / command.spacing_m + 0.5, 1e300))
-        path = lines * (command.spacing_m + last_leg_m)
-        return Size(2.0 * lines, path, path / DEFAULT_SPEED_MPS)
-    raise ValueError(f"no size for command kind {k!r}")
+@singledispatch
+def command_size(command: Command, last_leg_m: float | None) -> Size:
+    """Closed-form size of one command as `geometry` would place it, registered per model
+    class. ``last_leg_m`` is the length of the last move placed before it (what a track's
+    lines repeat), or None."""
+    raise NotImplementedError(f"the planner has no size for {command.kind}: register one with @command_size.register")
+
+
+@command_size.register(Start)
+@command_size.register(End)
+@command_size.register(Adjust)
+def _one_waypoint(command: Start | End | Adjust, last_leg_m: float | None) -> Size:
+    return Size(1.0)
+
+
+@command_size.register
+def _move_size(command: Move, last_leg_m: float | None) -> Size:
+    return Size(1.0, command.distance_m, command.distance_m / command.speed_mps)
+
+
+@command_size.register
+def _circle_size(command: Circle, last_leg_m: float | None) -> Size:
+    # the vehicle goes out from the centre to the circle, then round it
+    path = command.radius_m + 2 * math.pi * command.radius_m * command.turns
+    return Size(_arc_steps(command.turns, command.radius_m) + 1.0, path, path / DEFAULT_SPEED_MPS)
+
+
+@command_size.register
+def _spiral_size(command: Spiral, last_leg_m: float | None) -> Size:
+    # the length of an Archimedean spiral is at most its mean circumference times the turns
+    # plus its radius
+    path = math.pi * command.radius_m * command.turns + command.radius_m
+    return Size(_spiral_steps(command.turns, command.radius_m) + 1.0, path, path / DEFAULT_SPEED_MPS)
+
+
+@command_size.register
+def _track_size(command: Track, last_leg_m: float | None) -> Size:
+    if last_leg_m is None:
+        return Size()
+    lines = math.floor(min(command.extent_m / command.spacing_m + 0.5, 1e300))
+    path = lines * (command.spacing_m + last_leg_m)
+    return Size(2.0 * lines, path, path / DEFAULT_SPEED_MPS)
 
 
 def count_text(n: float) -> str:
@@ -172,7 +192,7 @@ def mission_size(mission: Mission, skip: set[int] = frozenset()) -> tuple[Size, 
             sizes.append(Size())
             continue
         sizes.append(command_size(c, last_leg_m))
-        if c.kind == "Mv":
+        if spec_of(c).sets_leg:
             last_leg_m = c.distance_m
     total = Size()
     for s in sizes:

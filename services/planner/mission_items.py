@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import singledispatch
 
 from pyproj import Geod
 
 from shared.errors import W2WError
-from shared.language import DEFAULT_SPEED_MPS, Adjust, Circle, Command, End, Mission, Move, Start, format_number
+from shared.language import (DEFAULT_SPEED_MPS, Adjust, Circle, Command, End, Mission, Move, Start, format_number,
+                             spec_of)
 from shared.plan import Plan, Waypoint
 
 MAV_CMD_NAV_WAYPOINT = 16
@@ -70,39 +72,51 @@ def frame_of(w: Waypoint) -> int:
     return MAV_FRAME_GLOBAL_TERRAIN_ALT if w.altitude_m is not None else MAV_FRAME_GLOBAL_RELATIVE_ALT
 
 
+class _Items:
+    """Mission items as they are written, with a speed change wherever the speed changes."""
+
+    def __init__(self) -> None:
+        self.items: list[MissionItem] = []
+        self.speed = DEFAULT_SPEED_MPS
+
+    def speed_for(self, w: Waypoint) -> None:
+        if w.speed_mps != self.speed:
+            self.items.append(MissionItem(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION,
+                                          (SPEED_TYPE_GROUND, w.speed_mps, -1, 0), 0.0, 0.0, 0.0))
+            self.speed = w.speed_mps
+
+    def waypoint(self, w: Waypoint) -> None:
+        self.speed_for(w)
+        self.items.append(MissionItem(MAV_CMD_NAV_WAYPOINT, frame_of(w), (0, 0, 0, 0), w.lat, w.lon, item_alt(w)))
+
+
+@singledispatch
+def command_items(c: Command, index: int, points: list[Waypoint], plan: Plan, out: _Items) -> None:
+    """A command's items, registered per model class where they are not its waypoints flown one by one."""
+    for w in points:
+        out.waypoint(w)
+
+
+@command_items.register
+def _circle_items(c: Circle, index: int, points: list[Waypoint], plan: Plan, out: _Items) -> None:
+    out.waypoint(points[0])  # reach the entry point on the current bearing first
+    lat, lon = plan.position_after(index)
+    radius = c.radius_m if c.direction == "cw" else -c.radius_m
+    out.speed_for(points[0])
+    out.items.append(MissionItem(MAV_CMD_NAV_LOITER_TURNS, frame_of(points[0]), (c.turns, 0, radius, 0),
+                                 lat, lon, item_alt(points[0])))
+
+
 def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
-    items: list[MissionItem] = []
-    speed = DEFAULT_SPEED_MPS
-
-    def speed_for(w: Waypoint) -> None:
-        nonlocal speed
-        if w.speed_mps != speed:
-            items.append(MissionItem(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION,
-                                     (SPEED_TYPE_GROUND, w.speed_mps, -1, 0), 0.0, 0.0, 0.0))
-            speed = w.speed_mps
-
-    def waypoint(w: Waypoint) -> None:
-        speed_for(w)
-        items.append(MissionItem(MAV_CMD_NAV_WAYPOINT, frame_of(w), (0, 0, 0, 0), w.lat, w.lon, item_alt(w)))
-
+    out = _Items()
     by_command: dict[int, list[Waypoint]] = {}
     for w in plan.waypoints:
         by_command.setdefault(w.command, []).append(w)
     for index, c in enumerate(mission.commands):
         points = by_command.get(index, [])
-        if not points:
-            continue
-        if c.kind == "Cr":
-            waypoint(points[0])  # reach the entry point on the current bearing first
-            lat, lon = plan.position_after(index)
-            radius = c.radius_m if c.direction == "cw" else -c.radius_m
-            speed_for(points[0])
-            items.append(MissionItem(MAV_CMD_NAV_LOITER_TURNS, frame_of(points[0]), (c.turns, 0, radius, 0),
-                                     lat, lon, item_alt(points[0])))
-        else:
-            for w in points:
-                waypoint(w)
-    return items
+        if points:
+            command_items(c, index, points, plan, out)
+    return out.items
 
 
 def home_item(plan: Plan) -> MissionItem:
@@ -291,6 +305,6 @@ def mission_from_items(items: list[MissionItem], item: str = "item",
         i += 1
     if at is None:
         raise NotW2W("the mission has no waypoint to start from")
-    if commands[-1].kind != "E":
+    if not spec_of(commands[-1]).ends:
         raise NotW2W("the mission has no waypoint after its start to end at")
     return Mission(commands=tuple(commands))

@@ -19,25 +19,41 @@ from __future__ import annotations
 import re
 
 from shared.errors import W2WError
-from shared.language import Adjust, Circle, End, Mission, Move, Spiral, Start, Track
+from shared.language import COMMANDS, FIELDS, CommandSpec, Mission, spec_of
+from shared.language.commands import WORDS
 
 from .normalize import COMPASS_DEG, Normalized
 
 REJECT = "REJECT"
-SYMBOLS = ("S", "E", "Mv", "Tr", "Az", "Cr", "Sp")
-ROLES = ("dist", "bear", "speed", "depth", "alt", "spacing", "extent", "turns", "radius")
+SYMBOLS = tuple(COMMANDS)
+ROLES = tuple(dict.fromkeys(role for f in FIELDS.values() for role in f.compact_roles))
 LITERALS = ("single", "cw")
 _NUM = re.compile(r"<n(\d+)>$")
 _PAIR = re.compile(r"<p(\d+)>$")
 _SLOT = re.compile(r"<w(\d+)>$")
-# which roles and words each command takes
-_ROLES_OF = {"Mv": {"dist", "bear", "speed", "depth", "alt"}, "Tr": {"spacing", "extent", "depth", "alt"},
-             "Az": {"depth", "alt"}, "Cr": {"turns", "radius", "depth", "alt"}, "Sp": {"turns", "radius", "depth", "alt"}}
+# Two values may be said as a word instead of a number: a bearing as a compass point, one turn
+# as "single" (a literal, as is "cw" for a direction left unsaid).
+_WORD_FOR = {"bearing_deg": frozenset(COMPASS_DEG), "turns": frozenset({"single"})}
 # what a number said with a unit can be: "60 degrees" is a bearing, never an altitude; a number
 # said without one may be anything
-_UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
-_WORDS_OF = {"Mv": frozenset(COMPASS_DEG), "Tr": frozenset({"left", "right"}), "Az": frozenset(),
-             "Cr": frozenset({"cw", "ccw", "single"}), "Sp": frozenset({"cw", "ccw", "single"})}
+_SAID_IN = {"°": "deg", "m/s": "mps", "m": "m"}
+_UNIT_ROLES = {said: {r for f in FIELDS.values() if _SAID_IN.get(f.unit) == said for r in f.compact_roles}
+               for said in _SAID_IN.values()}
+
+
+def _roles_of(spec: CommandSpec) -> set[str]:
+    """The roles a command's numbers may take."""
+    return {role for name in spec.args for role in FIELDS[name].compact_roles}
+
+
+def _words_of(spec: CommandSpec) -> frozenset[str]:
+    """The words a command may take: its word fields' and the words said for its numbers."""
+    words: set[str] = set()
+    for name, kind in spec.layout:
+        words |= _WORD_FOR.get(name, frozenset())
+        if kind in ("side", "direction"):
+            words |= set(WORDS[kind])
+    return frozenset(words)
 
 
 class CompactError(W2WError):
@@ -70,14 +86,15 @@ def _number(tok: str, norm: Normalized) -> tuple[float, str]:
 
 
 def _command(sym: str, body: list[str], norm: Normalized):
-    if sym in ("S", "E"):
+    spec = COMMANDS[sym]
+    if spec.position:
         if len(body) != 1 or not _PAIR.match(body[0]):
             raise CompactError(f"{sym} takes one position, got {' '.join(body) or 'nothing'}")
         k = int(_PAIR.match(body[0]).group(1))
         if k >= len(norm.coords):
             raise CompactError(f"{body[0]} refers to no position in the text")
         lat, lon = norm.coords[k]
-        return (Start if sym == "S" else End)(lat_deg=lat, lon_deg=lon)
+        return spec.model(lat_deg=lat, lon_deg=lon)
     roles: dict[str, float] = {}
     words: list[str] = []
     i = 0
@@ -87,7 +104,7 @@ def _command(sym: str, body: list[str], norm: Normalized):
             if i + 1 >= len(body) or body[i + 1] not in ROLES:
                 raise CompactError(f"{tok} in {sym} has no role after it")
             role = body[i + 1]
-            if role not in _ROLES_OF[sym]:
+            if role not in _roles_of(spec):
                 raise CompactError(f"{sym} has no {role}")
             if role in roles:
                 raise CompactError(f"{sym} has two values for {role}")
@@ -125,28 +142,33 @@ def _command(sym: str, body: list[str], norm: Normalized):
             raise CompactError(f"{sym} lacks its {role}")
         return roles[role]
 
-    stray = [w for w in words if w not in _WORDS_OF[sym]]
+    stray = [w for w in words if w not in _words_of(spec)]
     if stray:
         raise CompactError(f"{sym} does not take {' '.join(stray)}")
-    if sym == "Mv":
-        compass = word(COMPASS_DEG, "compass point", default="")
-        if compass and "bear" in roles:
-            raise CompactError("Mv has both a compass point and a bearing")
-        bearing = float(COMPASS_DEG[compass]) if compass else need("bear")
-        extra = {"speed_mps": roles["speed"]} if "speed" in roles else {}
-        return Move(bearing_deg=0.0 if bearing == 360 else bearing, distance_m=need("dist"), **extra, **z)
-    if sym == "Tr":
-        return Track(side=word(("left", "right"), "side"), spacing_m=need("spacing"), extent_m=need("extent"), **z)
-    if sym == "Az":
-        if not z:
-            raise CompactError("Az lacks its depth or altitude")
-        return Adjust(**z)
-    single = "single" in words
-    if single and "turns" in roles:
-        raise CompactError(f"{sym} has both a single turn and a number of turns")
-    turns = 1.0 if single else need("turns")
-    cls = Circle if sym == "Cr" else Spiral
-    return cls(turns=turns, radius_m=need("radius"), direction=word(("cw", "ccw"), "direction"), **z)
+    fields: dict[str, object] = {}
+    for name, kind in spec.layout:
+        if name in ("z_mode", "z_m"):
+            continue
+        if kind != "number":  # a word field (side, direction): always said, if only as a literal
+            fields[name] = word(WORDS[kind], FIELDS[name].label)
+            continue
+        (role,) = FIELDS[name].compact_roles
+        if name == "bearing_deg":
+            compass = word(COMPASS_DEG, "compass point", default="")
+            if compass and role in roles:
+                raise CompactError(f"{sym} has both a compass point and a bearing")
+            bearing = float(COMPASS_DEG[compass]) if compass else need(role)
+            fields[name] = 0.0 if bearing == 360 else bearing
+        elif name == "turns":
+            single = "single" in words
+            if single and role in roles:
+                raise CompactError(f"{sym} has both a single turn and a number of turns")
+            fields[name] = 1.0 if single else need(role)
+        elif role in roles or spec.model.model_fields[name].is_required():
+            fields[name] = need(role)
+    if spec.z and not z and spec.arg_kind("z_mode") == "zmode_da":
+        raise CompactError(f"{sym} lacks its depth or altitude")
+    return spec.model(**fields, **z)
 
 
 def decode(tokens: list[str], norm: Normalized) -> Mission:
@@ -197,8 +219,9 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
         return f"<w{k}>"
 
     for c, m in zip(mission.commands, meta):
+        spec = spec_of(c)
         out.append(c.kind)
-        if c.kind in ("S", "E"):
+        if spec.position:
             k = _placeholder((c.lat_deg, c.lon_deg), norm.coords, used_p)
             if k is None:
                 raise CompactError(f"coordinate {c.lat_deg}, {c.lon_deg} not among {norm.coords}")
@@ -206,24 +229,20 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
             continue
         fields: list[tuple[str, float]] = []
         words: list[str] = []
-        if c.kind == "Mv":
-            if m.get("bearing_word"):
+        for name, kind in spec.layout:
+            if name in ("z_mode", "z_m"):
+                continue
+            value = getattr(c, name)
+            if kind != "number":  # a word field; a direction left unsaid is the literal "cw"
+                words.append("cw" if m.get(f"{name}_implicit") else slot(value))
+                continue
+            (role,) = FIELDS[name].compact_roles
+            if name == "bearing_deg" and m.get("bearing_word"):
                 words.append(slot(m["bearing_word"]))
-            else:
-                fields.append(("bear", c.bearing_deg))
-            fields.append(("dist", c.distance_m))
-            if m.get("speed_given"):
-                fields.append(("speed", c.speed_mps))
-        elif c.kind == "Tr":
-            fields += [("spacing", c.spacing_m), ("extent", c.extent_m)]
-            words.append(slot(c.side))
-        elif c.kind in ("Cr", "Sp"):
-            if m.get("turns_implicit"):
+            elif name == "turns" and m.get("turns_implicit"):
                 words.append("single")
-            else:
-                fields.append(("turns", c.turns))
-            fields.append(("radius", c.radius_m))
-            words.append("cw" if m.get("direction_implicit") else slot(c.direction))
+            elif spec.model.model_fields[name].is_required() or m.get(f"{role}_given"):
+                fields.append((role, value))
         if c.z_mode != "n":
             fields.append(("depth" if c.z_mode == "d" else "alt", c.z_m))
         placed = []

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from num2words import num2words
 
-from shared.language import (Adjust, Circle, End, Mission, Move, Spiral, Start, Track,
+from shared.language import (COMMANDS, Adjust, Circle, End, Mission, Move, Spiral, Start, Track,
                              format_number, print_mission, round_converted)
 
 from . import phrases as P
@@ -31,8 +31,11 @@ COMPASS_SAY: dict[str, list[str]] = {
     "wnw": ["west-northwest", "WNW", "west north west"], "nnw": ["north-northwest", "NNW", "north north west"],
 }
 MAIN_POINTS = ["north", "south", "east", "west", "northeast", "northwest", "southeast", "southwest"]
+# the commands a "mixed" mission is drawn from, with their weights (the order is the sampler's:
+# changing it changes every corpus generated from a seed)
+MIXED = (("Mv", 45), ("Az", 15), ("Cr", 15), ("Sp", 10), ("Tr", 15))
 
-# unit: (factor to SI, typed spellings, spoken spellings, value sampler)
+# unit: (factor to SI, typed spellings, spoken spellings)
 LENGTH_UNITS = {
     "m": (1.0, ["m", "m", "meters", "metres", "meter", "m"], ["meters", "metres", "meter"]),
     "km": (1000.0, ["km", "kilometers", "kilometres"], ["kilometers", "kilometres"]),
@@ -367,6 +370,12 @@ class _Generator:
         cls = Spiral if spiral else Circle
         return cls(turns=turns, radius_m=radius, direction=direction, **z), meta, text
 
+    def say_command(self, say: _Say, kind: str) -> tuple:
+        """One command of the registry's, said the generator's way (a new command adds its own)."""
+        sayers = {"Mv": self.move, "Az": self.adjust, "Tr": self.track,
+                  "Cr": lambda s: self.circle_like(s, False), "Sp": lambda s: self.circle_like(s, True)}
+        return sayers[kind](say)
+
     # ---- missions -----------------------------------------------------------------------
     def middle(self, say: _Say, kind: str) -> list[tuple]:
         r = self.rng
@@ -428,16 +437,11 @@ class _Generator:
             n = r.randint(1, 12)
             has_leg = False
             for _ in range(n):
-                pick = r.choices(["Mv", "Az", "Cr", "Sp", "Tr"], weights=[45, 15, 15, 10, 15 if has_leg else 0])[0]
-                if pick == "Mv":
-                    out.append(self.move(say))
-                    has_leg = True
-                elif pick == "Az":
-                    out.append(self.adjust(say))
-                elif pick == "Tr":
-                    out.append(self.track(say))
-                else:
-                    out.append(self.circle_like(say, pick == "Sp"))
+                # a command that repeats a leg is picked only once there is one
+                weights = [0 if COMMANDS[kind].needs_leg and not has_leg else w for kind, w in MIXED]
+                pick = r.choices([kind for kind, _ in MIXED], weights=weights)[0]
+                out.append(self.say_command(say, pick))
+                has_leg = has_leg or COMMANDS[pick].sets_leg
         return out
 
     def ripple_distributive(self, say: _Say, radii: list[float], d: str) -> list[tuple]:

@@ -12,7 +12,7 @@ import difflib
 from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 
-from shared.language import Mission, parse_mission
+from shared.language import COMMANDS, Adjust, Mission, parse_mission
 
 COORD_TOL_DEG = 1.5e-4
 BEARING_TOL_DEG = 0.6
@@ -34,7 +34,7 @@ def comparable_commands(m: Mission) -> list[dict]:
     out = []
     for c in m.commands:
         d = c.model_dump()
-        if c.kind == "Az":
+        if isinstance(c, Adjust):
             z = (c.z_mode, c.z_m)
         elif d.get("z_mode", "n") != "n":
             if d["z_mode"] == z[0] and _close(d["z_m"], z[1], "z_m"):
@@ -136,7 +136,7 @@ class Report:
                      f"{sum(self.silent.values()):>7}")
         lines.append(f"right missions with a command marked uncertain: {self.flagged_right}")
         lines += ["", "command  total correct erroneous missed hallucinated", "------- ------ ------- --------- ------ ------------"]
-        for kind in ("S", "E", "Mv", "Tr", "Az", "Cr", "Sp"):
+        for kind in COMMANDS:
             s = self.per_command.get(kind)
             if s:
                 lines.append(f"{kind:<7} {s['total']:>6} {s['correct']:>7} {s['erroneous']:>9} {s['missed']:>6} {s['hallucinated']:>12}")

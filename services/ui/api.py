@@ -110,3 +110,22 @@ class ConflictBody(BaseModel):
     tokens: str | None = Field(default=None, description="/api/translate: the translation that was not applied, "
                                "to re-apply without translating again")
     text: str | None = None
+
+
+class FieldInfo(BaseModel):
+    name: str = Field(description="the command model's field")
+    label: str
+    unit: str = Field(description="°, m, m/s, or empty")
+
+
+class CommandInfo(BaseModel):
+    """One command of the W2W language as the page's legend shows it (from the registry)."""
+
+    symbol: str
+    name: str
+    summary: str
+    aliases: list[str]
+    fields: list[FieldInfo] = Field(description="the arguments in token order")
+    color: str
+    icon: str
+    arc: bool = Field(description="its waypoints sample a curve: only its ends are numbered")

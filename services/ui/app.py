@@ -20,7 +20,7 @@ from .auth import SignInThrottle
 from .deps import Auth
 from .guard import request_refusal
 from .responses import on_validation_error
-from .routes import auth, drafts, events, exports, system, translate, upload
+from .routes import auth, drafts, events, exports, language, system, translate, upload
 from .routes.system import health_status
 from .settings import UISettings
 from .state import LiveState, attach
@@ -74,5 +74,6 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
     app.include_router(upload.router)
     app.include_router(system.router)
     app.include_router(exports.router)
+    app.include_router(language.router)
     app.include_router(events.router)
     return app

@@ -4,37 +4,13 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Iterable, Literal
+from typing import Iterable
 
 from pydantic import ValidationError
 
-from .commands import COMMAND_TYPES, Command, Mission
+from .commands import COMMAND_TYPES, COMMANDS, SYMBOL_ALIASES, WORDS, ArgKind, Command, Mission
 from .errors import ParseError
 from .numbers import format_number
-
-ArgKind = Literal["number", "side", "direction", "zmode", "zmode_da", "z"]
-
-# Argument layout of each symbol: (field name, kind), in token order.
-LAYOUT: dict[str, tuple[tuple[str, ArgKind], ...]] = {
-    "S": (("lat_deg", "number"), ("lon_deg", "number")),
-    "E": (("lat_deg", "number"), ("lon_deg", "number")),
-    "Mv": (("bearing_deg", "number"), ("distance_m", "number"), ("speed_mps", "number"),
-           ("z_mode", "zmode"), ("z_m", "z")),
-    "Tr": (("side", "side"), ("spacing_m", "number"), ("extent_m", "number"),
-           ("z_mode", "zmode"), ("z_m", "z")),
-    "Az": (("z_mode", "zmode_da"), ("z_m", "number")),
-    "Cr": (("turns", "number"), ("radius_m", "number"), ("direction", "direction"),
-           ("z_mode", "zmode"), ("z_m", "z")),
-    "Sp": (("turns", "number"), ("radius_m", "number"), ("direction", "direction"),
-           ("z_mode", "zmode"), ("z_m", "z")),
-}
-SYMBOL_ALIASES = {"SP": "Sp"}
-WORDS: dict[ArgKind, tuple[str, ...]] = {
-    "side": ("left", "right"),
-    "direction": ("cw", "ccw"),
-    "zmode": ("d", "a", "n"),
-    "zmode_da": ("d", "a"),
-}
 
 _NUMBER = re.compile(r"-?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?")
 _WORD = re.compile(r"[A-Za-z]+")
@@ -104,14 +80,14 @@ def _parse_command(sc: _Scanner) -> Command:
     sc.skip_space()
     sym_pos = sc.pos
     word = sc.match(_WORD)
-    symbol = SYMBOL_ALIASES.get(word, word)
-    if symbol not in LAYOUT:
+    symbol = SYMBOL_ALIASES.get(word or "", word)
+    if symbol not in COMMANDS:
         sc.pos = sym_pos
-        raise sc.fail("a command symbol (S, E, Mv, Tr, Az, Cr, Sp)")
+        raise sc.fail(f"a command symbol ({', '.join(COMMANDS)})")
     sc.expect(":", f"':' after {symbol}")
     fields: dict[str, object] = {"kind": symbol}
     z_mode = None
-    for i, (name, kind) in enumerate(LAYOUT[symbol]):
+    for i, (name, kind) in enumerate(COMMANDS[symbol].layout):
         if i:
             sc.expect(",", f"',' before {name} of {symbol}")
         what = f"{name} of {symbol}"
@@ -164,7 +140,7 @@ def parse_mission(text: str) -> Mission:
 
 def print_command(command: Command) -> str:
     parts = []
-    for name, kind in LAYOUT[command.kind]:
+    for name, kind in COMMANDS[command.kind].layout:
         value = getattr(command, name)
         if kind in ("number", "z"):
             parts.append("n" if value is None else format_number(value))

@@ -8,11 +8,11 @@ tests key on them, people read the message.
 from __future__ import annotations
 
 from enum import Enum
-from typing import Callable, Iterator
+from typing import Iterator
 
 from pydantic import BaseModel, ConfigDict
 
-from .commands import Command, Mission
+from .commands import FIELDS, Command, Mission, spec_of
 from .numbers import format_number
 from .tokens import print_command
 
@@ -42,26 +42,11 @@ def issue(level: Level, code: str, index: int | None, command: Command | None, t
     return Issue(level=level, code=code, message=f"{where}: {text}", command=index)
 
 
-# (code, field, predicate that must hold, phrase describing the rule)
-_RANGES: tuple[tuple[str, str, Callable[[float], bool], str], ...] = (
-    ("RANGE_LATITUDE", "lat_deg", lambda v: -90 <= v <= 90, "latitude {v}° is outside -90..90"),
-    ("RANGE_LONGITUDE", "lon_deg", lambda v: -180 <= v <= 180, "longitude {v}° is outside -180..180"),
-    ("RANGE_BEARING", "bearing_deg", lambda v: 0 <= v < 360, "bearing {v}° is outside 0..<360"),
-    ("RANGE_DISTANCE", "distance_m", lambda v: v > 0, "distance {v} m must be greater than 0"),
-    ("RANGE_SPEED", "speed_mps", lambda v: v > 0, "speed {v} m/s must be greater than 0"),
-    ("RANGE_SPACING", "spacing_m", lambda v: v > 0, "spacing {v} m must be greater than 0"),
-    ("RANGE_EXTENT", "extent_m", lambda v: v > 0, "extent {v} m must be greater than 0"),
-    ("RANGE_TURNS", "turns", lambda v: v > 0, "turns {v} must be greater than 0"),
-    ("RANGE_RADIUS", "radius_m", lambda v: v > 0, "radius {v} m must be greater than 0"),
-    ("RANGE_Z", "z_m", lambda v: v >= 0, "depth/altitude {v} m must not be negative"),
-)
-
-
 def _range_issues(index: int, command: Command) -> Iterator[Issue]:
-    for code, field, ok, phrase in _RANGES:
-        value = getattr(command, field, None)
-        if value is not None and not ok(value):
-            yield issue(Level.ERROR, code, index, command, phrase.format(v=format_number(value)))
+    for name in spec_of(command).args:  # in token order
+        rule, value = FIELDS[name].range, getattr(command, name)
+        if rule is not None and value is not None and not rule[1](value):
+            yield issue(Level.ERROR, rule[0], index, command, rule[2].format(v=format_number(value)))
     spacing, extent = getattr(command, "spacing_m", None), getattr(command, "extent_m", None)
     if spacing is not None and extent is not None and 0 < extent < spacing:
         yield issue(Level.ERROR, "RANGE_SPACING_EXTENT", index, command,
@@ -69,8 +54,8 @@ def _range_issues(index: int, command: Command) -> Iterator[Issue]:
 
 
 def _structure_issues(commands: tuple[Command, ...]) -> Iterator[Issue]:
-    starts = [i for i, c in enumerate(commands) if c.kind == "S"]
-    ends = [i for i, c in enumerate(commands) if c.kind == "E"]
+    starts = [i for i, c in enumerate(commands) if spec_of(c).starts]
+    ends = [i for i, c in enumerate(commands) if spec_of(c).ends]
     if not starts:
         yield issue(Level.ERROR, "STRUCTURE_NO_START", None, None, "there is no start [S: …]")
     elif starts[0] != 0:
@@ -87,9 +72,9 @@ def _structure_issues(commands: tuple[Command, ...]) -> Iterator[Issue]:
         yield issue(Level.ERROR, "STRUCTURE_EXTRA_END", i, commands[i], "a mission has exactly one end")
     seen_leg = False
     for i, c in enumerate(commands):
-        if c.kind == "Mv":
+        if spec_of(c).sets_leg:
             seen_leg = True
-        elif c.kind == "Tr" and not seen_leg:
+        elif spec_of(c).needs_leg and not seen_leg:
             yield issue(Level.ERROR, "STRUCTURE_TRACK_WITHOUT_LEG", i, c,
                         "a track needs a preceding move to set its line direction and length")
 

@@ -1,12 +1,12 @@
 // Word2Wave operator page: one shared draft, drawn on an offline map, edited by several people.
 "use strict";
 
-const KINDS = {
-  S: { name: "start", color: "#2e7d32", icon: "S" }, E: { name: "end", color: "#c62828", icon: "E" },
-  Mv: { name: "move", color: "#1e88e5", icon: "→" }, Tr: { name: "track", color: "#8e24aa", icon: "≋" },
-  Az: { name: "adjust", color: "#00897b", icon: "↕" }, Cr: { name: "circle", color: "#f9a825", icon: "○" },
-  Sp: { name: "spiral", color: "#ef6c00", icon: "@" },
-};
+// each command's name, colour, icon and drawing, from the language's registry (/api/commands)
+const KINDS = {}, ALIASES = {}, UNKNOWN_KIND = { name: "command", color: "#607d8b", icon: "?", arc: false };
+const kindOf = (symbol) => KINDS[symbol] || UNKNOWN_KIND;
+async function loadCommands() {
+  for (const c of await api("GET", "/api/commands")) { KINDS[c.symbol] = c; c.aliases.forEach((a) => { ALIASES[a] = c.symbol; }); }
+}
 const $ = (id) => document.getElementById(id);
 const state = { draft: null, history: new Map(), more: false, services: [], layers: [], layerControl: null, path: null,
                 decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false,
@@ -108,7 +108,7 @@ function drawMission(draft) {
   const overlays = {};
   let prev = null;
   commands.forEach((cmd, i) => {
-    const k = KINDS[cmd.kind] || KINDS.Mv, pts = own[i].map((w) => [w.lat, w.lon]);
+    const k = kindOf(cmd.kind), pts = own[i].map((w) => [w.lat, w.lon]);
     const group = L.layerGroup();
     const line = pts.length ? (prev ? [prev, ...pts] : pts) : [];
     let poly = null;
@@ -134,7 +134,7 @@ function drawMission(draft) {
   // numbered waypoints (arcs only at their ends) and direction arrows on the legs
   wps.forEach((w, n) => {
     const c = commands[w.command];
-    const arc = c && (c.kind === "Cr" || c.kind === "Sp");
+    const arc = c && kindOf(c.kind).arc;
     const ends = n === 0 || n === wps.length - 1 || wps[n - 1].command !== w.command || wps[n + 1].command !== w.command;
     if (!arc || ends) {
       L.marker([w.lat, w.lon], { icon: L.divIcon({ className: "w2w-wp", html: String(n + 1), iconSize: [16, 12], iconAnchor: [-4, 14] }),
@@ -169,7 +169,7 @@ function highlight(i, on) {
 // ---------------------------------------------------------------- tokens ---------------
 function parseTokens(tokens) {
   const out = [];
-  for (const m of (tokens || "").matchAll(/\[\s*([A-Za-z]+)\s*:[^\]]*\]/g)) out.push({ kind: m[1] === "SP" ? "Sp" : m[1], text: m[0] });
+  for (const m of (tokens || "").matchAll(/\[\s*([A-Za-z]+)\s*:[^\]]*\]/g)) out.push({ kind: ALIASES[m[1]] || m[1], text: m[0] });
   return out;
 }
 
@@ -235,7 +235,7 @@ function renderChips(draft, confidence) {
   parseTokens(draft.tokens).forEach((c, i) => {
     const s = document.createElement("span");
     s.className = "chip"; s.dataset.index = String(i); s.textContent = c.text;
-    s.style.setProperty("--c", (KINDS[c.kind] || KINDS.Mv).color);
+    s.style.setProperty("--c", kindOf(c.kind).color);
     if (confidence && confidence[i] !== undefined && confidence[i] < 0.8) {
       s.classList.add("weak"); s.title = `translator confidence ${(confidence[i] * 100).toFixed(0)} %`;
     }
@@ -722,6 +722,7 @@ $("signout").addEventListener("click", async () => { await api("POST", "/api/log
 
 (async function start() {
   try { await whoAmI(); } catch (e) { showError(e.message); }
+  try { await loadCommands(); } catch (e) { showError(`the command legend did not load: ${e.message}`); }
   try {
     const h = await api("GET", "/api/health");
     $("vessel").textContent = `vessel ${h.vessel}`;
