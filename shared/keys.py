@@ -89,9 +89,18 @@ class Keys:
         return f"{self.base}/planner/history"
 
     @property
+    def export(self) -> str:
+        return f"{self.base}/planner/export/file"
+
+    @property
+    def export_formats(self) -> str:
+        return f"{self.base}/planner/export/formats"
+
+    @property
     def planner_queries(self) -> tuple[str, ...]:
         """Every query the planner answers (its ACL grants and the UI's are built from these)."""
-        return (self.plan, self.approve, self.upload, self.draft_query, self.undo, self.redo, self.history)
+        return (self.plan, self.approve, self.upload, self.draft_query, self.undo, self.redo, self.history,
+                self.export, self.export_formats)
 
     def trace(self, query_key: str, part: str) -> str:
         """Where a served query and its reply are published, so the recorder sees them."""

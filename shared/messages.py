@@ -173,6 +173,43 @@ class DraftQuery(Message):
     version: int | None = Field(default=None, description="a past version; the current one when absent")
 
 
+class ExportRequest(Message):
+    """A version of the draft as a file in one of the planner's export formats."""
+
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportRequest"
+    format: str = Field(min_length=1, max_length=64, description="a format's name, as ExportFormats lists it")
+    version: int | None = Field(default=None, ge=1, description="the current version when absent")
+    unapproved: bool = Field(default=False, description="an unapproved version too (its file says so)")
+
+
+class ExportReply(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportReply"
+    outcome: Literal["ok", "no_format", "no_draft", "not_approved"]
+    detail: str = Field(default="", description="why there is no file")
+    text: str | None = None
+    media_type: str | None = None
+    file_name: str | None = None
+
+
+class ExportFormat(BaseModel):
+    name: str
+    label: str = Field(description="as a button names it")
+    suffix: str = Field(description="of the file written, with its dot")
+    media_type: str
+    readable: bool = Field(description="whether `w2w import` reads it back")
+
+
+class ExportFormatsQuery(Message):
+    """Asks the planner which export formats it writes."""
+
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportFormatsQuery"
+
+
+class ExportFormats(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportFormats"
+    formats: list[ExportFormat]
+
+
 class UploadRequest(Message):
     SCHEMA: ClassVar[str] = "w2w/vehicle/v1/UploadRequest"
     version: int = Field(ge=1)
@@ -276,7 +313,8 @@ class RecordingGap(Message):
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
     for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, StepRequest, Draft, PlanReply,
-                HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus,
+                HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, ExportRequest, ExportReply,
+                ExportFormatsQuery, ExportFormats, UploadRequest, UploadStatus,
                 VehiclePosition, DraftMap, ServiceStatus, StatusQuery, RecordingGap)
 }
 

@@ -69,7 +69,8 @@ def record_planner_session(path, state_dir):
 
     from services.planner.node import PlannerSettings, open_store, wire
     from shared.bus import MemoryBus, MemoryHub
-    from shared.messages import (ApproveReply, ApproveRequest, AudioChunk, Doubt, DraftQuery, HistoryQuery,
+    from shared.messages import (ApproveReply, ApproveRequest, AudioChunk, Doubt, DraftQuery, ExportFormats,
+                                 ExportFormatsQuery, ExportReply, ExportRequest, HistoryQuery,
                                  HistoryReply, PlanReply, PlanRequest, RecordingGap, StatusQuery, StepRequest, Transcript,
                                  TranslateResult, UploadRequest, UploadStatus, VehiclePosition)
 
@@ -85,6 +86,8 @@ def record_planner_session(path, state_dir):
     client.request_one(client.keys.draft_query, DraftQuery(), PlanReply)
     client.request_one(client.keys.history, HistoryQuery(limit=5), HistoryReply)
     client.request_one(client.keys.undo, StepRequest(author="sup"), PlanReply)  # nothing to undo: an error reply
+    client.request_one(client.keys.export, ExportRequest(format="csv"), ExportReply)
+    client.request_one(client.keys.export_formats, ExportFormatsQuery(), ExportFormats)
     k = client.keys
     for key, msg in [
         (k.audio("s1"), AudioChunk(stream_id="s1", seq=0, sample_rate_hz=16000,

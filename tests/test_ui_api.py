@@ -126,6 +126,10 @@ def test_exports_from_the_registry(system):
         assert r.status_code == 200 and r.headers["content-type"].startswith(f.media_type)
         assert r.headers["content-disposition"] == f'attachment; filename="mission-v1{f.suffix}"'
     assert client.get("/api/export/shp").status_code == 404
+    # the page's buttons: every format of the planner's registry, in its order, with its label
+    listed = client.get("/api/exports").json()
+    assert [(f["name"], f["label"], f["suffix"], f["media_type"]) for f in listed] == \
+        [(f.name, f.label, f.suffix, f.media_type) for f in FORMATS.values()]
 
 
 def test_bad_tokens_and_bodies(system):

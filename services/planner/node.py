@@ -1,5 +1,6 @@
-"""Planner service wiring: plan, undo/redo, history and draft queries, approval, upload; the
-current draft published on every change. What each does is in `drafts.py` and `upload.py`."""
+"""Planner service wiring: plan, undo/redo, history and draft queries, approval, exports, upload;
+the current draft published on every change. What each does is in `drafts.py`, `exports/` and
+`upload.py`."""
 
 from __future__ import annotations
 
@@ -10,14 +11,16 @@ from pydantic import Field, field_validator
 
 from shared.bus import Bus
 from shared.language import ParseError
-from shared.messages import (ApproveRequest, Draft, DraftQuery, HistoryQuery, HistoryReply, PlanReply, PlanRequest,
-                             ServiceStatus, StepRequest, UploadRequest, UploadStatus)
+from shared.messages import (ApproveRequest, Draft, DraftQuery, ExportFormats, ExportFormatsQuery, ExportReply,
+                             ExportRequest, HistoryQuery, HistoryReply, PlanReply, PlanRequest, ServiceStatus,
+                             StepRequest, UploadRequest, UploadStatus)
 from shared.service import run_service
 from shared.settings import ServiceSettings
 
 from .draftdb import open_draft_db
 from .drafts import DraftStore, NothingToStep, StaleBase
 from .exports.geojson import draft_map
+from .exports.status import export_formats, export_reply
 from .geofence import load_geofence
 from .limits import DEFAULT_MAX_WAYPOINTS, PlanLimits
 from .profile import load_profile
@@ -94,6 +97,12 @@ def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatu
             return PlanReply(error=what)
         return PlanReply(draft=draft)
 
+    def on_export(_key, req: ExportRequest) -> ExportReply:
+        return export_reply(store.get(req.version), req)
+
+    def on_export_formats(_key, _req: ExportFormatsQuery) -> ExportFormats:
+        return export_formats()
+
     uploading = threading.Lock()
 
     def on_upload(_key, req: UploadRequest) -> UploadStatus:
@@ -134,6 +143,8 @@ def wire(bus: Bus, settings: PlannerSettings, store: DraftStore) -> ServiceStatu
     bus.serve(bus.keys.undo, StepRequest, on_step(store.undo))
     bus.serve(bus.keys.redo, StepRequest, on_step(store.redo))
     bus.serve(bus.keys.history, HistoryQuery, on_history)
+    bus.serve(bus.keys.export, ExportRequest, on_export)
+    bus.serve(bus.keys.export_formats, ExportFormatsQuery, on_export_formats)
     cur = store.current
     return ServiceStatus(service="planner", name=settings.name, state="ready",
                          detail=f"vehicle: {store.profile.name}; drafts: {store.location} "

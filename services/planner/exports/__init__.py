@@ -1,6 +1,9 @@
 """Plan exports, each defined once here: GeoJSON, QGroundControl .plan (ArduSub), Mission Planner
 .waypoints, KML, CSV. Each writes text; those that can be read back into W2W commands (where
-what they hold maps onto the language) also read.
+what they hold maps onto the language) also read; those with a place for it say inside whether
+the draft was approved (``marker``). The ``w2w`` command, the planner's export queries (and so
+the UI's ``/api/exports`` and the page's buttons) all list from `FORMATS`: a new format is one
+entry here and its module.
 
 The registry names its functions rather than importing them: every ``w2w`` command's argument
 parser reads it, and the writers bring in pyproj and pymavlink (0.4 s).
@@ -19,10 +22,12 @@ from shared.plan import Plan
 @dataclass(frozen=True)
 class Format:
     name: str
+    label: str  # as the page's button names it
     suffixes: tuple[str, ...]  # the first is the one written
     media_type: str
     writer: str  # "module:function" in this package, (Mission, Plan) -> text
     reader: str | None = None  # "module:function", text -> Mission; raises NotW2W where it does not map
+    marker: str | None = None  # "module:function", (text, status dict) -> text that says it; else the name alone
 
     @property
     def suffix(self) -> str:
@@ -36,6 +41,10 @@ class Format:
     def write(self, mission: Mission, plan: Plan) -> str:
         return self._function(self.writer)(mission, plan)
 
+    def mark(self, text: str, status: dict) -> str:
+        """The file ``text`` with the draft's approval ``status`` written into it where the format allows."""
+        return text if self.marker is None else self._function(self.marker)(text, status)
+
     def read(self, text: str) -> Mission:
         if self.reader is None:
             from ..mission_items import NotW2W
@@ -45,11 +54,13 @@ class Format:
 
 
 FORMATS: dict[str, Format] = {f.name: f for f in (
-    Format("geojson", (".geojson", ".json"), "application/geo+json", "geojson:to_geojson", "geojson:from_geojson"),
-    Format("qgc", (".plan",), "application/json", "qgc:to_qgc_plan", "qgc:from_qgc_plan"),
-    Format("waypoints", (".waypoints", ".txt"), "text/plain", "waypoints:to_waypoints", "waypoints:from_waypoints"),
-    Format("kml", (".kml",), "application/vnd.google-earth.kml+xml", "kml:to_kml"),
-    Format("csv", (".csv",), "text/csv", "csv_export:to_csv"),
+    Format("geojson", "GeoJSON", (".geojson", ".json"), "application/geo+json", "geojson:to_geojson",
+           "geojson:from_geojson", "geojson:mark_geojson"),
+    Format("qgc", ".plan", (".plan",), "application/json", "qgc:to_qgc_plan", "qgc:from_qgc_plan", "qgc:mark_qgc_plan"),
+    Format("waypoints", ".waypoints", (".waypoints", ".txt"), "text/plain", "waypoints:to_waypoints",
+           "waypoints:from_waypoints"),
+    Format("kml", "KML", (".kml",), "application/vnd.google-earth.kml+xml", "kml:to_kml"),
+    Format("csv", "CSV", (".csv",), "text/csv", "csv_export:to_csv"),
 )}
 READABLE = tuple(name for name, f in FORMATS.items() if f.reader is not None)
 

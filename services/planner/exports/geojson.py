@@ -40,6 +40,14 @@ def to_geojson(mission: Mission, plan: Plan) -> str:
     return json.dumps({"type": "FeatureCollection", "features": features}, indent=1)
 
 
+def mark_geojson(text: str, status: dict) -> str:
+    """Every feature says the draft's approval status in its properties."""
+    doc = json.loads(text)
+    for feature in doc["features"]:
+        feature["properties"].update(status)
+    return json.dumps(doc, indent=1)
+
+
 def draft_map(draft: Draft) -> DraftMap:
     """The draft's plan for Foxglove's Map panel (``foxglove.GeoJSON``): this export, as a message."""
     if draft.plan is None:

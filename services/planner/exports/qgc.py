@@ -66,6 +66,13 @@ def to_qgc_plan(mission: Mission, plan: Plan) -> str:
     return json.dumps(doc, indent=1)
 
 
+def mark_qgc_plan(text: str, status: dict) -> str:
+    """The draft's approval status as a ``w2w`` member: QGroundControl ignores members it does not know."""
+    doc = json.loads(text)
+    doc["w2w"] = status
+    return json.dumps(doc, indent=1)
+
+
 def _number(v, where: str) -> float:
     if v is None:
         return math.nan  # QGroundControl writes NaN ("leave as is") as null

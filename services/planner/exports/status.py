@@ -5,9 +5,8 @@ and, where the format has a place for it, inside (GeoJSON properties, a ``w2w`` 
 
 from __future__ import annotations
 
-import json
-
-from shared.messages import Draft
+from shared.language import parse_mission
+from shared.messages import Draft, ExportFormat, ExportFormats, ExportReply, ExportRequest
 
 from . import FORMATS
 
@@ -32,15 +31,21 @@ def file_name(draft: Draft, fmt: str) -> str:
     return f"mission-v{draft.version}{'' if draft.approved else '-unapproved'}{FORMATS[fmt].suffix}"
 
 
-def mark(fmt: str, text: str, status: dict) -> str:
-    """The export ``text`` with ``status`` written into it where the format allows."""
-    if fmt == "geojson":
-        doc = json.loads(text)
-        for feature in doc["features"]:
-            feature["properties"].update(status)
-        return json.dumps(doc, indent=1)
-    if fmt == "qgc":
-        doc = json.loads(text)
-        doc["w2w"] = status  # QGroundControl ignores members it does not know
-        return json.dumps(doc, indent=1)
-    return text
+def export_reply(draft: Draft | None, req: ExportRequest) -> ExportReply:
+    """What the planner answers to an export query, given the version asked for (None: there is none)."""
+    f = FORMATS.get(req.format)
+    if f is None:
+        return ExportReply(outcome="no_format", detail=f"no export format {req.format!r}: choose one of "
+                                                       f"{', '.join(FORMATS)}")
+    if draft is None:
+        return ExportReply(outcome="no_draft", detail="no draft yet" if req.version is None else f"no version {req.version}")
+    refusal = export_refusal(draft, req.unapproved)
+    if refusal is not None:
+        return ExportReply(outcome="not_approved", detail=refusal)
+    text = f.mark(f.write(parse_mission(draft.tokens), draft.plan), export_status(draft))
+    return ExportReply(outcome="ok", text=text, media_type=f.media_type, file_name=file_name(draft, f.name))
+
+
+def export_formats() -> ExportFormats:
+    return ExportFormats(formats=[ExportFormat(name=f.name, label=f.label, suffix=f.suffix, media_type=f.media_type,
+                                               readable=f.reader is not None) for f in FORMATS.values()])

@@ -7,6 +7,17 @@ const kindOf = (symbol) => KINDS[symbol] || UNKNOWN_KIND;
 async function loadCommands() {
   for (const c of await api("GET", "/api/commands")) { KINDS[c.symbol] = c; c.aliases.forEach((a) => { ALIASES[a] = c.symbol; }); }
 }
+// one button per format the planner writes (/api/exports), before the "unapproved copy" box
+async function loadExports() {
+  const formats = await api("GET", "/api/exports"), row = document.querySelector(".exports");
+  row.querySelectorAll("a[data-format]").forEach((a) => a.remove());
+  for (const f of formats) {
+    const a = document.createElement("a");
+    Object.assign(a, { className: "button", textContent: f.label }); a.dataset.format = f.name;
+    row.insertBefore(a, $("unapproved-box"));
+  }
+  updateButtons();
+}
 const $ = (id) => document.getElementById(id);
 const state = { draft: null, history: new Map(), more: false, services: [], layers: [], layerControl: null, path: null,
                 decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false,
@@ -588,6 +599,7 @@ function renderServices(list) {
   const plannerUp = list.some((s) => s.service === "planner");
   // a planner that comes back may have restarted: read its state again rather than trust ours
   if (plannerUp && state.plannerUp === false) loadHistory();
+  if (plannerUp && !document.querySelector(".exports a[data-format]")) loadExports().catch((e) => showError(e.message));
   state.plannerUp = plannerUp;
   const box = $("services"); box.replaceChildren();
   for (const s of list) {
