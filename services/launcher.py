@@ -34,15 +34,6 @@ from services.router.node import READY_LINE
 
 log = logging.getLogger("w2w.launcher")
 
-# The command of each service, exactly as compose runs it (entrypoint `w2w`).
-SERVICE_COMMANDS: dict[str, list[str]] = {
-    "router": ["router"],
-    "translator": ["translator"],
-    "planner": ["planner"],
-    "asr": ["asr"],
-    "recorder": ["recorder"],
-    "ui": ["ui"],
-}
 START_ORDER = ["router", "recorder", "translator", "planner", "asr", "ui"]
 
 
@@ -206,7 +197,7 @@ class Stack:
         for service in self.services:
             names = self.translators if service == "translator" else [service if service in ("ui", "recorder") else "default"]
             for name in names:
-                argv = [sys.executable, "-m", "services.cli", *SERVICE_COMMANDS[service]]
+                argv = [sys.executable, "-m", "services.cli", service]  # `w2w <service>`, as compose runs it
                 out.append((service, name, argv, self.env_for(service, name)))
         return out
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from shared.keys import ROOT, Keys
+from shared.keys import EVERYTHING, Keys
 
 MESSAGES = ("put", "delete", "declare_subscriber", "query", "declare_queryable", "reply",
             "liveliness_token", "declare_liveliness_subscriber", "liveliness_query")
@@ -34,15 +34,15 @@ def _announce(k: Keys, service: str) -> list[Grant]:
     # subscriber's own key expression (the recorder's is w2w/**): without this a service's
     # publications stop reaching anyone once the router has answered its interest. It tells a
     # service which key expressions are subscribed to, never any data.
-    return [Grant(("declare_subscriber",), "egress", (f"{ROOT}/**",)),
+    return [Grant(("declare_subscriber",), "egress", (EVERYTHING,)),
             Grant(("put", "declare_queryable", "reply"), "ingress", (own,)),
             Grant(("liveliness_token",), "ingress", (k.alive(service, "*"),)),
-            Grant(("query",), "egress", (f"{k.base}/status/**",))]
+            Grant(("query",), "egress", (k.status_tree,))]
 
 
 def _serves(k: Keys, *query_keys: str) -> list[Grant]:
     """Answering queries, with the request and reply traced for the recorder."""
-    traces = tuple(f"{k.base}/trace/{q[len(k.base) + 1:]}/*" for q in query_keys)
+    traces = tuple(k.trace(q, "*") for q in query_keys)
     return [Grant(("declare_queryable", "reply"), "ingress", query_keys),
             Grant(("query",), "egress", query_keys),
             Grant(("put",), "ingress", traces)]
@@ -62,20 +62,20 @@ def grants(vessel: str) -> dict[str, list[Grant]]:
             Grant(("put",), "ingress", (k.transcript(),)),
         ],
         "ui": _announce(k, "ui") + [
-            Grant(("query",), "ingress", (k.translate("*"), *k.planner_queries, f"{k.base}/status/**")),
-            Grant(("reply",), "egress", (k.translate("*"), *k.planner_queries, f"{k.base}/status/**")),
-            Grant(("declare_subscriber",), "ingress", (f"{k.base}/status/**", *observe[1:])),
+            Grant(("query",), "ingress", (k.translate("*"), *k.planner_queries, k.status_tree)),
+            Grant(("reply",), "egress", (k.translate("*"), *k.planner_queries, k.status_tree)),
+            Grant(("declare_subscriber",), "ingress", (k.status_tree, *observe[1:])),
             Grant(("put",), "egress", observe),
             Grant(("put",), "ingress", (k.audio(),)),
-            Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (f"{k.base}/alive/**",)),
-            Grant(("liveliness_token",), "egress", (f"{k.base}/alive/**",)),
+            Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (k.alive_tree,)),
+            Grant(("liveliness_token",), "egress", (k.alive_tree,)),
         ],
         # `w2w run` waits for each service's liveliness token before it says the system is up
-        "launcher": [Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (f"{k.base}/alive/**",)),
-                     Grant(("liveliness_token",), "egress", (f"{k.base}/alive/**",))],
+        "launcher": [Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (k.alive_tree,)),
+                     Grant(("liveliness_token",), "egress", (k.alive_tree,))],
         "recorder": _announce(k, "recorder") + [
-            Grant(("declare_subscriber",), "ingress", (f"{ROOT}/**",)),
-            Grant(("put", "delete"), "egress", (f"{ROOT}/**",)),
+            Grant(("declare_subscriber",), "ingress", (EVERYTHING,)),
+            Grant(("put", "delete"), "egress", (EVERYTHING,)),
         ],
     }
 
@@ -85,8 +85,7 @@ CLIENTS: tuple[str, ...] = tuple(grants("local"))
 
 
 def _router_link() -> list[Grant]:
-    everything = (f"{ROOT}/**",)
-    return [Grant(MESSAGES, "ingress", everything), Grant(MESSAGES, "egress", everything)]
+    return [Grant(MESSAGES, "ingress", (EVERYTHING,)), Grant(MESSAGES, "egress", (EVERYTHING,))]
 
 
 def access_control(vessel: str, identities: list[str], peers: list[str]) -> dict:

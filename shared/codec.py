@@ -112,10 +112,3 @@ def _flatten(node: dict, defs: dict, where: str) -> dict:
             raise SchemaShapeError(f"{where}: a free-form mapping has no Foxglove schema")
         node["properties"] = {k: _flatten(v, defs, f"{where}.{k}") for k, v in (node.get("properties") or {}).items()}
     return node
-
-
-def loads_strict(data: bytes) -> object:
-    try:
-        return json.loads(data)
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise CodecError(f"not JSON: {exc}") from None

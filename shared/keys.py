@@ -56,6 +56,11 @@ class Keys:
     def status(self, service: str = "*", name: str = "*") -> str:
         return f"{self.base}/status/{service}/{name}"
 
+    @property
+    def status_tree(self) -> str:
+        """Every status key and below (what an access rule must allow for a ``status/*/*`` query)."""
+        return f"{self.base}/status/**"
+
     # queries
     def translate(self, name: str = "*") -> str:
         return f"{self.base}/translate/{name}"
@@ -109,6 +114,10 @@ class Keys:
     # liveliness
     def alive(self, service: str = "*", name: str = "*") -> str:
         return f"{self.base}/alive/{service}/{name}"
+
+    @property
+    def alive_tree(self) -> str:
+        return f"{self.base}/alive/**"
 
     @staticmethod
     def parse_alive(key: str) -> tuple[str, str, str]:

@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from services.launcher import SERVICE_COMMANDS
+from services.cli import SERVICES
+from services.launcher import START_ORDER
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -22,12 +23,12 @@ def compose():
 
 def test_services_and_commands_match_the_launcher(compose):
     services = compose["services"]
-    assert set(services) == set(SERVICE_COMMANDS)
+    assert set(services) == set(SERVICES) == set(START_ORDER)
     assert services["router"]["image"].startswith("eclipse/zenoh:")
     for name, svc in services.items():
         if name == "router":
             continue
-        assert svc["command"] == SERVICE_COMMANDS[name], name
+        assert svc["command"] == [name], name  # `w2w <service>`, as the launcher runs it
         assert "healthcheck" in svc and svc["healthcheck"]["test"][0] == "CMD"
         assert svc["env_file"] == "deploy/compose/${COMPOSE_PROFILES:-local}.env"
 

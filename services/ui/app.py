@@ -30,9 +30,8 @@ __all__ = ["UISettings", "create_app", "health_status", "request_refusal", "VEND
 log = logging.getLogger("w2w.ui")
 
 
-def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock: Callable[[], float] | None = None,
+def create_app(settings: UISettings, bus: Bus | None = None, clock: Callable[[], float] | None = None,
                throttle: SignInThrottle | None = None) -> FastAPI:
-    settings = settings or UISettings()
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:

@@ -7,22 +7,21 @@ decimals (11 cm of latitude at most).
 
 from __future__ import annotations
 
-import os
 import tempfile
 from pathlib import Path
 
-os.environ.setdefault("MAVLINK20", "1")  # before pymavlink loads its dialect: MISSION_ITEM of MAVLink 2
+from pymavlink import mavwp
+from pymavlink.dialects.v20 import ardupilotmega as mav
 
-from pymavlink import mavwp  # noqa: E402
-from pymavlink.dialects.v20 import ardupilotmega as mav  # noqa: E402
+from shared.language import Mission
+from shared.plan import Plan
 
-from shared.language import Mission  # noqa: E402
-from shared.plan import Plan  # noqa: E402
-
-from ..mission_items import MissionItem, NotW2W, home_item, mission_from_items, mission_items  # noqa: E402
+from ..mavlink2 import speak_mavlink2
+from ..mission_items import MissionItem, NotW2W, home_item, mission_from_items, mission_items
 
 
 def to_waypoints(mission: Mission, plan: Plan) -> str:
+    speak_mavlink2()  # MISSION_ITEM of MAVLink 2
     loader = mavwp.MAVWPLoader()
     items = [home_item(plan), *mission_items(mission, plan)] if plan.waypoints else []
     for seq, it in enumerate(items):
@@ -36,6 +35,7 @@ def to_waypoints(mission: Mission, plan: Plan) -> str:
 
 def read_waypoints(text: str) -> list[MissionItem]:
     """The mission items of a ``.waypoints`` file, home (line 0) left out."""
+    speak_mavlink2()
     loader = mavwp.MAVWPLoader()
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "mission.waypoints"

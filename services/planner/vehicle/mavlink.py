@@ -9,18 +9,16 @@ the mission has been read back and matches item by item.
 
 from __future__ import annotations
 
-import os
 import threading
 import time
 
-os.environ.setdefault("MAVLINK20", "1")  # before pymavlink loads its dialect: speak MAVLink 2
+from pymavlink import mavutil
+from pymavlink.dialects.v20 import ardupilotmega as mav
 
-from pymavlink import mavutil  # noqa: E402
-from pymavlink.dialects.v20 import ardupilotmega as mav  # noqa: E402
-
-from ..mission_items import MissionItem  # noqa: E402
-from .base import Progress, UploadProgress, UploadResult, VehicleError, VehicleStatus  # noqa: E402
-from .verify import compare_items  # noqa: E402
+from ..mavlink2 import speak_mavlink2
+from ..mission_items import MissionItem
+from .base import Progress, UploadProgress, UploadResult, VehicleError, VehicleStatus
+from .verify import compare_items
 
 GCS_SYSTEM_ID = 255
 GCS_COMPONENT_ID = mav.MAV_COMP_ID_MISSIONPLANNER
@@ -64,6 +62,7 @@ class MAVLinkVehicle:
             url = device
         else:
             kwargs = {}
+        speak_mavlink2()
         try:
             self._conn = mavutil.mavlink_connection(url, source_system=GCS_SYSTEM_ID,
                                                     source_component=GCS_COMPONENT_ID, autoreconnect=False, **kwargs)
