@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed-stamp
 WEB := services/ui/web
 JS := tests/js
 
-.PHONY: run test bench train web debian clean-venv
+.PHONY: run test lint bench train web debian clean-venv
 
 $(STAMP): requirements.txt requirements-runtime.txt requirements-torch.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -42,7 +42,12 @@ debian:
 run: $(STAMP) web
 	$(VENV)/bin/w2w run
 
-test: $(STAMP) web debian $(JS)/node_modules/.stamp
+# ruff over the repository, mypy --strict over shared/ (both configured in pyproject.toml)
+lint: $(STAMP)
+	$(PY) -m ruff check .
+	$(PY) -m mypy
+
+test: lint web debian $(JS)/node_modules/.stamp
 	$(PY) -m pytest -q
 
 bench: $(STAMP)

@@ -73,7 +73,7 @@ def recorder_rate(n: int) -> float:
         sink = make_sink(rec, {})
         data, enc = encode(ServiceStatus(service="bench", name="x", state="ready", detail="d" * 400))
         t = time.perf_counter()
-        for i in range(n):
+        for _ in range(n):
             sink(RawSample("w2w/local/status/bench/x", data, enc, time.time_ns()))
         rec.close()
         return n / (time.perf_counter() - t)

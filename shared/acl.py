@@ -88,7 +88,7 @@ def _router_link() -> list[Grant]:
     return [Grant(MESSAGES, "ingress", (EVERYTHING,)), Grant(MESSAGES, "egress", (EVERYTHING,))]
 
 
-def access_control(vessel: str, identities: list[str], peers: list[str]) -> dict:
+def access_control(vessel: str, identities: list[str], peers: list[str]) -> dict[str, object]:
     """The ``access_control`` section for a router whose clients are ``identities`` and whose
     router links are to ``peers``. Anything not granted is denied."""
     table = grants(vessel)

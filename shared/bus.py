@@ -18,7 +18,8 @@ import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, Callable, Protocol, TypeVar
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any, Callable, Protocol, TypeVar
 
 from shared.certs import Identity
 from shared.codec import CodecError, decode, encode
@@ -26,9 +27,15 @@ from shared.keys import Keys
 from shared.errors import W2WError
 from shared.messages import Message
 
+if TYPE_CHECKING:
+    import zenoh
+
 log = logging.getLogger("w2w.bus")
+Json = dict[str, Any]
 M = TypeVar("M", bound=Message)
+D = TypeVar("D", bound="Declared")
 R = TypeVar("R", bound=Message)
+T = TypeVar("T")
 
 
 class BusError(W2WError):
@@ -195,7 +202,7 @@ class Bus(ABC):
 
 
 def config_dict(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None,
-                identity: Identity | None = None, acl: dict | None = None, lease_ms: int | None = None) -> dict:
+                identity: Identity | None = None, acl: Json | None = None, lease_ms: int | None = None) -> Json:
     """A Zenoh configuration as plain data (what ``zenohd -c`` reads, too). With ``identity`` every
     link is TLS with that identity's certificate (mutual: the other side shows one from the same
     CA) and its user name and password; a router also checks its clients' passwords and enforces
@@ -204,9 +211,9 @@ def config_dict(mode: str = "client", connect: list[str] | None = None, listen: 
         raise ValueError(f"zenoh mode must be client, peer or router, not {mode!r}")
     # Services find the router by its endpoint, never by multicast: two stacks on one host
     # (tests, vessels sharing a LAN) must not join each other by accident.
-    cfg: dict = {"mode": mode, "connect": {"endpoints": list(connect or [])},
+    cfg: Json = {"mode": mode, "connect": {"endpoints": list(connect or [])},
                  "listen": {"endpoints": list(listen or [])}, "scouting": {"multicast": {"enabled": False}}}
-    transport: dict = {}
+    transport: Json = {}
     if lease_ms is not None:
         # a link that goes silent (cable cut, radio fade) is declared dead after this long
         transport["link"] = {"tx": {"lease": lease_ms}}
@@ -228,13 +235,14 @@ def config_dict(mode: str = "client", connect: list[str] | None = None, listen: 
 
 
 def zenoh_config(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None,
-                 identity: Identity | None = None, acl: dict | None = None, lease_ms: int | None = None):
+                 identity: Identity | None = None, acl: Json | None = None,
+                 lease_ms: int | None = None) -> "zenoh.Config":
     if identity is not None:
         identity.check()
     return to_zenoh(config_dict(mode, connect, listen, identity, acl, lease_ms))
 
 
-def to_zenoh(data: dict):
+def to_zenoh(data: Json) -> "zenoh.Config":
     import zenoh
 
     cfg = zenoh.Config()
@@ -243,7 +251,7 @@ def to_zenoh(data: dict):
     return cfg
 
 
-def _leaves(d: dict, prefix: str = ""):
+def _leaves(d: Json, prefix: str = "") -> Iterator[tuple[str, Any]]:
     """Set leaf by leaf, so that Zenoh's defaults beside each one stay as they are."""
     for key, value in d.items():
         path = f"{prefix}{key}"
@@ -254,11 +262,11 @@ def _leaves(d: dict, prefix: str = ""):
 
 
 class ZenohBus(Bus):
-    def __init__(self, vessel: str, session) -> None:
+    def __init__(self, vessel: str, session: "zenoh.Session") -> None:
         super().__init__(vessel)
         self.session = session
-        self._entities: list = []
-        self._publishers: dict[str, object] = {}
+        self._entities: list[Declared] = []
+        self._publishers: dict[str, "zenoh.Publisher"] = {}
 
     @classmethod
     def open(cls, vessel: str, connect: list[str], mode: str = "client", listen: list[str] | None = None,
@@ -275,7 +283,7 @@ class ZenohBus(Bus):
             raise BusError(f"cannot open a Zenoh session to {', '.join(connect) or 'no endpoint'}: {first}") from None
         return cls(vessel, session)
 
-    def _keep(self, entity):
+    def _keep(self, entity: D) -> D:
         with self._lock:
             self._entities.append(entity)
         return entity
@@ -292,21 +300,21 @@ class ZenohBus(Bus):
                 self._publishers[key] = pub
         pub.put(data, encoding=zenoh.Encoding(encoding))
 
-    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]):
-        def on_sample(sample) -> None:
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]) -> Declared:
+        def on_sample(sample: "zenoh.Sample") -> None:
             ts = sample.timestamp
             stamp = ts.get_time().timestamp() if ts is not None else time.time()
             callback(RawSample(str(sample.key_expr), sample.payload.to_bytes(), str(sample.encoding), int(stamp * 1e9)))
 
         return self._keep(self.session.declare_subscriber(key, on_sample))
 
-    def _serve_raw(self, key: str, handler):
+    def _serve_raw(self, key: str, handler: RawHandler) -> Declared:
         import zenoh
 
         # Replies carry the queryable's own key, so a caller asking "translate/*" learns who answered.
         reply_key = key if "*" not in key else None
 
-        def on_query(query) -> None:
+        def on_query(query: "zenoh.Query") -> None:
             qkey = reply_key or str(query.key_expr)
             data = query.payload.to_bytes() if query.payload is not None else b""
             enc = str(query.encoding) if query.encoding is not None else ""
@@ -318,37 +326,37 @@ class ZenohBus(Bus):
 
         return self._keep(self.session.declare_queryable(key, on_query))
 
-    def query_raw(self, key, data, encoding, timeout_s):
+    def query_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
         import zenoh
 
-        out = []
+        out: list[tuple[str, bytes, str, bool]] = []
         replies = self.session.get(key, payload=data, encoding=zenoh.Encoding(encoding), timeout=timeout_s,
                                    target=zenoh.QueryTarget.ALL)
         for reply in replies:
             if reply.ok is not None:
                 s = reply.ok
                 out.append((str(s.key_expr), s.payload.to_bytes(), str(s.encoding), True))
-            else:
+            elif reply.err is not None:
                 out.append(("", reply.err.payload.to_bytes(), str(reply.err.encoding), False))
         return out
 
-    def declare_alive(self, key: str):
+    def declare_alive(self, key: str) -> Declared:
         return self._keep(self.session.liveliness().declare_token(key))
 
     def alive(self, pattern: str) -> list[str]:
         return sorted(str(r.ok.key_expr) for r in self.session.liveliness().get(pattern, timeout=2.0) if r.ok is not None)
 
-    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]):
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]) -> Declared:
         import zenoh
 
-        def on_sample(sample) -> None:
+        def on_sample(sample: "zenoh.Sample") -> None:
             callback(str(sample.key_expr), sample.kind == zenoh.SampleKind.PUT)
 
         return self._keep(self.session.liveliness().declare_subscriber(pattern, on_sample, history=True))
 
     def close(self) -> None:
         with self._lock:
-            entities = self._entities + list(self._publishers.values())
+            entities: list[Declared] = [*self._entities, *self._publishers.values()]
             self._entities, self._publishers = [], {}
         for e in reversed(entities):
             try:
@@ -356,7 +364,7 @@ class ZenohBus(Bus):
             except Exception:  # already gone with a closing session: nothing left to release
                 log.debug("undeclare failed", exc_info=True)
         if not self.session.is_closed():
-            self.session.close()
+            self.session.close()  # type: ignore[no-untyped-call]  # zenoh's stub leaves it unannotated
 
 
 # ---------------------------------------------------------------------------------------
@@ -390,10 +398,10 @@ class MemoryHub:
     """What a router is to Zenoh sessions: MemoryBus instances on one hub see each other."""
 
     def __init__(self) -> None:
-        self.subs: list[tuple[str, Callable]] = []
-        self.queryables: list[tuple[str, Callable]] = []
+        self.subs: list[tuple[str, Callable[[RawSample], None]]] = []
+        self.queryables: list[tuple[str, RawHandler]] = []
         self.tokens: list[str] = []
-        self.watchers: list[tuple[str, Callable]] = []
+        self.watchers: list[tuple[str, Callable[[str, bool], None]]] = []
         self.lock = threading.RLock()
 
 
@@ -403,7 +411,7 @@ class MemoryBus(Bus):
         self.hub = hub or MemoryHub()
         self._mine: list[_Handle] = []
 
-    def _add(self, registry: list, item) -> _Handle:
+    def _add(self, registry: list[T], item: T) -> _Handle:
         with self.hub.lock:
             registry.append(item)
 
@@ -416,22 +424,22 @@ class MemoryBus(Bus):
         self._mine.append(h)
         return h
 
-    def publish_raw(self, key, data, encoding):
+    def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
         with self.hub.lock:
             targets = [cb for pat, cb in self.hub.subs if key_matches(pat, key)]
         for cb in targets:
             cb(RawSample(key, data, encoding, time.time_ns()))
 
-    def subscribe_raw(self, key, callback):
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]) -> Declared:
         return self._add(self.hub.subs, (key, callback))
 
-    def _serve_raw(self, key, handler):
+    def _serve_raw(self, key: str, handler: RawHandler) -> Declared:
         return self._add(self.hub.queryables, (key, handler))
 
-    def query_raw(self, key, data, encoding, timeout_s):
+    def query_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
         with self.hub.lock:
             targets = [(pat, h) for pat, h in self.hub.queryables if key_matches(key, pat) or key_matches(pat, key)]
-        out = []
+        out: list[tuple[str, bytes, str, bool]] = []
         deadline = time.monotonic() + timeout_s
 
         def ask(qkey: str, h: RawHandler) -> None:
@@ -446,7 +454,7 @@ class MemoryBus(Bus):
             t.join(max(deadline - time.monotonic(), 0.0))
         return list(out)
 
-    def declare_alive(self, key):
+    def declare_alive(self, key: str) -> Declared:
         with self.hub.lock:
             watchers = [cb for pat, cb in self.hub.watchers if key_matches(pat, key)]
         handle = self._add(self.hub.tokens, key)
@@ -464,11 +472,11 @@ class MemoryBus(Bus):
         handle._remove = remove
         return handle
 
-    def alive(self, pattern):
+    def alive(self, pattern: str) -> list[str]:
         with self.hub.lock:
             return sorted(k for k in self.hub.tokens if key_matches(pattern, k))
 
-    def watch_alive(self, pattern, callback):
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]) -> Declared:
         for k in self.alive(pattern):
             callback(k, True)
         return self._add(self.hub.watchers, (pattern, callback))

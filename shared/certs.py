@@ -17,8 +17,13 @@ import datetime as dt
 import ipaddress
 import os
 import secrets
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from cryptography import x509
 
 IDENTITIES = ("router", "shore-router", "planner", "ui", "asr", "recorder", "translator", "launcher")
 ROUTERS = ("router", "shore-router")
@@ -78,10 +83,10 @@ def _write_private(path: Path, data: bytes) -> None:
         f.write(data)
 
 
-def _names(sans: list[str]):
+def _names(sans: list[str]) -> list["x509.GeneralName"]:
     from cryptography import x509
 
-    out = []
+    out: list[x509.GeneralName] = []
     for s in sans:
         try:
             out.append(x509.IPAddress(ipaddress.ip_address(s)))
@@ -90,7 +95,7 @@ def _names(sans: list[str]):
     return out
 
 
-def init(folder: Path, hosts: list[str] = (), force: bool = False, days: int = VALID_DAYS) -> list[Path]:
+def init(folder: Path, hosts: Sequence[str] = (), force: bool = False, days: int = VALID_DAYS) -> list[Path]:
     """Create the CA and every identity. ``hosts`` are extra names or addresses the routers are
     reached by (TLS checks them on connect); localhost and 127.0.0.1 are always included."""
     from cryptography import x509
@@ -104,8 +109,10 @@ def init(folder: Path, hosts: list[str] = (), force: bool = False, days: int = V
     folder.mkdir(parents=True, exist_ok=True)
     now = dt.datetime.now(dt.timezone.utc)
     pem = serialization.Encoding.PEM
-    key_pem = dict(encoding=pem, format=serialization.PrivateFormat.PKCS8,
-                   encryption_algorithm=serialization.NoEncryption())
+
+    def private_pem(key: ec.EllipticCurvePrivateKey) -> bytes:
+        return key.private_bytes(encoding=pem, format=serialization.PrivateFormat.PKCS8,
+                                 encryption_algorithm=serialization.NoEncryption())
 
     ca_key = ec.generate_private_key(ec.SECP256R1())
     ca_name = x509.Name([x509.NameAttribute(NameOID.ORGANIZATION_NAME, "Word2Wave deployment"),
@@ -120,7 +127,7 @@ def init(folder: Path, hosts: list[str] = (), force: bool = False, days: int = V
           .sign(ca_key, hashes.SHA256()))
     written = [folder / "ca.pem", folder / "ca-key.pem"]
     (folder / "ca.pem").write_bytes(ca.public_bytes(pem))
-    _write_private(folder / "ca-key.pem", ca_key.private_bytes(**key_pem))
+    _write_private(folder / "ca-key.pem", private_pem(ca_key))
 
     users: list[str] = []
     for name in IDENTITIES:
@@ -138,7 +145,7 @@ def init(folder: Path, hosts: list[str] = (), force: bool = False, days: int = V
                                                       ExtendedKeyUsageOID.CLIENT_AUTH]), critical=False)
                 .sign(ca_key, hashes.SHA256()))
         ident.cert.write_bytes(cert.public_bytes(pem))
-        _write_private(ident.key, key.private_bytes(**key_pem))
+        _write_private(ident.key, private_pem(key))
         password = secrets.token_urlsafe(24)
         _write_private(ident.secret, (password + "\n").encode())
         users.append(f"{name}:{password}")

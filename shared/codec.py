@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import json
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from pydantic import ValidationError
 
@@ -62,7 +61,7 @@ class SchemaShapeError(TypeError):
     types, an array of arrays, a free-form mapping): a programming error, caught by the tests."""
 
 
-def json_schema(cls: type[Message]) -> dict:
+def json_schema(cls: type[Message]) -> dict[str, Any]:
     """The message's JSON Schema in the subset Foxglove and Lichtblick decode: every definition
     inlined (no ``$ref``), an optional field given as its one type (``encode`` leaves it out when
     unset, so the schema stays true), a fixed-length array as an array of its one item type."""
@@ -74,7 +73,7 @@ def json_schema(cls: type[Message]) -> dict:
     return flat
 
 
-def _flatten(node: dict, defs: dict, where: str) -> dict:
+def _flatten(node: dict[str, Any], defs: dict[str, Any], where: str) -> dict[str, Any]:
     node = dict(node)
     ref = node.pop("$ref", None)
     if ref is not None:  # pydantic writes '#/$defs/Name'; keep the field's own description

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -58,14 +59,14 @@ class Profile:
     def identity(self, name: str) -> Identity | None:
         return Identity(self.certs, name).check() if self.certs is not None else None
 
-    def router_settings(self, vessel: str) -> dict:
+    def router_settings(self, vessel: str) -> dict[str, object]:
         """The router's settings (`services.router.node.RouterSettings` fields) for this profile."""
         return {"listen": list(self.router_listen), "connect": list(self.router_connect),
                 "identity": self.router_identity, "vessel": vessel, "lease_ms": self.lease_ms,
                 "certs": self.certs, "clients": list(self.clients)}
 
 
-def _endpoints(value, where: str, secure: bool) -> tuple[str, ...]:
+def _endpoints(value: object, where: str, secure: bool) -> tuple[str, ...]:
     if isinstance(value, str):
         value = [p.strip() for p in value.split(",") if p.strip()]
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
@@ -92,7 +93,7 @@ def dial_endpoint(listen: str, usual: str) -> str:
     return f"{proto}/{host}:{port}" + (f"#{suffix}" if suffix else "")
 
 
-def load(name: str | Path, env: dict[str, str] | None = None) -> Profile:
+def load(name: str | Path, env: Mapping[str, str] | None = None) -> Profile:
     """A profile by name (``deploy/profiles/NAME.toml``) or path, with the environment's overrides."""
     env = os.environ if env is None else env
     path = Path(name) if str(name).endswith(".toml") else PROFILES / f"{name}.toml"

@@ -36,13 +36,15 @@ class Recorder:
     """Writes messages to one MCAP file; thread-safe; ``close()`` writes the summary."""
 
     def __init__(self, path: Path | str | BinaryIO, flush_interval_s: float = FLUSH_INTERVAL_S) -> None:
+        self.path: Path | None = None
+        self._stream: BinaryIO
         if isinstance(path, (str, Path)):
             self.path = Path(path)
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._stream = open(self.path, "wb")
+            self._stream = open(self.path, "wb")  # held open until close()
             self._owns = True
         else:
-            self.path, self._stream, self._owns = None, path, False
+            self._stream, self._owns = path, False
         self._writer = Writer(self._stream, chunk_size=CHUNK_SIZE, compression=CompressionType.NONE)
         self._writer.start(profile=PROFILE, library="word2wave")
         self._schemas: dict[str, int] = {}
@@ -83,7 +85,7 @@ class Recorder:
     def flush(self) -> None:
         with self._lock:
             if self._dirty:
-                self._writer.flush()
+                self._writer.flush()  # type: ignore[no-untyped-call]  # mcap's Writer is unannotated
                 self._dirty = False
 
     def _flush_loop(self, interval: float) -> None:
@@ -94,7 +96,7 @@ class Recorder:
         self._stop.set()
         self._flusher.join(timeout=5)
         with self._lock:
-            self._writer.finish()
+            self._writer.finish()  # type: ignore[no-untyped-call]
             if self._owns:
                 self._stream.close()
 
@@ -122,7 +124,7 @@ class ReadResult:
     messages: list[RecordedMessage] = field(default_factory=list)
     complete: bool = False  # the footer was reached
     damage: str | None = None  # where and why reading stopped early
-    schemas: dict[str, dict] = field(default_factory=dict)
+    schemas: dict[str, dict[str, object]] = field(default_factory=dict)
 
 
 def iter_recording(stream: BinaryIO, result: ReadResult) -> Iterator[RecordedMessage]:
@@ -148,7 +150,7 @@ def iter_recording(stream: BinaryIO, result: ReadResult) -> Iterator[RecordedMes
                 yield RecordedMessage(ch.topic, sc.name if sc else "", record.log_time, record.publish_time,
                                       record.data)
         result.complete = True
-    except Exception as exc:  # the stream reader raises assorted errors on damage; report, never crash
+    except Exception as exc:  # noqa: BLE001 -- the stream reader raises assorted errors on damage; report, never crash
         pos = stream.tell() if hasattr(stream, "tell") else "?"
         why = type(exc).__name__ + (f": {exc}" if str(exc) else "")
         result.damage = f"the file is damaged or truncated near byte {pos} ({why})"

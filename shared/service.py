@@ -6,9 +6,10 @@ import logging
 import signal
 import threading
 import time
+from types import FrameType
 from typing import Callable
 
-from shared.bus import Bus, ZenohBus
+from shared.bus import Bus, Declared, ZenohBus
 from shared.messages import ServiceStatus, StatusQuery
 from shared.settings import ServiceSettings
 from shared.watchdog import Watchdog
@@ -24,7 +25,7 @@ def stop_event() -> threading.Event:
     """Set on SIGINT or SIGTERM, so every service stops the same way under a launcher or compose."""
     ev = threading.Event()
 
-    def handler(signum, frame) -> None:
+    def handler(signum: int, frame: FrameType | None) -> None:
         ev.set()
 
     signal.signal(signal.SIGINT, handler)
@@ -40,7 +41,7 @@ def supervised(status: ServiceStatus, settings: ServiceSettings) -> ServiceStatu
     return status.model_copy(update={"restarts": settings.restarts, "last_exit": settings.last_exit})
 
 
-def announce(bus: Bus, service: str, name: str, status: ServiceStatus | Callable[[], ServiceStatus]):
+def announce(bus: Bus, service: str, name: str, status: ServiceStatus | Callable[[], ServiceStatus]) -> Declared:
     """Publish the status, answer status queries from late joiners, and hold the liveliness
     token that says the service is up. A callable status is asked afresh for each query (a
     service whose figures change, such as the recogniser's real-time factor)."""

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Annotated
+from collections.abc import Iterable
+from typing import Annotated, Self
 
 from pydantic import Field, field_validator, model_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
@@ -31,7 +32,7 @@ def check_endpoint(value: str) -> str:
     return value
 
 
-def plain_endpoints(endpoints) -> list[str]:
+def plain_endpoints(endpoints: Iterable[str]) -> list[str]:
     """The endpoints that would carry traffic in the clear (not TLS or QUIC)."""
     return [e for e in endpoints if not e.startswith(("tls/", "quic/"))]
 
@@ -59,7 +60,7 @@ class ServiceSettings(BaseSettings):
 
     @field_validator("connect", mode="before")
     @classmethod
-    def _split(cls, v):
+    def _split(cls, v: object) -> object:
         if isinstance(v, str):
             v = [p.strip() for p in v.split(",") if p.strip()]
         return v
@@ -79,7 +80,7 @@ class ServiceSettings(BaseSettings):
         return v
 
     @model_validator(mode="after")
-    def _secure_links_are_tls(self):
+    def _secure_links_are_tls(self) -> Self:
         plain = plain_endpoints(self.connect)
         if self.certs is not None and plain:
             raise ValueError(f"certificates are configured but {', '.join(plain)} is not a TLS endpoint "

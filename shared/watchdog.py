@@ -13,9 +13,11 @@ import itertools
 import logging
 import threading
 import time
-from typing import Callable
+from typing import Callable, TypeVar
 
 from shared.messages import ServiceStatus
+
+T = TypeVar("T")
 
 log = logging.getLogger("w2w.watchdog")
 
@@ -69,7 +71,7 @@ class Watchdog:
             self._in_flight.pop(qid, None)
             self._cond.notify_all()
 
-    def watch(self, key: str, handler: Callable[[], object]):
+    def watch(self, key: str, handler: Callable[[], T]) -> T:
         """Run ``handler`` as one watched query on ``key``."""
         qid = self.begin(key)
         try:

@@ -86,7 +86,7 @@ def test_compose_stack_comes_up_where_an_engine_exists(compose):
     try:
         client = docker.from_env()
         client.ping()
-    except Exception as exc:  # the SDK raises DockerException subclasses and socket errors alike
+    except Exception as exc:  # noqa: BLE001 -- the SDK raises DockerException subclasses and socket errors alike
         pytest.skip(f"no Docker engine reachable here ({type(exc).__name__}); compose validated by parsing only")
     tag = "word2wave:compose-test"
     client.images.build(path=str(ROOT), tag=tag, rm=True)

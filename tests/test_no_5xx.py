@@ -4,7 +4,6 @@ malformed values; each answer is a documented status whose body has the document
 from __future__ import annotations
 
 import itertools
-import json
 import threading
 import time
 

@@ -178,7 +178,7 @@ def test_flushes_while_running(tmp_path):
     p = tmp_path / "live.mcap"
     rec = Recorder(p, flush_interval_s=60)
     data, enc = encode(ServiceStatus(service="a", name="b", state="ready"))
-    for i in range(20):
+    for _ in range(20):
         rec.write("w2w/v/status/a/b", "w2w/service/v1/ServiceStatus", data)
     rec.flush()  # the periodic flush, made explicit
     r = read_recording(p)

@@ -1,6 +1,7 @@
 """Signing in to the UI: roles, expiry, forged cookies, and approvals attributed on the bus."""
 
 import pytest
+from starlette.websockets import WebSocketDisconnect
 
 from services.ui.app import UISettings
 from services.ui.auth import COOKIE, AuthError, UserStore, add_user, hash_password, verify_password
@@ -72,9 +73,10 @@ def test_without_a_session_every_data_request_is_401(ui):
         assert r.json()["detail"] == "sign in first"
     health = client.get("/api/health").json()
     assert health["services"] == []  # alive, but not what runs
-    with pytest.raises(Exception):
+    with pytest.raises(WebSocketDisconnect) as closed:
         with client.websocket_connect("ws://127.0.0.1:8000/api/ws") as ws:
             ws.receive_json()
+    assert closed.value.code == 4401
 
 
 def test_wrong_password_and_unknown_user_get_the_same_answer(ui):

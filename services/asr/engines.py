@@ -84,7 +84,7 @@ class VoskEngine:
         vosk.SetLogLevel(-1)
         try:
             self._model = vosk.Model(str(model_path))
-        except Exception as exc:  # vosk raises a bare Exception when Kaldi cannot load the files
+        except Exception as exc:  # noqa: BLE001 -- vosk raises a bare Exception when Kaldi cannot load the files
             raise EngineError(f"Vosk could not load the model at {model_path}: {exc}") from None
         self._grammar = json.dumps([*words, "[unk]"]) if words else None
         self.info = EngineInfo("vosk", str(model_path), vocabulary=bool(words))

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Annotated, Callable, Literal, Union
+from typing import Annotated, Callable, Literal, Self, Union
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -36,7 +36,7 @@ class _Command(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     @model_validator(mode="after")
-    def _all_finite(self):
+    def _all_finite(self) -> Self:
         for name, value in self:
             if isinstance(value, float):
                 _finite(value, name)
@@ -50,7 +50,7 @@ class _WithZ(_Command):
     z_m: float | None = None
 
     @model_validator(mode="after")
-    def _z_pairs_with_mode(self):
+    def _z_pairs_with_mode(self) -> Self:
         if self.z_mode == "n" and self.z_m is not None:
             raise ValueError("z_m must be empty when z_mode is 'n'")
         if self.z_mode != "n" and self.z_m is None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pydantic import ValidationError
+
 from shared.errors import W2WError
 
 __all__ = ["W2WError", "ParseError", "NumberFormatError", "first_problem"]
@@ -21,7 +23,7 @@ class NumberFormatError(W2WError):
     """A value cannot be written as a canonical W2W number (NaN, infinity)."""
 
 
-def first_problem(exc) -> tuple[str, str]:
+def first_problem(exc: ValidationError) -> tuple[str, str]:
     """(where, what) of a pydantic ValidationError's first error, for one-line messages."""
     first = exc.errors()[0]
     return ".".join(str(p) for p in first["loc"]), first["msg"]

@@ -23,7 +23,7 @@ class _Scanner:
         self.pos = 0
 
     def skip_space(self) -> None:
-        self.pos = _SPACE.match(self.text, self.pos).end()
+        self.pos = _SPACE.match(self.text, self.pos).end()  # type: ignore[union-attr]  # \s* always matches
 
     def at_end(self) -> bool:
         return self.pos >= len(self.text)
@@ -105,7 +105,8 @@ def _parse_command(sc: _Scanner) -> Command:
                 z_mode = fields[name]
     sc.expect("]", f"']' to close {symbol}")
     try:
-        return COMMAND_TYPES[symbol].model_validate(fields)
+        command: Command = COMMAND_TYPES[symbol].model_validate(fields)  # type: ignore[assignment]  # one of the union
+        return command
     except ValidationError as exc:  # only reachable for values the scanner let through
         raise ParseError(f"invalid {symbol}: {exc.errors()[0]['msg']}", sym_pos, sc.text) from None
 
