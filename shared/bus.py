@@ -117,7 +117,9 @@ class Bus(ABC):
 
     @abstractmethod
     def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]) -> Declared:
-        """``callback(key, up)`` for each token that appears (those alive now first) or goes."""
+        """``callback(key, up)`` for each token that appears (those alive now first) or goes. An
+        appearance may be reported twice (Zenoh's first look and its subscription can both see a
+        token declared meanwhile): ``up`` is a state to apply, not an event to count."""
 
     @abstractmethod
     def close(self) -> None:
@@ -315,14 +317,18 @@ class ZenohBus(Bus):
         reply_key = key if "*" not in key else None
 
         def on_query(query: "zenoh.Query") -> None:
-            qkey = reply_key or str(query.key_expr)
-            data = query.payload.to_bytes() if query.payload is not None else b""
-            enc = str(query.encoding) if query.encoding is not None else ""
-            reply = handler(qkey, data, enc)
-            if reply.ok:
-                query.reply(qkey, reply.data, encoding=zenoh.Encoding(reply.encoding))
-            else:
-                query.reply_err(reply.data.decode())
+            # The caller's get() ends when the query is dropped, not when it is answered: leaving
+            # `with` drops it at once, even while something holds this frame (a logged
+            # traceback kept by a log handler would otherwise hold every caller to its timeout).
+            with query:
+                qkey = reply_key or str(query.key_expr)
+                data = query.payload.to_bytes() if query.payload is not None else b""
+                enc = str(query.encoding) if query.encoding is not None else ""
+                reply = handler(qkey, data, enc)
+                if reply.ok:
+                    query.reply(qkey, reply.data, encoding=zenoh.Encoding(reply.encoding))
+                else:
+                    query.reply_err(reply.data.decode())
 
         return self._keep(self.session.declare_queryable(key, on_query))
 

@@ -5,6 +5,7 @@ sessions and on the in-memory hub, and both must behave the same (what node wiri
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Iterator
 
 import pytest
@@ -168,10 +169,18 @@ def test_liveliness_is_seen_coming_and_going(pair):
     client.watch_alive(client.keys.alive("translator"), on_alive)
     token = server.declare_alive(server.keys.alive("translator", "t1"))
     ready(server, client)
-    assert client.alive(client.keys.alive("translator")) == ["w2w/v/alive/translator/t1"]
+    # Zenoh's liveliness query can come back empty, at once, for a few milliseconds after the
+    # tokens reached the client's subscriber (a few tries in one run of ten here): ask again until
+    # it lists, within the bound; each try is a round trip to the router
+    deadline = time.monotonic() + WAIT_S
+    while not (listed := client.alive(client.keys.alive("translator"))) and time.monotonic() < deadline:
+        pass
+    assert listed == ["w2w/v/alive/translator/t1"]
     token.undeclare()
     assert gone.wait(WAIT_S)
-    assert events == [("t1", True), ("t1", False)]
+    # over Zenoh a token declared as the watch begins may be reported twice (by the watch's first
+    # look and by the subscription): watchers must take "up" as a state, not as a count
+    assert [e for i, e in enumerate(events) if i == 0 or e != events[i - 1]] == [("t1", True), ("t1", False)]
 
 
 def test_closing_a_bus_withdraws_what_it_declared(pair):
