@@ -34,8 +34,12 @@ HEADS = {
            "lanes", "lines", "sweep", "sweeps", "passes", "mower", "survey", "serpentine", "racetrack"},
     "Az": {"dive", "dives", "diving", "descend", "descends", "descending", "submerge", "submerges", "sink", "ascend",
            "ascends", "ascending", "climb", "climbs", "climbing", "rise", "rises", "rising", "adjust", "adjusts",
-           "surface", "drop", "dropping", "settle", "level"},
+           "surface", "drop", "drops", "dropping", "settle", "settles", "level", "sinks", "sinking", "descended",
+           "dived", "dove"},
 }
+# heads of a change of depth that go down: "dive to 12 m" is a depth, no guess
+DESCENDING = {"dive", "dives", "diving", "descend", "descends", "descending", "descended", "dived", "dove",
+              "submerge", "submerges", "sink", "sinks", "sinking", "drop", "drops", "dropping"}
 KIND_OF_HEAD = {w: k for k, ws in HEADS.items() for w in ws}
 # verbs of going: they start a command whose kind its values decide (a move, or "go down to 5 m")
 MOVE_VERBS = {"move", "moves", "moving", "go", "goes", "going", "head", "heads", "transit", "transits", "transiting",
@@ -90,7 +94,10 @@ REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp
 UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
-COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides"}
+COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides",
+               "run", "leg", "pass", "transit"}  # "one straight 500 m run west"
+# verbs that make a depth or altitude said before a leg its own command: "hold an altitude of 3 m, steer …"
+HOLD_VERBS = {"hold", "keep", "maintain", "stay", "remain"}
 
 
 @dataclass
@@ -116,6 +123,9 @@ class Segment:
     strong_after: bool = True
     before_start: bool = False  # said before the start position: context ("the team wants one long run")
     head_word: str = ""
+    ignored: list[int] = field(default_factory=list)  # numbers that describe a place, not the mission
+    leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
+    sentence: int = 0  # which sentence of the text it is in
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -126,6 +136,13 @@ class Reading:
     mission: Mission
     doubts: dict[int, str]  # command index -> why this reader is unsure of it
     used: set[int]  # numbers used
+    # commands whose doubts are notes, not guesses: the text refers back ("repeat that spiral 10 m
+    # shallower") or tells a story before the start. The operator should look, but nothing was
+    # guessed — and the model, which never saw such text, is no better judge of it
+    notes: set[int] = field(default_factory=set)
+
+    def guessed(self) -> bool:
+        return any(i not in self.notes for i in self.doubts)
 
 
 @dataclass
@@ -136,7 +153,8 @@ class Cmd:
     side: str | None = None
     compass: str | None = None
     doubts: list[str] = field(default_factory=list)
-    distributive: bool = False
+    distributive: str = ""  # the word that shares this command's values with its run ("both", "each" …)
+    surfacing: bool = False  # headed by "surface": a depth of 0 m unless one is said
     said: set[str] = field(default_factory=set)
 
 
@@ -144,10 +162,37 @@ def _is(tok: str, prefix: str) -> bool:
     return tok.startswith(prefix) and tok.endswith(">")
 
 
-def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
+DETERMINERS = {"the", "every", "each", "that", "this", "those", "these", "our", "its", "all"}
+AFTER_WORDS = {"after", "once", "when", "following", "until", "before", "finishing", "completing", "past", "behind"}
+
+
+def _reference(words: list[str], breaks: list[str], i: int) -> bool:
+    """Whether head word ``i`` names a command said already: "after the last ring", "on every ring",
+    "once the outer ring is finished" — a determiner (and up to two words) before it, and either a
+    word of time before that or no number after it in its sentence."""
+    j = i - 1
+    while j >= 0 and i - j <= 3 and words[j] not in DETERMINERS and not words[j].startswith("<") and (
+            words[j] not in KIND_OF_HEAD and words[j] not in MOVE_VERBS and words[j] not in LIGHT_VERBS):
+        j -= 1
+    if j < 0 or words[j] not in DETERMINERS or any(breaks[k] for k in range(j + 1, i + 1)):
+        return False
+    if j > 0 and words[j - 1] in AFTER_WORDS:
+        return True
+    if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
+        return False  # "do the circle at 20 m", "repeat the spiral"
+    k = i + 1
+    while k < len(words) and breaks[k] != ";" and words[k] not in STRONG_BREAKS and not words[k].startswith("<p"):
+        if words[k].startswith("<n"):
+            return False
+        k += 1
+    return True
+
+
+def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None = None) -> str | None:
     """The kind of command word ``i`` heads, if any, given the segment it falls in ("Poly" for a
     shape said before its legs). Words that can head a command but here do not are told apart."""
     w = words[i]
+    breaks = breaks or [""] * len(words)
     kind = KIND_OF_HEAD.get(w)
     if w in POLYGONS:
         kind = "Poly"
@@ -160,10 +205,15 @@ def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
              "circuit") and i > 0 and words[i - 1] in ("the", "those", "these", "this", "that", "our") and not (
             cur.repeat or (i > 1 and words[i - 2] in LIGHT_VERBS)):
         kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
+    if kind in ("Cr", "Sp", "Tr") and _reference(words, breaks, i):
+        kind = None
+    if kind == "Az" and w != "surface" and i > 0 and words[i - 1] in DETERMINERS and not (
+            i > 1 and (words[i - 2] in LIGHT_VERBS or words[i - 2] in REPEAT_WORDS)):
+        kind = None  # "finish the dive with a spiral": the whole mission, not a depth change
     if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
             "depth", "altitude", "the", "to"):
         kind = "Az"  # "change altitude to 3 m", "set depth 10"
-    if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS or (
+    if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS | {"get", "gets", "getting"} or (
             words[i - 1] in ("it", "her", "vehicle", "auv") and i > 1 and words[i - 2] in (
                 "take", "bring", "get", "send", "put"))):
         kind = "Az"  # "go down to 5 m", "come up to 2 m"
@@ -173,6 +223,8 @@ def _head_kind(words: list[str], i: int, cur: Segment) -> str | None:
         kind = None  # a count of the command already under way
     if w == "loop" and cur.head in ("Cr", "Sp"):
         kind = None
+    if w == "lawn" and words[i - 2:i] == ["mow", "the"]:
+        kind = None  # "mow the lawn" is one lawnmower
     return kind
 
 
@@ -181,6 +233,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     segs: list[Segment] = []
     positions: list[int] = []
     cur = Segment()
+    sentence, start_sentence = 0, -1
 
     def close(next_strong: bool) -> None:
         nonlocal cur
@@ -188,12 +241,14 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.before_start = not positions
         if not cur.empty():
             segs.append(cur)
-        cur = Segment(strong_before=next_strong)
+        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [], sentence=sentence)
 
     i = 0
     while i < len(words):
         w = words[i]
         brk = breaks[i] if i < len(breaks) else ""
+        if brk == ";":
+            sentence += 1
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
@@ -204,12 +259,21 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w in STRONG_BREAKS:
             i += 1
             continue
+        if w in ("while", "whilst") and cur.head == "Az" and cur.values and not cur.compass:
+            cur.leads = True  # "dive to 10 m while heading west 200 m"
+            close(False)
+            i += 1
+            continue
         if _is(w, "<p"):
-            close(True)
+            if not positions:
+                start_sentence = sentence
+            nxt_brk = breaks[i + 1] if i + 1 < len(breaks) else ";"
+            if not (cur.head and not cur.values and not cur.repeat and not positions and nxt_brk != ";"):
+                close(True)  # … but "it spirals out from the start point, <p>, three turns …" goes on
             positions.append(int(w[2:-1]))
             i += 1
             continue
-        kind = _head_kind(words, i, cur)
+        kind = _head_kind(words, i, cur, breaks)
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
@@ -217,8 +281,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 cur.head, cur.head_word = kind, w  # "repeat that circle": the repeat names what it repeats
             elif cur.head is None and not cur.verb:
                 cur.head, cur.head_word = kind, w
-            elif cur.head is None and cur.verb and not (cur.compass or cur.values):
-                cur.head = kind  # "go and circle"
+            elif cur.head is None and cur.verb and not cur.compass and all(
+                    not norm.units[v.index] and _count_noun(words, v.end + 1) for v in cur.values):
+                cur.head = kind  # "go and circle", "fly three concentric circles"
             elif cur.head == kind and not cur.values and not cur.dirs:
                 pass  # "circle, loiter …": one command said twice
             elif cur.head == "Cr" and kind == "Cr" and cur.head_word in ("ripple", "ripples") and not (
@@ -246,6 +311,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w == "same" and not (i > 0 and words[i - 1] == "the" and (
                 nxt_word in ("there", "again", "here", "thing", "pattern", "") or (i + 1 < len(breaks) and breaks[i + 1]))):
             w = ""  # "the same speed", "of the same kind": a reference to a value, not a repeat
+        if w == "again" and cur.values and (cur.compass or cur.head or cur.verb):
+            w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values):
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
@@ -257,6 +324,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             slot = norm.slots[int(w[2:-1])]
             if slot in COMPASS_DEG and i + 1 < len(words) and words[i + 1] in PLACE_NOUNS:
                 cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
+                if cur.values and cur.values[-1].end == i - 1 and norm.units[cur.values[-1].index] == "m" and \
+                        words[i + 1] == "of":
+                    cur.ignored.append(cur.values.pop().index)  # "roughly 300 m west of the wellhead": where it is
                 i += 1
                 continue
             if slot in COMPASS_DEG:
@@ -281,11 +351,17 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
                     and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
-            if (not norm.units[k] and cur.head is None and _is_leg(cur, norm) and _has_distance(cur, norm)
+            elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
+                  and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
+                  and norm.units[int(words[end + 2][2:-1])] == "m" and any(
+                      x.end + 1 < len(words) and (words[x.end + 1] in TURN_WORDS or (
+                          not norm.units[x.index] and words[x.end + 1] in ("at", "with"))) for x in cur.values)):
+                close(False)  # "one turn at a 15 m radius, one at 30 m": the next circle
+            if (not norm.units[k] and cur.head is None and _has_bearing(cur, norm) and _has_distance(cur, norm)
                     and _distance_follows(words, end, norm)):
                 close(False)  # "060 for 120 m, 150 for 80 m": the next bearing starts the next leg
-            if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head is None and _has_distance(cur, norm) and not (
-                    _cued(words, i, end)):
+            if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head in (None, "Poly") and _has_distance(
+                    cur, norm) and not _cued(words, i, end):
                 close(False)  # "SE 60 m, 60 m SW": a second distance starts the next leg
             cur.values.append(Value(index=k, pos=i, end=end))
             i = end + 1
@@ -293,9 +369,15 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.words.append(w)
         i += 1
     close(True)
+    for seg in segs:
+        if seg.before_start and seg.sentence == start_sentence and seg.values and not set(seg.words) & STORY_WORDS:
+            seg.before_start = False  # "at 1.3 m/s and 25 m depth, starting from <p>, steer …": the mission's
     return segs, positions
 
 
+REPEAT_NOTE = "a repeat of an earlier command"
+# words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
+STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
 
@@ -339,8 +421,30 @@ def _has_distance(seg: Segment, norm: Normalized) -> bool:
 def _is_leg(seg: Segment, norm: Normalized) -> bool:
     """A headless segment that already says a leg: a compass point or a bearing, and a number."""
     bearing = seg.compass or any(norm.units[v.index] == "deg" for v in seg.values) or (
-        set(seg.words) & {"heading", "bearing", "course", "azimuth"} and seg.values) or _bare_bearing(seg, norm)
+        set(seg.words) & {"heading", "bearing", "course", "azimuth"} and seg.values) or _bare_bearing(seg, norm) or (
+        _on_bearing(seg, norm))
     return bool(bearing)
+
+
+def _on_bearing(seg: Segment, norm: Normalized) -> bool:
+    """ "150 m on 110": a number without a unit after "on", beside a distance, is the leg's bearing."""
+    return _core_move(seg, norm) and any(
+        not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0 and norm.words[v.pos - 1] == "on"
+        for v in seg.values)
+
+
+def _has_bearing(seg: Segment, norm: Normalized) -> bool:
+    """Whether a headless segment already has its bearing ("bearing 020" names the number after it,
+    so a segment holding only the word has none yet)."""
+    return bool(seg.compass) or _bare_bearing(seg, norm) or _on_bearing(seg, norm) or any(
+        norm.units[v.index] == "deg" or _bearing_cued(norm.words, v.pos) for v in seg.values)
+
+
+def _bearing_cued(words: list[str], pos: int) -> bool:
+    j = pos - 1
+    while j >= 0 and words[j] in ("of", "a", "the", "to", "is", "on", "at"):
+        j -= 1
+    return j >= 0 and words[j] in CUES["bear"]
 
 
 def _bare_bearing(seg: Segment, norm: Normalized) -> bool:
@@ -400,7 +504,7 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             gap_before_next = nxt.pos - own_post[0] - 1
             closer_to_this = gap_after_this < gap_before_next
             if fits_next and not closer_to_this and (
-                    not nxt_has_other or own_pre or not _fits_unit(own_post[1], unit)):
+                    not nxt_has_other or (own_pre and _fits_unit(own_pre[1], unit)) or not _fits_unit(own_post[1], unit)):
                 own_post = None
         choices: list[str] = []
         cue_word = ""
@@ -439,6 +543,9 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
         return "Mv"
     if seg.dirs and prev is not None and prev.kind in ("Cr", "Sp"):
         return prev.kind
+    if any(v.role == "turns" and v.cue in TURN_WORDS for v in seg.values) and any(
+            norm.units[v.index] == "m" for v in seg.values) and not (prev is not None and prev.kind in ("Cr", "Sp")):
+        return "Cr"  # "… north 300 m, then one turn at a 15 m radius clockwise": turns and a radius make a circle
     vals = [v for v in seg.values if v.role != "count"]
     for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
         if (not v.role and not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0
@@ -446,7 +553,8 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
             v.role = "bear"
             return "Mv"
     if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and norm.units[vals[1].index] == "m"
-            and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides):
+            and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides
+            and not {"at", "with"} & set(norm.words[vals[0].end + 1:vals[1].pos])):  # not "one at 20 m"
         vals[0].role = "bear"  # "/ 072 60m alt5 /", "060 for 120 m": a leg, bearing then distance
         return "Mv"
     roles = {v.role for v in seg.values if v.role}
@@ -495,7 +603,8 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
         elif kind == "Az":
             if unit in ("", "m"):
                 role = "depth"
-                doubts.append(f"{value:g} m read as a depth")
+                if not (seg.head_word in DESCENDING or "down" in seg.words) or unit == "":
+                    doubts.append(f"{value:g} m read as a depth")
         if role is None:
             continue
         if role != "?tr" and unit == "" and kind != "Az":
@@ -539,7 +648,8 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
             c.side = seg.sides[-1]
         if seg.dirs:
             c.direction = seg.dirs[min(n, len(seg.dirs) - 1)]
-        c.distributive = bool(set(seg.words) & DISTRIBUTIVE)
+        c.distributive = _distributive_word(seg.words)
+        c.surfacing = kind == "Az" and seg.head_word == "surface"
         c.said = set(c.values)
         cmds.append(c)
     placed = {k for ks in by_role.values() for k in ks} | {v.index for v in seg.values if v.role == "count"}
@@ -563,7 +673,7 @@ def _read(norm: Normalized) -> Reading:
     context = [seg for seg in segs if seg.before_start]
     segs = [seg for seg in segs if not seg.before_start]
     cmds: list[Cmd] = []
-    used: set[int] = set()
+    used: set[int] = {k for seg in context + segs for k in seg.ignored}
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
     shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
     shape_legs = 0
@@ -579,7 +689,7 @@ def _read(norm: Normalized) -> Reading:
                 prev = next((c for c in reversed(cmds) if c.kind != "Mv"), prev)
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
                        direction=seg.dirs[-1] if seg.dirs else prev.direction,
-                       doubts=["a repeat of an earlier command"])
+                       doubts=[REPEAT_NOTE])
             z_mode, z_m = _z_in_force(cmds)
             for v in seg.values:
                 used.add(v.index)
@@ -609,19 +719,32 @@ def _read(norm: Normalized) -> Reading:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
                 continue
+        nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        if seg.head == "Az" and seg.values and not seg.compass and not seg.strong_after and nxt is not None and (
+                seg.leads or _participle(seg)) and (nxt.compass or nxt.verb) and nxt.head is None:
+            # "going down to 10 m on the way, the vehicle runs north 300 m": the depth of that leg
+            for v in seg.values:
+                v.role = v.role if v.role in ("depth", "alt") else "depth"
+                used.add(v.index)
+            pending.append(seg)
+            continue
         kind = _kind(seg, prev, norm)
         like: Cmd | None = None  # the command an elliptical one repeats, but for what it says
         if kind is None:
             roles = {v.role for v in seg.values}
             attrs_only = (seg.values or seg.dirs or seg.sides) and not seg.compass
-            if attrs_only:
-                nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
-                if seg.strong_before and nxt is not None and not seg.strong_after and (nxt.head or nxt.verb or nxt.compass):
+            nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+            z_only = bool(roles) and roles <= {"depth", "alt"} and not seg.dirs and not seg.sides
+            if z_only and seg.strong_before and set(seg.words) & HOLD_VERBS and nxt is not None and (
+                    nxt.head or nxt.verb or nxt.compass):
+                kind = "Az"  # "keep it 5 yards off the bottom, go 1200 yards …": a command of its own
+            elif attrs_only:
+                if seg.strong_before and nxt is not None and not seg.strong_after and (
+                        nxt.head or nxt.verb or nxt.compass):
                     pending.append(seg)
                     for v in seg.values:
                         used.add(v.index)
                     continue
-                z_only = bool(roles) and roles <= {"depth", "alt"} and not seg.dirs and not seg.sides
                 if z_only and prev is not None and set(seg.words) & DISTRIBUTIVE:
                     # "…; all legs 6 m above the bottom": from the first of those legs on
                     first = len(cmds) - 1
@@ -642,6 +765,9 @@ def _read(norm: Normalized) -> Reading:
                 elif (prev is not None and prev.kind in ("Cr", "Sp", "Mv", "Tr") and not seg.strong_before
                       and all(r in ROLES_OF[prev.kind] for r in roles if r)):
                     kind, like = prev.kind, prev  # "twice at 15 m radius and twice at 30 m": the same again
+                elif (prev is not None and prev.kind in ("Cr", "Sp") and seg.strong_after and roles
+                      and all(r in ROLES_OF[prev.kind] for r in roles if r)):
+                    kind, like = prev.kind, prev  # "… at 8 m radius. Then once at 16 m." ends its sentence
                 elif nxt is not None and (nxt.head or nxt.verb or nxt.compass):
                     pending.append(seg)
                     for v in seg.values:
@@ -710,7 +836,16 @@ def _read(norm: Normalized) -> Reading:
     reading = _build(cmds, positions, norm, used)
     if any(seg.values or seg.head or seg.compass for seg in context):
         reading.doubts[0] = "words before the start position were read as context, not as commands"
+        reading.notes.add(0)  # the model reads no context better: not a guess that it should settle
     return reading
+
+
+PARTICIPLES = {"going", "diving", "descending", "dropping", "rising", "climbing", "ascending", "sinking", "coming",
+               "getting", "settling", "way"}  # "… on the way", "going down to 10 m"
+
+
+def _participle(seg: Segment) -> bool:
+    return bool(set(seg.words) & PARTICIPLES)
 
 
 def _z_in_force(cmds: list[Cmd]) -> tuple[str, float]:
@@ -747,7 +882,11 @@ def _merge(cmd: Cmd, seg: Segment, norm: Normalized) -> None:
     if seg.sides:
         cmd.side = seg.sides[-1]
     if set(seg.words) & DISTRIBUTIVE:
-        cmd.distributive = True
+        cmd.distributive = _distributive_word(seg.words)
+
+
+def _distributive_word(words: list[str]) -> str:
+    return "both" if "both" in words else next((w for w in words if w in DISTRIBUTIVE), "")
 
 
 def _distribute(cmds: list[Cmd]) -> None:
@@ -767,7 +906,9 @@ def _distribute(cmds: list[Cmd]) -> None:
             for n, c in enumerate(run):
                 if role in c.values:
                     continue
-                if role in REQUIRED.get(c.kind, ()) or (shared and any(g.distributive for g in givers)) or (
+                sharing = [g for g in givers if g.distributive and not (
+                    g.distributive == "both" and run.index(g) - n not in (0, 1))]  # "both legs": the two said
+                if role in REQUIRED.get(c.kind, ()) or (shared and sharing) or (
                         shared and role not in ("depth", "alt", "speed")):
                     later = [g for g in run[n + 1:] if role in g.said and role in g.values]
                     c.values[role] = (later[0] if later else givers[-1]).values[role]
@@ -791,6 +932,7 @@ def _z(values: dict[str, float]) -> dict:
 def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[int]) -> Reading:
     out = []
     doubts: dict[int, str] = {}
+    notes: set[int] = set()
     lat, lon = norm.coords[positions[0]]
     out.append(Start(lat_deg=lat, lon_deg=lon))
     for c in cmds:
@@ -811,6 +953,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
                 raise TranslationError("survey lines without their side, spacing or extent")
             cmd = Track(side=c.side, spacing_m=v["spacing"], extent_m=v["extent"], **z)
         elif c.kind == "Az":
+            if not z and c.surfacing:
+                z = {"z_mode": "d", "z_m": 0.0}  # "bring it up to the surface"
             if not z:
                 raise TranslationError("a depth change without its depth")
             cmd = Adjust(**z)
@@ -825,6 +969,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             cmd = cls(turns=v.get("turns", 1.0), radius_m=v["radius"], direction=c.direction or "cw", **z)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
+            if set(c.doubts) == {REPEAT_NOTE}:
+                notes.add(len(out))
         out.append(cmd)
     if len(positions) >= 2:
         if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
@@ -844,4 +990,4 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if v == int(v) and 1 <= v <= 20 and kinds and max(kinds.count(x) for x in set(kinds)) >= v:
             continue  # a count: "three circles of 10, 20 and 30 m"
         raise TranslationError(f"the text says {v:g} but no command uses it")
-    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used)
+    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes)
