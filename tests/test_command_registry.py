@@ -43,7 +43,8 @@ SYMBOL_LIST = list(COMMANDS)
 
 
 def test_the_registry_is_consistent():
-    assert SYMBOL_LIST == ["S", "E", "Mv", "Tr", "Az", "Cr", "Sp"]  # the compact vocabulary's order: keep it
+    # the compact vocabulary is built in this order: a trained model needs it kept, a new command goes last
+    assert SYMBOL_LIST[:7] == ["S", "E", "Mv", "Tr", "Az", "Cr", "Sp"]
     assert SYMBOLS == tuple(SYMBOL_LIST)
     for symbol, spec in COMMANDS.items():
         assert spec.model.model_fields["kind"].default == symbol

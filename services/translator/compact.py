@@ -243,7 +243,7 @@ def encode(mission: Mission, meta: list[dict], norm: Normalized) -> list[str]:
                 words.append("single")
             elif spec.model.model_fields[name].is_required() or m.get(f"{role}_given"):
                 fields.append((role, value))
-        if c.z_mode != "n":
+        if spec.z and c.z_mode != "n":
             fields.append(("depth" if c.z_mode == "d" else "alt", c.z_m))
         placed = []
         for role, value in fields:
