@@ -52,6 +52,7 @@ STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subseque
                  "thereafter", "lastly"}
 LIGHT_VERBS = {"do", "does", "make", "run", "fly", "perform", "complete", "repeat", "again", "same"}
 REPEAT_WORDS = {"repeat", "repeats", "repeated", "repeating", "again", "redo", "another", "same"}
+SAME_VALUE = "same-value"  # "same" naming a value said before ("at the same speed"), not a command
 # after a compass word, a word that makes it a place: "north-west of the dock", "the west coast"
 PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner",
                "slope", "rim", "entrance", "breakwater", "quay", "pier", "harbour", "harbor", "mole"}
@@ -126,6 +127,7 @@ class Segment:
     ignored: list[int] = field(default_factory=list)  # numbers that describe a place, not the mission
     leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
     sentence: int = 0  # which sentence of the text it is in
+    kind_guess: str = ""  # why its kind was guessed, where no word said it
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -162,6 +164,7 @@ def _is(tok: str, prefix: str) -> bool:
     return tok.startswith(prefix) and tok.endswith(">")
 
 
+SUBJECTS = {"vehicle", "auv", "it", "she", "robot", "glider", "sub", "unit", "boat", "drone"}
 DETERMINERS = {"the", "every", "each", "that", "this", "those", "these", "our", "its", "all"}
 AFTER_WORDS = {"after", "once", "when", "following", "until", "before", "finishing", "completing", "past", "behind"}
 
@@ -173,9 +176,13 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
     j = i - 1
     while j >= 0 and i - j <= 3 and words[j] not in DETERMINERS and not words[j].startswith("<") and (
             words[j] not in KIND_OF_HEAD and words[j] not in MOVE_VERBS and words[j] not in LIGHT_VERBS):
+        if words[j] in SUBJECTS:
+            return False  # "the vehicle spirals out …": a verb with its subject
         j -= 1
     if j < 0 or words[j] not in DETERMINERS or any(breaks[k] for k in range(j + 1, i + 1)):
         return False
+    if {"same", "identical"} & set(words[j + 1:i]):
+        return False  # "and the same orbit": a repeat, read as one
     if j > 0 and words[j - 1] in AFTER_WORDS:
         return True
     if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
@@ -249,6 +256,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         brk = breaks[i] if i < len(breaks) else ""
         if brk == ";":
             sentence += 1
+        if w == "then" and _list_goes_on(words, breaks, i, norm):
+            cur.words.append("then")  # "at 15 m radius then 30 then 45": one list, said with "then"
+            i += 1
+            continue
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
@@ -309,8 +320,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         nxt_word = words[i + 1] if i + 1 < len(words) else ""
         if w == "same" and not (i > 0 and words[i - 1] == "the" and (
-                nxt_word in ("there", "again", "here", "thing", "pattern", "") or (i + 1 < len(breaks) and breaks[i + 1]))):
-            w = ""  # "the same speed", "of the same kind": a reference to a value, not a repeat
+                nxt_word in ("there", "again", "here", "thing", "pattern", "") or nxt_word in KIND_OF_HEAD or (
+                    i + 1 < len(breaks) and breaks[i + 1]))):
+            w = SAME_VALUE  # "the same speed", "of the same kind": a reference to a value, not a repeat
+        if w == "identical" and nxt_word in KIND_OF_HEAD:
+            w = "same"  # "one last identical orbit"
         if w == "again" and cur.values and (cur.compass or cur.head or cur.verb):
             w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
@@ -349,13 +363,14 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
-                    and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
+                    and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS
+                            and not (cur.head and words[x.end + 1] == cur.head_word) for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
             elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
                   and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
                   and norm.units[int(words[end + 2][2:-1])] == "m" and any(
-                      x.end + 1 < len(words) and (words[x.end + 1] in TURN_WORDS or (
-                          not norm.units[x.index] and words[x.end + 1] in ("at", "with"))) for x in cur.values)):
+                      _counts_turns(words, x.end) or (
+                          not norm.units[x.index] and words[x.end + 1] in ("at", "with")) for x in cur.values)):
                 close(False)  # "one turn at a 15 m radius, one at 30 m": the next circle
             if (not norm.units[k] and cur.head is None and _has_bearing(cur, norm) and _has_distance(cur, norm)
                     and _distance_follows(words, end, norm)):
@@ -378,6 +393,29 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
 REPEAT_NOTE = "a repeat of an earlier command"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
+def _counts_turns(words: list[str], end: int) -> bool:
+    """Whether the number ending at ``end`` counts turns: "2 turns", "2 ccw turns"."""
+    j = end + 1
+    while j < len(words) and _is(words[j], "<w"):
+        j += 1
+    return j < len(words) and words[j] in TURN_WORDS
+
+
+def _list_goes_on(words: list[str], breaks: list[str], i: int, norm: Normalized) -> bool:
+    """Whether "then" at ``i`` joins a list of bare numbers ("headings 30 then 90 then 150") rather
+    than starting the next command: a number with a unit or a role word before it, then only a bare
+    number and another joiner or the end of the sentence."""
+    if not (i > 0 and i + 1 < len(words) and _is(words[i + 1], "<n") and not norm.units[int(words[i + 1][2:-1])]):
+        return False
+    before = words[i - 1]
+    if not (_is(before, "<n") or (before in ("m", "mps", "deg") and i > 1 and _is(words[i - 2], "<n")) or (
+            before in CUE_ROLES and any(_is(w, "<n") for w in words[max(0, i - 4):i - 1]))):
+        return False  # "headings 30 then 90", "at 15 m then 30", "at 15 m radius then 30"
+    after = words[i + 2] if i + 2 < len(words) else ""
+    return after in ("then", "and", "end", "") or after.startswith("<p") or bool(
+        i + 2 < len(breaks) and breaks[i + 2])
+
+
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
 
@@ -528,7 +566,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
     for a, b in zip(values, values[1:]):
         joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
         if joined and not any(sentence_break(j) for j in range(a.end + 1, b.pos + 1)):
-            if a.role and not b.role and norm.units[a.index] == norm.units[b.index]:
+            # the unit may be said with the first only: "at 15 m radius then 30 then 45"
+            if a.role and not b.role and norm.units[b.index] in (norm.units[a.index], ""):
                 b.role, b.cue = a.role, a.cue
 
 
@@ -545,6 +584,7 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
         return prev.kind
     if any(v.role == "turns" and v.cue in TURN_WORDS for v in seg.values) and any(
             norm.units[v.index] == "m" for v in seg.values) and not (prev is not None and prev.kind in ("Cr", "Sp")):
+        seg.kind_guess = "no command word: a circle assumed from its turns and radius"
         return "Cr"  # "… north 300 m, then one turn at a 15 m radius clockwise": turns and a radius make a circle
     vals = [v for v in seg.values if v.role != "count"]
     for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
@@ -680,6 +720,17 @@ def _read(norm: Normalized) -> Reading:
     for s_i, seg in enumerate(segs):
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
+        nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
+                nxt.verb or nxt.compass) and nxt.head is None:
+            seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
+        if seg.repeat and seg.head is None and prev is not None and seg.values and (
+                (prev.kind != "Mv" and any(norm.units[v.index] == "m" and v.role not in ("depth", "alt")
+                                           for v in seg.values))
+                or (not seg.strong_before and all(v.role in ("speed", "depth", "alt") for v in seg.values))):
+            # "then the same again: another 150 m on 060 …" says what it repeats; "… the same 1200 m,
+            # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
+            seg.repeat = False
         if seg.repeat and prev is not None:
             # "do the same spiral again": the last command of that kind; "go to the second reef and do
             # the same there": the pattern flown at the last place, not the leg that led here
@@ -719,7 +770,6 @@ def _read(norm: Normalized) -> Reading:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
                 continue
-        nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
         if seg.head == "Az" and seg.values and not seg.compass and not seg.strong_after and nxt is not None and (
                 seg.leads or _participle(seg)) and (nxt.compass or nxt.verb) and nxt.head is None:
             # "going down to 10 m on the way, the vehicle runs north 300 m": the depth of that leg
@@ -729,6 +779,12 @@ def _read(norm: Normalized) -> Reading:
             pending.append(seg)
             continue
         kind = _kind(seg, prev, norm)
+        if (kind == "Mv" and seg.head is None and not seg.verb and not seg.compass and not _has_distance(seg, norm)
+                and not seg.strong_after and nxt is not None and nxt.verb and nxt.head is None
+                and not _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
+            pending.append(seg)  # "on course 160, 6 m above the seabed, it should run 300 m": that leg's
+            used.update(v.index for v in seg.values)
+            continue
         like: Cmd | None = None  # the command an elliptical one repeats, but for what it says
         if kind is None:
             roles = {v.role for v in seg.values}
@@ -787,9 +843,12 @@ def _read(norm: Normalized) -> Reading:
         pending = []
         new, placed = _assign(kind, seg, norm)
         used |= placed
-        if "same" in seg.words and "speed" in seg.words and prev is not None and "speed" in prev.values:
+        for c in new if seg.kind_guess else ():
+            c.doubts.append(seg.kind_guess)
+        fast = next((c for c in reversed(cmds) if "speed" in c.values), None)
+        if SAME_VALUE in seg.words and "speed" in seg.words and fast is not None:
             for c in new:
-                c.values.setdefault("speed", prev.values["speed"])  # "at the same speed"
+                c.values.setdefault("speed", fast.values["speed"])  # "at the same speed"
         for c in new if like is not None else ():
             c.direction = c.direction or like.direction
             c.side = c.side or like.side
@@ -906,8 +965,9 @@ def _distribute(cmds: list[Cmd]) -> None:
             for n, c in enumerate(run):
                 if role in c.values:
                     continue
+                # "both legs": the two said with it, the giver and the one before (or, said with the first, after)
                 sharing = [g for g in givers if g.distributive and not (
-                    g.distributive == "both" and run.index(g) - n not in (0, 1))]  # "both legs": the two said
+                    g.distributive == "both" and n - run.index(g) not in ((0, 1) if run.index(g) == 0 else (0, -1)))]
                 if role in REQUIRED.get(c.kind, ()) or (shared and sharing) or (
                         shared and role not in ("depth", "alt", "speed")):
                     later = [g for g in run[n + 1:] if role in g.said and role in g.values]
