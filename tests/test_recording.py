@@ -69,7 +69,8 @@ def record_planner_session(path, state_dir):
 
     from services.planner.node import PlannerSettings, open_store, wire
     from shared.bus import MemoryBus, MemoryHub
-    from shared.messages import (ApproveReply, ApproveRequest, AudioChunk, Doubt, DraftQuery, HistoryQuery,
+    from shared.messages import (ApproveReply, ApproveRequest, AudioChunk, Doubt, DraftQuery, ExportFormats,
+                                 ExportFormatsQuery, ExportReply, ExportRequest, HistoryQuery,
                                  HistoryReply, PlanReply, PlanRequest, RecordingGap, StatusQuery, StepRequest, Transcript,
                                  TranslateResult, UploadRequest, UploadStatus, VehiclePosition)
 
@@ -85,6 +86,8 @@ def record_planner_session(path, state_dir):
     client.request_one(client.keys.draft_query, DraftQuery(), PlanReply)
     client.request_one(client.keys.history, HistoryQuery(limit=5), HistoryReply)
     client.request_one(client.keys.undo, StepRequest(author="sup"), PlanReply)  # nothing to undo: an error reply
+    client.request_one(client.keys.export, ExportRequest(format="csv"), ExportReply)
+    client.request_one(client.keys.export_formats, ExportFormatsQuery(), ExportFormats)
     k = client.keys
     for key, msg in [
         (k.audio("s1"), AudioChunk(stream_id="s1", seq=0, sample_rate_hz=16000,
@@ -175,7 +178,7 @@ def test_flushes_while_running(tmp_path):
     p = tmp_path / "live.mcap"
     rec = Recorder(p, flush_interval_s=60)
     data, enc = encode(ServiceStatus(service="a", name="b", state="ready"))
-    for i in range(20):
+    for _ in range(20):
         rec.write("w2w/v/status/a/b", "w2w/service/v1/ServiceStatus", data)
     rec.flush()  # the periodic flush, made explicit
     r = read_recording(p)

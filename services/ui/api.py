@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from shared.messages import BASE_VERSION_HELP, Doubt, Draft
+from shared.messages import BASE_VERSION_HELP, Doubt, Draft, ServiceInfo
 from shared.plan import Plan
 
 
@@ -88,17 +88,6 @@ class TranslateResponse(BaseModel):
                                                "to confirm each before it approves")
 
 
-class ServiceInfo(BaseModel):
-    service: str
-    name: str
-    state: str
-    detail: str = ""
-    model: str | None = None
-    device: str | None = None
-    restarts: int = Field(default=0, description="how often its supervisor restarted it")
-    last_exit: int | None = Field(default=None, description="exit status of its previous run (negative: the signal)")
-
-
 class Health(BaseModel):
     status: str
     vessel: str
@@ -121,3 +110,22 @@ class ConflictBody(BaseModel):
     tokens: str | None = Field(default=None, description="/api/translate: the translation that was not applied, "
                                "to re-apply without translating again")
     text: str | None = None
+
+
+class FieldInfo(BaseModel):
+    name: str = Field(description="the command model's field")
+    label: str
+    unit: str = Field(description="°, m, m/s, or empty")
+
+
+class CommandInfo(BaseModel):
+    """One command of the W2W language as the page's legend shows it (from the registry)."""
+
+    symbol: str
+    name: str
+    summary: str
+    aliases: list[str]
+    fields: list[FieldInfo] = Field(description="the arguments in token order")
+    color: str
+    icon: str
+    arc: bool = Field(description="its waypoints sample a curve: only its ends are numbered")
