@@ -332,8 +332,8 @@ def _prepare(text: str) -> str:
                rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b))|back|clear|past|down|up|deployed|"
                rf"submerged|launched)\b)", " 1 times ", t)
     # "one" as a pronoun ("it's a long one", "the next one") is no number
-    t = re.sub(rf"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
-               rf"which\b|is\b|was\b|of\b|for\b|to\b|we\b|at\b(?![^.;,]{{0,25}}\b(?:m|ft|feet|yards?|yd|km|meters?|metres?)\b)))", r"\1 thing", t)
+    t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
+               r"which\b|is\b|was\b|of\b|for\b|to\b|we\b|at\b(?![^.;,]{0,25}\b(?:m|ft|feet|yards?|yd|km|meters?|metres?)\b)))", r"\1 thing", t)
     # a value for every leg: "at 1.2 m/s the whole way"
     t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route)|all the way(?! (?:back|home|to)\b)"
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
