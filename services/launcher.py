@@ -27,7 +27,7 @@ from pydantic import Field, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from shared.bus import ZenohBus
-from shared.language import W2WError
+from shared.errors import W2WError
 from shared.manifest import BY_NAME, SERVICES
 from shared.messages import ServiceStatus
 from shared.profiles import Profile
@@ -200,7 +200,7 @@ class Stack:
         for service in self.services:
             names = self.translators if service == "translator" else [BY_NAME[service].instance]
             for name in names:
-                argv = [sys.executable, "-m", "services.cli", *SERVICE_COMMANDS[service]]
+                argv = [sys.executable, "-m", "services.cli", *SERVICE_COMMANDS[service]]  # as compose runs it
                 out.append((service, name, argv, self.env_for(service, name)))
         return out
 

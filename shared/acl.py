@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from shared.keys import ROOT, Keys
+from shared.keys import EVERYTHING, Keys
 from shared.manifest import LAUNCHER, ROUTER, SERVICES, Service
 
 MESSAGES = ("put", "delete", "declare_subscriber", "query", "declare_queryable", "reply",
@@ -35,15 +35,15 @@ def _announce(k: Keys, service: str) -> list[Grant]:
     # subscriber's own key expression (the recorder's is w2w/**): without this a service's
     # publications stop reaching anyone once the router has answered its interest. It tells a
     # service which key expressions are subscribed to, never any data.
-    return [Grant(("declare_subscriber",), "egress", (f"{ROOT}/**",)),
+    return [Grant(("declare_subscriber",), "egress", (EVERYTHING,)),
             Grant(("put", "declare_queryable", "reply"), "ingress", (own,)),
             Grant(("liveliness_token",), "ingress", (k.alive(service, "*"),)),
-            Grant(("query",), "egress", (f"{k.base}/status/**",))]
+            Grant(("query",), "egress", (k.status_tree,))]
 
 
 def _serves(k: Keys, *query_keys: str) -> list[Grant]:
     """Answering queries, with the request and reply traced for the recorder."""
-    traces = tuple(f"{k.base}/trace/{q[len(k.base) + 1:]}/*" for q in query_keys)
+    traces = tuple(k.trace(q, "*") for q in query_keys)
     return [Grant(("declare_queryable", "reply"), "ingress", query_keys),
             Grant(("query",), "egress", query_keys),
             Grant(("put",), "ingress", traces)]
@@ -62,8 +62,8 @@ def service_grants(k: Keys, svc: Service) -> list[Grant]:
     if svc.asks(k):
         out += [Grant(("query",), "ingress", svc.asks(k)), Grant(("reply",), "egress", svc.asks(k))]
     if svc.watches_alive:
-        out += [Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (f"{k.base}/alive/**",)),
-                Grant(("liveliness_token",), "egress", (f"{k.base}/alive/**",))]
+        out += [Grant(("declare_liveliness_subscriber", "liveliness_query"), "ingress", (k.alive_tree,)),
+                Grant(("liveliness_token",), "egress", (k.alive_tree,))]
     return out
 
 
@@ -81,11 +81,10 @@ CLIENTS: tuple[str, ...] = tuple(grants("local"))
 
 
 def _router_link() -> list[Grant]:
-    everything = (f"{ROOT}/**",)
-    return [Grant(MESSAGES, "ingress", everything), Grant(MESSAGES, "egress", everything)]
+    return [Grant(MESSAGES, "ingress", (EVERYTHING,)), Grant(MESSAGES, "egress", (EVERYTHING,))]
 
 
-def access_control(vessel: str, identities: list[str], peers: list[str]) -> dict:
+def access_control(vessel: str, identities: list[str], peers: list[str]) -> dict[str, object]:
     """The ``access_control`` section for a router whose clients are ``identities`` and whose
     router links are to ``peers``. Anything not granted is denied."""
     table = grants(vessel)

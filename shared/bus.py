@@ -1,9 +1,11 @@
-"""The one bus wrapper every service uses: publish, subscribe, query/reply, liveliness.
+"""The one bus every service uses: publish, subscribe, query/reply, liveliness.
 
-`ZenohBus` runs on a real Zenoh session; `MemoryBus` is an in-process transport with the same
-behaviour for unit tests of node wiring. Both decode with the shared codec: a malformed message
-is logged and dropped (subscribers) or answered with an error (queryables); it never kills the
-service.
+`Bus` is the contract and the transport-independent part (typed decoding, error replies,
+tracing); `ZenohBus` runs it on a real Zenoh session, `MemoryBus` in one process for unit tests
+of node wiring. `tests/test_bus_contract.py` runs one suite against both. A malformed message is
+logged and dropped (subscribers); a query that cannot be decoded, or whose handler fails, is
+answered with an error reply (the request's codec error, the handler's `W2WError`, or "internal
+error" for anything else); neither kills the service. A bus is a context manager that closes it.
 """
 
 from __future__ import annotations
@@ -13,18 +15,27 @@ import json
 import logging
 import threading
 import time
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import Callable, TypeVar
+from types import TracebackType
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any, Callable, Protocol, TypeVar
 
 from shared.certs import Identity
 from shared.codec import CodecError, decode, encode
 from shared.keys import Keys
-from shared.language import W2WError
+from shared.errors import W2WError
 from shared.messages import Message
 
+if TYPE_CHECKING:
+    import zenoh
+
 log = logging.getLogger("w2w.bus")
+Json = dict[str, Any]
 M = TypeVar("M", bound=Message)
+D = TypeVar("D", bound="Declared")
 R = TypeVar("R", bound=Message)
+T = TypeVar("T")
 
 
 class BusError(W2WError):
@@ -43,47 +54,83 @@ class RawSample:
     timestamp_ns: int
 
 
-class Bus:
-    """Transport-independent part: typed decoding, error handling, query tracing."""
+@dataclass(frozen=True)
+class RawReply:
+    """What a served query answers: a payload (``ok``), or an error's text."""
+
+    ok: bool
+    data: bytes
+    encoding: str
+
+
+class Declared(Protocol):
+    """A subscription, queryable or liveliness token: ``undeclare()`` withdraws it."""
+
+    def undeclare(self) -> None: ...
+
+
+class Watchdog(Protocol):
+    def watch(self, key: str, work: Callable[[], Message]) -> Message: ...
+
+
+RawHandler = Callable[[str, bytes, str], RawReply]
+
+
+class Bus(ABC):
+    """The contract both transports keep, and what they share: typed decoding, error replies,
+    query tracing. A transport provides the raw methods; a raw handler never raises."""
 
     def __init__(self, vessel: str) -> None:
         self.keys = Keys(vessel)
         self._lock = threading.Lock()
         self.dropped = 0  # malformed messages seen and dropped
         # set by `run_service` before wiring: every served query is timed against its budget
-        self.watchdog = None
+        self.watchdog: Watchdog | None = None
 
-    # -- to be provided by a transport ------------------------------------------------
-    def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
-        raise NotImplementedError
+    def __enter__(self) -> "Bus":
+        return self
 
-    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]):
-        raise NotImplementedError
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
 
-    def _serve_raw(self, key: str, handler: Callable[[str, bytes, str], tuple[bytes, str]]):
-        raise NotImplementedError
+    # -- provided by a transport ---------------------------------------------------------
+    @abstractmethod
+    def publish_raw(self, key: str, data: bytes, encoding: str) -> None: ...
 
+    @abstractmethod
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]) -> Declared: ...
+
+    @abstractmethod
+    def _serve_raw(self, key: str, handler: RawHandler) -> Declared:
+        """Answer queries on ``key`` with ``handler(key it answers as, payload, encoding)``."""
+
+    @abstractmethod
     def query_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
-        raise NotImplementedError
+        """Every reply within ``timeout_s``: (key, payload or error text, encoding, ok)."""
 
-    def declare_alive(self, key: str):
-        raise NotImplementedError
+    @abstractmethod
+    def declare_alive(self, key: str) -> Declared: ...
 
-    def alive(self, pattern: str) -> list[str]:
-        raise NotImplementedError
+    @abstractmethod
+    def alive(self, pattern: str) -> list[str]: ...
 
-    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]):
-        raise NotImplementedError
+    @abstractmethod
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]) -> Declared:
+        """``callback(key, up)`` for each token that appears (those alive now first) or goes. An
+        appearance may be reported twice (Zenoh's first look and its subscription can both see a
+        token declared meanwhile): ``up`` is a state to apply, not an event to count."""
 
+    @abstractmethod
     def close(self) -> None:
-        raise NotImplementedError
+        """Undeclare everything this bus declared, then end its session."""
 
     # -- typed API ----------------------------------------------------------------------
     def publish(self, key: str, msg: Message) -> None:
         data, enc = encode(msg)
         self.publish_raw(key, data, enc)
 
-    def subscribe(self, key: str, cls: type[M], callback: Callable[[str, M], None]):
+    def subscribe(self, key: str, cls: type[M], callback: Callable[[str, M], None]) -> Declared:
         def on_sample(s: RawSample) -> None:
             try:
                 msg = decode(s.data, s.encoding, cls)
@@ -98,15 +145,16 @@ class Bus:
 
         return self.subscribe_raw(key, on_sample)
 
-    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message], watched: bool = True):
+    def serve(self, key: str, req_cls: type[M], handler: Callable[[str, M], Message], watched: bool = True) -> Declared:
         """Answer queries on ``key``. The request and the reply are also published on the
         trace keys so that a recording holds the whole exchange. A ``watched`` handler runs under
         the bus's watchdog, if it has one (the status query is not: it must answer, and say
-        ``degraded``, while the worker is stuck)."""
+        ``degraded``, while the worker is stuck). A request that cannot be decoded, or a handler
+        that raises, is answered with an error reply; the service lives on."""
         watchdog = self.watchdog if watched else None
 
-        def on_query(qkey: str, data: bytes, enc: str) -> tuple[bytes, str]:
-            req = decode(data, enc, req_cls)  # CodecError becomes an error reply
+        def answer(qkey: str, data: bytes, enc: str) -> tuple[bytes, str]:
+            req = decode(data, enc, req_cls)
             reply = handler(qkey, req) if watchdog is None else watchdog.watch(qkey, lambda: handler(qkey, req))
             out = encode(reply)
             try:
@@ -115,6 +163,15 @@ class Bus:
             except Exception:  # tracing is best effort; the reply matters more
                 log.exception("could not trace a query on %s", qkey)
             return out
+
+        def on_query(qkey: str, data: bytes, enc: str) -> RawReply:
+            try:
+                return RawReply(True, *answer(qkey, data, enc))
+            except W2WError as exc:  # a codec refusal or the handler's own, meant for the caller
+                return RawReply(False, str(exc).encode(), "text/plain")
+            except Exception as exc:  # a bug: the caller learns that much, the log the rest
+                log.exception("handler for %s failed", qkey)
+                return RawReply(False, f"internal error in the service: {type(exc).__name__}".encode(), "text/plain")
 
         return self._serve_raw(key, on_query)
 
@@ -147,7 +204,7 @@ class Bus:
 
 
 def config_dict(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None,
-                identity: Identity | None = None, acl: dict | None = None, lease_ms: int | None = None) -> dict:
+                identity: Identity | None = None, acl: Json | None = None, lease_ms: int | None = None) -> Json:
     """A Zenoh configuration as plain data (what ``zenohd -c`` reads, too). With ``identity`` every
     link is TLS with that identity's certificate (mutual: the other side shows one from the same
     CA) and its user name and password; a router also checks its clients' passwords and enforces
@@ -156,9 +213,9 @@ def config_dict(mode: str = "client", connect: list[str] | None = None, listen: 
         raise ValueError(f"zenoh mode must be client, peer or router, not {mode!r}")
     # Services find the router by its endpoint, never by multicast: two stacks on one host
     # (tests, vessels sharing a LAN) must not join each other by accident.
-    cfg: dict = {"mode": mode, "connect": {"endpoints": list(connect or [])},
+    cfg: Json = {"mode": mode, "connect": {"endpoints": list(connect or [])},
                  "listen": {"endpoints": list(listen or [])}, "scouting": {"multicast": {"enabled": False}}}
-    transport: dict = {}
+    transport: Json = {}
     if lease_ms is not None:
         # a link that goes silent (cable cut, radio fade) is declared dead after this long
         transport["link"] = {"tx": {"lease": lease_ms}}
@@ -180,13 +237,14 @@ def config_dict(mode: str = "client", connect: list[str] | None = None, listen: 
 
 
 def zenoh_config(mode: str = "client", connect: list[str] | None = None, listen: list[str] | None = None,
-                 identity: Identity | None = None, acl: dict | None = None, lease_ms: int | None = None):
+                 identity: Identity | None = None, acl: Json | None = None,
+                 lease_ms: int | None = None) -> "zenoh.Config":
     if identity is not None:
         identity.check()
     return to_zenoh(config_dict(mode, connect, listen, identity, acl, lease_ms))
 
 
-def to_zenoh(data: dict):
+def to_zenoh(data: Json) -> "zenoh.Config":
     import zenoh
 
     cfg = zenoh.Config()
@@ -195,7 +253,7 @@ def to_zenoh(data: dict):
     return cfg
 
 
-def _leaves(d: dict, prefix: str = ""):
+def _leaves(d: Json, prefix: str = "") -> Iterator[tuple[str, Any]]:
     """Set leaf by leaf, so that Zenoh's defaults beside each one stay as they are."""
     for key, value in d.items():
         path = f"{prefix}{key}"
@@ -206,11 +264,11 @@ def _leaves(d: dict, prefix: str = ""):
 
 
 class ZenohBus(Bus):
-    def __init__(self, vessel: str, session) -> None:
+    def __init__(self, vessel: str, session: "zenoh.Session") -> None:
         super().__init__(vessel)
         self.session = session
-        self._entities: list = []
-        self._publishers: dict[str, object] = {}
+        self._entities: list[Declared] = []
+        self._publishers: dict[str, "zenoh.Publisher"] = {}
 
     @classmethod
     def open(cls, vessel: str, connect: list[str], mode: str = "client", listen: list[str] | None = None,
@@ -227,7 +285,7 @@ class ZenohBus(Bus):
             raise BusError(f"cannot open a Zenoh session to {', '.join(connect) or 'no endpoint'}: {first}") from None
         return cls(vessel, session)
 
-    def _keep(self, entity):
+    def _keep(self, entity: D) -> D:
         with self._lock:
             self._entities.append(entity)
         return entity
@@ -244,68 +302,67 @@ class ZenohBus(Bus):
                 self._publishers[key] = pub
         pub.put(data, encoding=zenoh.Encoding(encoding))
 
-    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]):
-        def on_sample(sample) -> None:
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]) -> Declared:
+        def on_sample(sample: "zenoh.Sample") -> None:
             ts = sample.timestamp
             stamp = ts.get_time().timestamp() if ts is not None else time.time()
             callback(RawSample(str(sample.key_expr), sample.payload.to_bytes(), str(sample.encoding), int(stamp * 1e9)))
 
         return self._keep(self.session.declare_subscriber(key, on_sample))
 
-    def _serve_raw(self, key: str, handler):
+    def _serve_raw(self, key: str, handler: RawHandler) -> Declared:
         import zenoh
 
         # Replies carry the queryable's own key, so a caller asking "translate/*" learns who answered.
         reply_key = key if "*" not in key else None
 
-        def on_query(query) -> None:
-            qkey = reply_key or str(query.key_expr)
-            data = query.payload.to_bytes() if query.payload is not None else b""
-            enc = str(query.encoding) if query.encoding is not None else ""
-            try:
-                out, out_enc = handler(qkey, data, enc)
-            except W2WError as exc:
-                query.reply_err(str(exc))
-                return
-            except Exception as exc:  # the service answers and lives on
-                log.exception("handler for %s failed", qkey)
-                query.reply_err(f"internal error in the service: {type(exc).__name__}")
-                return
-            query.reply(qkey, out, encoding=zenoh.Encoding(out_enc))
+        def on_query(query: "zenoh.Query") -> None:
+            # The caller's get() ends when the query is dropped, not when it is answered: leaving
+            # `with` drops it at once, even while something holds this frame (a logged
+            # traceback kept by a log handler would otherwise hold every caller to its timeout).
+            with query:
+                qkey = reply_key or str(query.key_expr)
+                data = query.payload.to_bytes() if query.payload is not None else b""
+                enc = str(query.encoding) if query.encoding is not None else ""
+                reply = handler(qkey, data, enc)
+                if reply.ok:
+                    query.reply(qkey, reply.data, encoding=zenoh.Encoding(reply.encoding))
+                else:
+                    query.reply_err(reply.data.decode())
 
         return self._keep(self.session.declare_queryable(key, on_query))
 
-    def query_raw(self, key, data, encoding, timeout_s):
+    def query_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
         import zenoh
 
-        out = []
+        out: list[tuple[str, bytes, str, bool]] = []
         replies = self.session.get(key, payload=data, encoding=zenoh.Encoding(encoding), timeout=timeout_s,
                                    target=zenoh.QueryTarget.ALL)
         for reply in replies:
             if reply.ok is not None:
                 s = reply.ok
                 out.append((str(s.key_expr), s.payload.to_bytes(), str(s.encoding), True))
-            else:
+            elif reply.err is not None:
                 out.append(("", reply.err.payload.to_bytes(), str(reply.err.encoding), False))
         return out
 
-    def declare_alive(self, key: str):
+    def declare_alive(self, key: str) -> Declared:
         return self._keep(self.session.liveliness().declare_token(key))
 
     def alive(self, pattern: str) -> list[str]:
         return sorted(str(r.ok.key_expr) for r in self.session.liveliness().get(pattern, timeout=2.0) if r.ok is not None)
 
-    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]):
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]) -> Declared:
         import zenoh
 
-        def on_sample(sample) -> None:
+        def on_sample(sample: "zenoh.Sample") -> None:
             callback(str(sample.key_expr), sample.kind == zenoh.SampleKind.PUT)
 
         return self._keep(self.session.liveliness().declare_subscriber(pattern, on_sample, history=True))
 
     def close(self) -> None:
         with self._lock:
-            entities = self._entities + list(self._publishers.values())
+            entities: list[Declared] = [*self._entities, *self._publishers.values()]
             self._entities, self._publishers = [], {}
         for e in reversed(entities):
             try:
@@ -313,7 +370,7 @@ class ZenohBus(Bus):
             except Exception:  # already gone with a closing session: nothing left to release
                 log.debug("undeclare failed", exc_info=True)
         if not self.session.is_closed():
-            self.session.close()
+            self.session.close()  # type: ignore[no-untyped-call]  # zenoh's stub leaves it unannotated
 
 
 # ---------------------------------------------------------------------------------------
@@ -347,10 +404,10 @@ class MemoryHub:
     """What a router is to Zenoh sessions: MemoryBus instances on one hub see each other."""
 
     def __init__(self) -> None:
-        self.subs: list[tuple[str, Callable]] = []
-        self.queryables: list[tuple[str, Callable]] = []
+        self.subs: list[tuple[str, Callable[[RawSample], None]]] = []
+        self.queryables: list[tuple[str, RawHandler]] = []
         self.tokens: list[str] = []
-        self.watchers: list[tuple[str, Callable]] = []
+        self.watchers: list[tuple[str, Callable[[str, bool], None]]] = []
         self.lock = threading.RLock()
 
 
@@ -360,7 +417,7 @@ class MemoryBus(Bus):
         self.hub = hub or MemoryHub()
         self._mine: list[_Handle] = []
 
-    def _add(self, registry: list, item) -> _Handle:
+    def _add(self, registry: list[T], item: T) -> _Handle:
         with self.hub.lock:
             registry.append(item)
 
@@ -373,30 +430,27 @@ class MemoryBus(Bus):
         self._mine.append(h)
         return h
 
-    def publish_raw(self, key, data, encoding):
+    def publish_raw(self, key: str, data: bytes, encoding: str) -> None:
         with self.hub.lock:
             targets = [cb for pat, cb in self.hub.subs if key_matches(pat, key)]
         for cb in targets:
             cb(RawSample(key, data, encoding, time.time_ns()))
 
-    def subscribe_raw(self, key, callback):
+    def subscribe_raw(self, key: str, callback: Callable[[RawSample], None]) -> Declared:
         return self._add(self.hub.subs, (key, callback))
 
-    def _serve_raw(self, key, handler):
+    def _serve_raw(self, key: str, handler: RawHandler) -> Declared:
         return self._add(self.hub.queryables, (key, handler))
 
-    def query_raw(self, key, data, encoding, timeout_s):
+    def query_raw(self, key: str, data: bytes, encoding: str, timeout_s: float) -> list[tuple[str, bytes, str, bool]]:
         with self.hub.lock:
             targets = [(pat, h) for pat, h in self.hub.queryables if key_matches(key, pat) or key_matches(pat, key)]
-        out = []
+        out: list[tuple[str, bytes, str, bool]] = []
         deadline = time.monotonic() + timeout_s
 
-        def ask(qkey: str, h) -> None:
-            try:
-                rdata, renc = h(qkey, data, encoding)
-                out.append((qkey, rdata, renc, True))
-            except W2WError as exc:
-                out.append(("", str(exc).encode(), "text/plain", False))
+        def ask(qkey: str, h: RawHandler) -> None:
+            reply = h(qkey, data, encoding)
+            out.append((qkey, reply.data, reply.encoding, True) if reply.ok else ("", reply.data, reply.encoding, False))
 
         for pat, h in targets:
             # as over Zenoh, a reply later than the timeout is not delivered: the handler runs on
@@ -406,7 +460,7 @@ class MemoryBus(Bus):
             t.join(max(deadline - time.monotonic(), 0.0))
         return list(out)
 
-    def declare_alive(self, key):
+    def declare_alive(self, key: str) -> Declared:
         with self.hub.lock:
             watchers = [cb for pat, cb in self.hub.watchers if key_matches(pat, key)]
         handle = self._add(self.hub.tokens, key)
@@ -424,11 +478,11 @@ class MemoryBus(Bus):
         handle._remove = remove
         return handle
 
-    def alive(self, pattern):
+    def alive(self, pattern: str) -> list[str]:
         with self.hub.lock:
             return sorted(k for k in self.hub.tokens if key_matches(pattern, k))
 
-    def watch_alive(self, pattern, callback):
+    def watch_alive(self, pattern: str, callback: Callable[[str, bool], None]) -> Declared:
         for k in self.alive(pattern):
             callback(k, True)
         return self._add(self.hub.watchers, (pattern, callback))

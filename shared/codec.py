@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import json
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from pydantic import ValidationError
 
-from shared.language import W2WError, first_problem
+from shared.errors import W2WError
+from shared.language import first_problem
 from shared.messages import MESSAGE_TYPES, Message
 
 M = TypeVar("M", bound=Message)
@@ -61,7 +61,7 @@ class SchemaShapeError(TypeError):
     types, an array of arrays, a free-form mapping): a programming error, caught by the tests."""
 
 
-def json_schema(cls: type[Message]) -> dict:
+def json_schema(cls: type[Message]) -> dict[str, Any]:
     """The message's JSON Schema in the subset Foxglove and Lichtblick decode: every definition
     inlined (no ``$ref``), an optional field given as its one type (``encode`` leaves it out when
     unset, so the schema stays true), a fixed-length array as an array of its one item type."""
@@ -73,7 +73,7 @@ def json_schema(cls: type[Message]) -> dict:
     return flat
 
 
-def _flatten(node: dict, defs: dict, where: str) -> dict:
+def _flatten(node: dict[str, Any], defs: dict[str, Any], where: str) -> dict[str, Any]:
     node = dict(node)
     ref = node.pop("$ref", None)
     if ref is not None:  # pydantic writes '#/$defs/Name'; keep the field's own description
@@ -111,10 +111,3 @@ def _flatten(node: dict, defs: dict, where: str) -> dict:
             raise SchemaShapeError(f"{where}: a free-form mapping has no Foxglove schema")
         node["properties"] = {k: _flatten(v, defs, f"{where}.{k}") for k, v in (node.get("properties") or {}).items()}
     return node
-
-
-def loads_strict(data: bytes) -> object:
-    try:
-        return json.loads(data)
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise CodecError(f"not JSON: {exc}") from None

@@ -70,6 +70,11 @@ class Keys:
     def status(self, service: str = "*", name: str = "*") -> str:
         return f"{self.base}/status/{service}/{name}"
 
+    @property
+    def status_tree(self) -> str:
+        """Every status key and below (what an access rule must allow for a ``status/*/*`` query)."""
+        return f"{self.base}/status/**"
+
     # queries
     def translate(self, name: str = "*") -> str:
         return f"{self.base}/translate/{name}"
@@ -113,9 +118,18 @@ class Keys:
         return f"{self.base}/planner/history"
 
     @property
+    def export(self) -> str:
+        return f"{self.base}/planner/export/file"
+
+    @property
+    def export_formats(self) -> str:
+        return f"{self.base}/planner/export/formats"
+
+    @property
     def planner_queries(self) -> tuple[str, ...]:
         """Every query the planner answers (its ACL grants and the UI's are built from these)."""
-        return (self.plan, self.approve, self.upload, self.draft_query, self.undo, self.redo, self.history)
+        return (self.plan, self.approve, self.upload, self.draft_query, self.undo, self.redo, self.history,
+                self.export, self.export_formats)
 
     def trace(self, query_key: str, part: str) -> str:
         """Where a served query and its reply are published, so the recorder sees them."""
@@ -124,6 +138,10 @@ class Keys:
     # liveliness
     def alive(self, service: str = "*", name: str = "*") -> str:
         return f"{self.base}/alive/{service}/{name}"
+
+    @property
+    def alive_tree(self) -> str:
+        return f"{self.base}/alive/**"
 
     @staticmethod
     def parse_alive(key: str) -> tuple[str, str, str]:

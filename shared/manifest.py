@@ -16,9 +16,9 @@ class and ``main(settings)``).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Any, Callable
 
-from shared.keys import ROOT, Keys
+from shared.keys import EVERYTHING, Keys
 
 KeyList = Callable[[Keys], tuple[str, ...]]
 
@@ -43,7 +43,7 @@ class Service:
     announces: bool = True  # holds a liveliness token and a status of its own
     subcommand: str | None = None  # `w2w <name> <subcommand>` runs it, where `w2w <name>` has other jobs too
     # docker-compose: what its container needs beyond the shared part (environment, volumes, ports)
-    compose: dict = field(default_factory=dict)
+    compose: dict[str, Any] = field(default_factory=dict)
 
     @property
     def identity(self) -> str:
@@ -64,7 +64,7 @@ SERVICES: tuple[Service, ...] = (
     # first after the router: the launcher waits for it, so the others' first messages are recorded
     Service("recorder", "services.recorder.node:RecorderSettings", "services.recorder.node:main",
             profiles=("local", "vessel"), instance="recorder",
-            subscribes=lambda k: (f"{ROOT}/**",),
+            subscribes=lambda k: (EVERYTHING,),
             compose={"environment": {"W2W_DIR": "/app/recordings"}, "volumes": ["recordings:/app/recordings"]}),
     Service("translator", "services.translator.node:TranslatorSettings", "services.translator.node:main",
             profiles=("local", "shore"), serves=lambda k: (k.translate("*"),)),
@@ -85,11 +85,11 @@ SERVICES: tuple[Service, ...] = (
     Service("asr", "services.asr.node:ASRSettings", "services.asr.node:main", profiles=("local", "vessel"),
             publishes=lambda k: (k.transcript(),), subscribes=lambda k: (k.audio(),),
             compose={"environment": {"W2W_VOSK_MODEL": "/app/models/vosk-model-small-en-us-0.15"}}),
-    Service("ui", "services.ui.app:UISettings", "services.ui.node:main", profiles=("local", "vessel"), instance="ui",
+    Service("ui", "services.ui.settings:UISettings", "services.ui.node:main", profiles=("local", "vessel"), instance="ui",
             publishes=lambda k: (k.audio(),),
-            subscribes=lambda k: (f"{k.base}/status/**", k.draft, k.transcript(), k.upload_status,
+            subscribes=lambda k: (k.status_tree, k.draft, k.transcript(), k.upload_status,
                                   k.vehicle_position, k.vehicle_state, k.mission_progress, k.vehicle_event),
-            asks=lambda k: (k.translate("*"), *k.planner_queries, f"{k.base}/status/**", k.vehicle_command),
+            asks=lambda k: (k.translate("*"), *k.planner_queries, k.status_tree, k.vehicle_command),
             watches_alive=True,
             compose={"environment": {"W2W_HOST": "0.0.0.0", "W2W_PORT": "8000"}, "ports": ["8000:8000"],
                      "healthcheck": ["CMD", "python", "-c", "import urllib.request; urllib.request.urlopen("
@@ -109,7 +109,7 @@ def runs_in(profile: str) -> tuple[str, ...]:
     return tuple(s.name for s in SERVICES if s is not ROUTER and profile in s.profiles)
 
 
-def load_object(ref: str):
+def load_object(ref: str) -> Any:
     """``module:attribute`` imported."""
     import importlib
 

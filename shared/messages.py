@@ -7,7 +7,7 @@ from these classes; no service defines its own wire format. Key expressions live
 from __future__ import annotations
 
 import time
-from typing import ClassVar, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -171,6 +171,43 @@ class ApproveReply(Message):
 class DraftQuery(Message):
     SCHEMA: ClassVar[str] = "w2w/plan/v1/DraftQuery"
     version: int | None = Field(default=None, description="a past version; the current one when absent")
+
+
+class ExportRequest(Message):
+    """A version of the draft as a file in one of the planner's export formats."""
+
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportRequest"
+    format: str = Field(min_length=1, max_length=64, description="a format's name, as ExportFormats lists it")
+    version: int | None = Field(default=None, ge=1, description="the current version when absent")
+    unapproved: bool = Field(default=False, description="an unapproved version too (its file says so)")
+
+
+class ExportReply(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportReply"
+    outcome: Literal["ok", "no_format", "no_draft", "not_approved"]
+    detail: str = Field(default="", description="why there is no file")
+    text: str | None = None
+    media_type: str | None = None
+    file_name: str | None = None
+
+
+class ExportFormat(BaseModel):
+    name: str
+    label: str = Field(description="as a button names it")
+    suffix: str = Field(description="of the file written, with its dot")
+    media_type: str
+    readable: bool = Field(description="whether `w2w import` reads it back")
+
+
+class ExportFormatsQuery(Message):
+    """Asks the planner which export formats it writes."""
+
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportFormatsQuery"
+
+
+class ExportFormats(Message):
+    SCHEMA: ClassVar[str] = "w2w/plan/v1/ExportFormats"
+    formats: list[ExportFormat]
 
 
 class UploadRequest(Message):
@@ -375,7 +412,90 @@ class VehicleCommandReply(Message):
 MESSAGE_TYPES: dict[str, type[Message]] = {
     cls.SCHEMA: cls
     for cls in (AudioChunk, Transcript, TranslateRequest, TranslateResult, PlanRequest, StepRequest, Draft, PlanReply,
-                HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, UploadRequest, UploadStatus,
+                HistoryQuery, HistoryReply, ApproveRequest, ApproveReply, DraftQuery, ExportRequest, ExportReply,
+                ExportFormatsQuery, ExportFormats, UploadRequest, UploadStatus,
                 VehiclePosition, DraftMap, ServiceStatus, StatusQuery, RecordingGap, MissionLoad, VehicleState,
                 MissionProgress, VehicleCommand, VehicleCommandReply)
 }
+
+
+# ---------------------------------------------------------------------------------------
+# The UI's WebSocket events (server → browser): not bus messages, but defined here, once, beside
+# the messages they carry. Each is ``{"type": …, …}``; `UIEvent` is their discriminated union.
+# ---------------------------------------------------------------------------------------
+
+
+# one live service as the UI lists it (``/api/health``, the ``services`` event)
+class ServiceInfo(BaseModel):
+    service: str
+    name: str
+    state: str
+    detail: str = ""
+    model: str | None = None
+    device: str | None = None
+    restarts: int = Field(default=0, description="how often its supervisor restarted it")
+    last_exit: int | None = Field(default=None, description="exit status of its previous run (negative: the signal)")
+
+
+class Speaking(BaseModel):
+    """Someone else's microphone is on: who, and whether that utterance has ended."""
+
+    operator: str
+    final: bool
+    stream_id: str
+
+
+class ServicesEvent(BaseModel):
+    type: Literal["services"] = "services"
+    data: list[ServiceInfo]
+
+
+class DraftEvent(BaseModel):
+    type: Literal["draft"] = "draft"
+    data: Draft | None = Field(description="the current draft; null when the planner has none any more")
+
+
+class TranscriptEvent(BaseModel):
+    type: Literal["transcript"] = "transcript"
+    data: Transcript
+
+
+class SpeakingEvent(BaseModel):
+    type: Literal["speaking"] = "speaking"
+    data: Speaking
+
+
+class UploadEvent(BaseModel):
+    type: Literal["upload"] = "upload"
+    data: UploadStatus
+
+
+class PositionEvent(BaseModel):
+    type: Literal["position"] = "position"
+    data: VehiclePosition
+
+
+class VehicleEvent(BaseModel):
+    type: Literal["vehicle"] = "vehicle"
+    data: VehicleState
+
+
+class ProgressEvent(BaseModel):
+    type: Literal["progress"] = "progress"
+    data: MissionProgress
+
+
+class VehicleCommandEvent(BaseModel):
+    type: Literal["vehicle_event"] = "vehicle_event"
+    data: VehicleCommandReply
+
+
+class ErrorEvent(BaseModel):
+    """A browser's message that was refused, and why."""
+
+    type: Literal["error"] = "error"
+    detail: str
+
+
+UIEvent = Annotated[ServicesEvent | DraftEvent | TranscriptEvent | SpeakingEvent | UploadEvent | PositionEvent
+                    | VehicleEvent | ProgressEvent | VehicleCommandEvent | ErrorEvent, Field(discriminator="type")]

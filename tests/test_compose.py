@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from services.launcher import SERVICE_COMMANDS
+from services.launcher import SERVICE_COMMANDS, START_ORDER
+from shared.manifest import BY_NAME as SERVICES
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -31,12 +32,12 @@ def test_the_committed_compose_file_is_the_generated_one():
 
 def test_services_and_commands_match_the_launcher(compose):
     services = compose["services"]
-    assert set(services) == set(SERVICE_COMMANDS)
+    assert set(services) == set(SERVICES) == set(START_ORDER)
     assert services["router"]["image"].startswith("eclipse/zenoh:")
     for name, svc in services.items():
         if name == "router":
             continue
-        assert svc["command"] == SERVICE_COMMANDS[name], name
+        assert svc["command"] == SERVICE_COMMANDS[name] == SERVICES[name].command, name  # as the launcher runs it
         assert "healthcheck" in svc and svc["healthcheck"]["test"][0] == "CMD"
         assert svc["env_file"] == "deploy/compose/${COMPOSE_PROFILES:-local}.env"
 
@@ -95,7 +96,7 @@ def test_compose_stack_comes_up_where_an_engine_exists(compose):
     try:
         client = docker.from_env()
         client.ping()
-    except Exception as exc:  # the SDK raises DockerException subclasses and socket errors alike
+    except Exception as exc:  # noqa: BLE001 -- the SDK raises DockerException subclasses and socket errors alike
         pytest.skip(f"no Docker engine reachable here ({type(exc).__name__}); compose validated by parsing only")
     tag = "word2wave:compose-test"
     client.images.build(path=str(ROOT), tag=tag, rm=True)

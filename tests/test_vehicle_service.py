@@ -391,7 +391,7 @@ def test_a_restarted_service_recognises_the_approved_mission_on_the_vehicle_and_
     for held, recognised in ((items, True), (items[:-1], False)):
         fake = FakeLink("tcp:fake:1")
         fake.held = held
-        link = VehicleLink(MemoryBus("v"), "tcp:fake:1", open_link=lambda url: fake, recall=lambda: load)
+        link = VehicleLink(MemoryBus("v"), "tcp:fake:1", open_link=lambda url, fake=fake: fake, recall=lambda: load)
         link.start()
         try:
             while link.link() != "ok":

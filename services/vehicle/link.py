@@ -161,7 +161,7 @@ class VehicleLink:
             return  # its caller gave up waiting: a start sent late would surprise everyone
         try:
             done.set_result(fn(self._link))
-        except Exception as exc:  # handed to the one waiting; the link goes on
+        except Exception as exc:  # noqa: BLE001 (handed to the one waiting, who reports it; the link goes on)
             done.set_exception(exc)
 
     def _reopen(self, why: str) -> None:

@@ -1,10 +1,12 @@
-"""One error root for the mission language, with specific subclasses."""
+"""The mission language's errors, under the project's one root (`shared.errors.W2WError`)."""
 
 from __future__ import annotations
 
+from pydantic import ValidationError
 
-class W2WError(Exception):
-    """Root of every error raised by the mission language."""
+from shared.errors import W2WError
+
+__all__ = ["W2WError", "ParseError", "NumberFormatError", "first_problem"]
 
 
 class ParseError(W2WError):
@@ -21,7 +23,7 @@ class NumberFormatError(W2WError):
     """A value cannot be written as a canonical W2W number (NaN, infinity)."""
 
 
-def first_problem(exc) -> tuple[str, str]:
+def first_problem(exc: ValidationError) -> tuple[str, str]:
     """(where, what) of a pydantic ValidationError's first error, for one-line messages."""
     first = exc.errors()[0]
     return ".".join(str(p) for p in first["loc"]), first["msg"]

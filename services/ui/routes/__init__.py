@@ -1,1 +1,1 @@
-"""The HTTP API, one router per resource."""
+"""The UI's HTTP and WebSocket routes, one router per resource; `services.ui.app` includes them."""

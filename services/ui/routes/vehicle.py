@@ -6,20 +6,18 @@ unless that version is the mission on the vehicle."""
 
 from __future__ import annotations
 
-import json
-from typing import Annotated
-
-from fastapi import APIRouter, Depends, Request
+from fastapi import APIRouter
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
 
-from shared.messages import MissionProgress, UploadStatus, VehicleAction, VehicleCommand, VehicleCommandReply, \
-    VehicleState
+from shared.messages import (MissionProgress, UploadStatus, VehicleAction, VehicleCommand, VehicleCommandReply,
+                             VehicleState)
 
 from ..api import MAX_VERSION, ErrorBody, _Body
-from ..auth import User
+from ..deps import AuthDep, LiveDep, ServicesDep, Supervisor, Viewer
+from ..responses import ERRORS, json_response
 
-router = APIRouter(tags=["vehicle"])
+router = APIRouter(prefix="/api", tags=["vehicle"])
 
 
 class VehicleView(BaseModel):
@@ -36,38 +34,22 @@ class VehicleCommandBody(_Body):
     author: str = Field(default="operator", min_length=1, max_length=100)
 
 
-def _user(role: str):
-    def dep(request: Request) -> User:
-        return request.app.state.auth.need(role)(request)
-    return dep
-
-
-Viewer = Annotated[User, Depends(_user("viewer"))]
-Supervisor = Annotated[User, Depends(_user("supervisor"))]
-ERRORS = {401: {"model": ErrorBody}, 403: {"model": ErrorBody}, 422: {"model": ErrorBody},
-          502: {"model": ErrorBody}, 503: {"model": ErrorBody}, 504: {"model": ErrorBody}}
-
-
-@router.get("/api/vehicle", response_model=VehicleView, responses={401: {"model": ErrorBody}, 403: {"model": ErrorBody}})
-def vehicle(request: Request, _user: Viewer) -> VehicleView:
-    live = request.app.state.live
+@router.get("/vehicle", response_model=VehicleView, responses={401: {"model": ErrorBody}, 403: {"model": ErrorBody}})
+def vehicle(live: LiveDep, _user: Viewer) -> VehicleView:
     return VehicleView(service_running=bool(live.alive_names("vehicle")), state=live.vehicle, progress=live.progress,
                        upload=live.upload, last_command=live.vehicle_event)
 
 
-@router.post("/api/vehicle/{action}", response_model=VehicleCommandReply,
-             responses={409: {"model": VehicleCommandReply, "description": "refused: the message says why"}, **ERRORS})
-def command(action: VehicleAction, body: VehicleCommandBody, request: Request, user: Supervisor):
+@router.post("/vehicle/{action}", response_model=VehicleCommandReply,
+             responses={409: {"model": VehicleCommandReply, "description": "refused: the message says why"},
+                        401: {"model": ErrorBody}, **ERRORS})
+def command(action: VehicleAction, body: VehicleCommandBody, services: ServicesDep, auth: AuthDep,
+            user: Supervisor) -> VehicleCommandReply | JSONResponse:
     """Start (arm, AUTO), pause (hold position) or abort (surface or hold, as the vehicle profile
     says) the mission on the vehicle, which must be ``version``. Answered once the vehicle has
     acknowledged it; the answer is recorded with its author."""
-    app = request.app
-    auth, settings = app.state.auth, app.state.settings
-    author = body.author if auth.users is None else user.name
-    reply: VehicleCommandReply = app.state.ask(
-        app.state.bus, app.state.bus.keys.vehicle_command,
-        VehicleCommand(action=action, version=body.version, author=author), VehicleCommandReply,
-        settings.vehicle_timeout_s, "vehicle service", service="vehicle")
-    if not reply.accepted:
-        return JSONResponse(status_code=409, content=json.loads(reply.model_dump_json()))
-    return reply
+    reply = services.ask(services.bus.keys.vehicle_command,
+                         VehicleCommand(action=action, version=body.version, author=auth.author(user, body.author)),
+                         VehicleCommandReply, services.settings.vehicle_timeout_s, "vehicle service",
+                         service="vehicle")
+    return reply if reply.accepted else json_response(409, reply)
