@@ -127,13 +127,10 @@ def mission_progress(mission: LoadedMission | None, t: Telemetry, phase: Phase |
     if state == "done":
         current = mission.last_seq
     command = mission.items[current].w2w_command if current is not None and 0 <= current < len(mission.items) else None
-    dist = eta = None
     if state == "done":
-        dist = eta = 0.0
-    elif current is not None and current >= 1:
-        dist, eta = remaining(mission, current, t.lat, t.lon)
-    elif state == "loaded":
-        dist, eta = remaining(mission, 1, None, None)
+        dist, eta = 0.0, 0.0
+    else:  # before the vehicle has said which item it flies (just loaded or started): from the first
+        dist, eta = remaining(mission, max(current or 1, 1), t.lat, t.lon)
     return MissionProgress(version=mission.version, state=state, mission_item=current, item_count=len(mission.items),
                            reached=t.mission_reached, command=command,
                            command_text=mission.commands[command] if command is not None and
