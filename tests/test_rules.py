@@ -208,3 +208,16 @@ def test_values_said_in_the_start_sentence_are_the_missions_and_a_story_is_not()
         f"{S} [Mv: 90, 300, 1.5, d, 12] {E}")
     assert read(f"It is a short test, so we keep it at 30 m depth: start at 38.7969 N, 75.1538 W, head east "
                 f"300 m. {END}") == f"{S} [Mv: 90, 300, 1, n, n] {E}"
+
+
+def test_commands_described_before_the_start_are_taken_where_named_and_marked():
+    r = rules.read(normalize(f"The client wants rings at 10 and 20 m radius, both clockwise, one lap each. "
+                             f"{START} Go north 50 m, then fly the rings. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 0, 50, 1, n, n] [Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n] {E}"
+    assert all("before the start" in r.doubts[i] for i in (2, 3))
+    # a text that gives only its start and end after the description is that description
+    r = rules.read(normalize("The box follows bearings 0, 90, 180 and 270, in that order, with legs of 100, 50, "
+                             f"100 and 50 m respectively. The vehicle starts at 38.7969 N, 75.1538 W. {END}"))
+    assert print_mission(r.mission) == (f"{S} [Mv: 0, 100, 1, n, n] [Mv: 90, 50, 1, n, n] [Mv: 180, 100, 1, n, n] "
+                                        f"[Mv: 270, 50, 1, n, n] {E}")
+    assert r.doubts

@@ -335,7 +335,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             w = SAME_VALUE  # "the same speed", "of the same kind": a reference to a value, not a repeat
         if w == "identical" and nxt_word in KIND_OF_HEAD:
             w = "same"  # "one last identical orbit"
-        if w == "again" and cur.values and (cur.compass or cur.head or cur.verb):
+        if w == "again" and cur.values and (cur.compass or cur.head or cur.verb or all(
+                norm.units[v.index] == "mps" for v in cur.values)):
             w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values):
@@ -551,7 +552,9 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             # depth 5 m": this number has its own cue before it, so the one between is the next's
             gap_after_this = own_post[0] - v.end - 1
             gap_before_next = nxt.pos - own_post[0] - 1
-            closer_to_this = gap_after_this < gap_before_next
+            # "at 10 m depth, 250 m on bearing 210": a break between the cue and the next number ends it
+            closer_to_this = gap_after_this < gap_before_next or any(
+                breaks[k] for k in range(own_post[0] + 1, min(nxt.pos + 1, len(breaks))))
             if fits_next and not closer_to_this and (
                     not nxt_has_other or (own_pre and _fits_unit(own_pre[1], unit)) or not _fits_unit(own_post[1], unit)):
                 own_post = None
@@ -726,11 +729,13 @@ def _read(norm: Normalized) -> Reading:
     # identical spiral searches for the lost mooring"): read as context, and said to be so
     context = [seg for seg in segs if seg.before_start]
     segs = [seg for seg in segs if not seg.before_start]
+    told = _told_before(context, segs, norm)
     cmds: list[Cmd] = []
     used: set[int] = {k for seg in context + segs for k in seg.ignored}
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
     shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
     shape_legs = 0
+    last_new: list[Cmd] = []  # the commands the last segment made
     for s_i, seg in enumerate(segs):
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
@@ -741,6 +746,7 @@ def _read(norm: Normalized) -> Reading:
         if seg.repeat and seg.head is None and prev is not None and seg.values and (
                 (prev.kind != "Mv" and any(norm.units[v.index] == "m" and v.role not in ("depth", "alt")
                                            for v in seg.values))
+                or (seg.verb and (seg.compass or _has_bearing(seg, norm)) and _has_distance(seg, norm))
                 or (not seg.strong_before and all(v.role in ("speed", "depth", "alt") for v in seg.values))):
             # "then the same again: another 150 m on 060 …" says what it repeats; "… the same 1200 m,
             # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
@@ -809,6 +815,14 @@ def _read(norm: Normalized) -> Reading:
             used.update(v.index for v in seg.values)
             continue
         like: Cmd | None = None  # the command an elliptical one repeats, but for what it says
+        if kind is None and _respectively(seg, last_new, norm):
+            # "on bearings 20, 110, 200 and 290, with legs of 300, 450, 300 and 450 m respectively"
+            for c, v in zip(last_new, seg.values):
+                role = v.role or ("dist" if c.kind == "Mv" else "radius")
+                c.values[role] = norm.numbers[v.index]
+                c.said.add(role)
+                used.add(v.index)
+            continue
         if kind is None:
             roles = {v.role for v in seg.values}
             attrs_only = (seg.values or seg.dirs or seg.sides) and not seg.compass
@@ -901,6 +915,7 @@ def _read(norm: Normalized) -> Reading:
                 c.said.add(role)
             shape_legs += 1
         cmds.extend(new)
+        last_new = new
     for p in pending:  # attributes said last with nothing after them: the last command's
         if cmds and _fits(cmds[-1], p, norm):
             _merge(cmds[-1], p, norm)
@@ -912,6 +927,9 @@ def _read(norm: Normalized) -> Reading:
             used.add(v.index)
             if v.role:
                 said_before.setdefault(v.role, []).append(norm.numbers[v.index])
+    for c in cmds:
+        if c.sentence in told:
+            c.doubts.append("said before the start position")
     for c in cmds:  # "… 100 m between lines and 400 m of extent. Start at …": a value said with the story
         for role in REQUIRED.get(c.kind, ()):
             if role not in c.values and said_before.get(role):
@@ -930,6 +948,61 @@ PARTICIPLES = {"going", "diving", "descending", "dropping", "rising", "climbing"
 
 def _participle(seg: Segment) -> bool:
     return bool(set(seg.words) & PARTICIPLES)
+
+
+def _respectively(seg: Segment, made: list[Cmd], norm: Normalized) -> bool:
+    """Whether an attribute-only list gives one value to each of the commands the segment before
+    made, in order: as many values, of one unit, a length they all lack or have only by sharing."""
+    if len(made) < 2 or len(seg.values) != len(made) or seg.compass or seg.dirs:
+        return False
+    units = {norm.units[v.index] for v in seg.values}
+    if units != {"m"} or len({c.kind for c in made}) != 1:
+        return False
+    role = "dist" if made[0].kind == "Mv" else "radius" if made[0].kind in ("Cr", "Sp") else ""
+    return bool(role) and ("respectively" in seg.words or all(role not in c.values for c in made)) and all(
+        v.role in ("", role) for v in seg.values)
+
+
+def _told_before(context: list[Segment], segs: list[Segment], norm: Normalized) -> set[int]:
+    """Commands described in the story before the start position and named after it: "the
+    contractor wants rings at 15, 30 and 45 m radius … The AUV starts at <p> … then fly the rings"
+    takes the rings' values; a text that says only the start and end after its description ("the
+    polygon follows bearings 20, 110 … with legs of 300, 450 … m. The vehicle starts at <p> and
+    ends at <p>") is that description. Both change ``segs`` in place; returned: the sentences of
+    the segments taken from the story (their commands are marked as such)."""
+    def described(i: int) -> list[Segment]:  # a head and the attribute-only segments after it
+        out = [context[i]]
+        for seg in context[i + 1:]:
+            if seg.head or seg.verb or seg.compass or seg.repeat or seg.sentence != context[i].sentence:
+                break
+            out.append(seg)
+        return out
+
+    taken: set[int] = set()
+    for seg in segs:
+        if seg.head in ("Cr", "Sp", "Tr") and not seg.values and not seg.repeat:
+            i = next((i for i in range(len(context) - 1, -1, -1) if context[i].head == seg.head and (
+                context[i].values or context[i + 1:i + 2] and context[i + 1].values)), None)
+            if i is None:
+                continue
+            for part in described(i):
+                seg.values += part.values
+                seg.dirs += part.dirs
+                seg.sides += part.sides
+                seg.words += part.words
+                part.values, part.dirs, part.sides = [], [], []
+            seg.sentence = -1 - i  # its own sentence number: the story's
+            taken.add(seg.sentence)
+    for seg in context:
+        _cue_roles(norm, seg.values)
+    if not any(seg.head or seg.verb or seg.compass or seg.values for seg in segs) and any(
+            (seg.head or seg.compass or any(v.role == "bear" for v in seg.values)) and seg.values for seg in context):
+        for seg in context:
+            seg.before_start = False
+            taken.add(seg.sentence)
+        segs[:0] = [seg for seg in context]
+        context.clear()
+    return taken
 
 
 def _z_in_force(cmds: list[Cmd]) -> tuple[str, float]:
