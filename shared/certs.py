@@ -25,8 +25,11 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from cryptography import x509
 
-IDENTITIES = ("router", "shore-router", "planner", "ui", "asr", "recorder", "translator", "launcher")
+from shared.manifest import LAUNCHER, ROUTER, SERVICES
+
 ROUTERS = ("router", "shore-router")
+# the routers, every service of the manifest, and the launcher
+IDENTITIES = (*ROUTERS, *(s.identity for s in SERVICES if s is not ROUTER), LAUNCHER)
 VALID_DAYS = 825  # the longest lifetime clients commonly accept for a leaf certificate
 
 

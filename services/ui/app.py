@@ -20,7 +20,7 @@ from .auth import SignInThrottle
 from .deps import Auth
 from .guard import request_refusal
 from .responses import on_validation_error
-from .routes import auth, drafts, events, exports, language, system, translate, upload
+from .routes import auth, drafts, events, exports, language, system, translate, upload, vehicle
 from .routes.system import health_status
 from .settings import UISettings
 from .state import LiveState, attach
@@ -71,6 +71,7 @@ def create_app(settings: UISettings, bus: Bus | None = None, clock: Callable[[],
     app.include_router(translate.router)
     app.include_router(drafts.router)
     app.include_router(upload.router)
+    app.include_router(vehicle.router)
     app.include_router(system.router)
     app.include_router(exports.router)
     app.include_router(language.router)

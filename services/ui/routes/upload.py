@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, HTTPException
 from fastapi.responses import JSONResponse
 
 from shared.messages import UploadRequest, UploadStatus
@@ -17,6 +17,8 @@ router = APIRouter(prefix="/api")
 @router.post("/upload", response_model=UploadStatus, status_code=202, responses={409: {"model": UploadStatus}, **ERRORS})
 def upload(body: UploadBody, services: ServicesDep, auth: AuthDep, user: Supervisor) -> UploadStatus | JSONResponse:
     """Start uploading the approved current draft; progress arrives on the WebSocket."""
+    if not services.live.alive_names("vehicle"):  # the vehicle service does the upload
+        raise HTTPException(503, "no vehicle service is running")
     status = services.planner(services.bus.keys.upload,
                               UploadRequest(version=body.version, author=auth.author(user, body.author), to=body.to),
                               UploadStatus)
