@@ -74,7 +74,7 @@ def _end(mission: Mission, plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
 
 
 def _endurance(plan: Plan, p: VehicleProfile) -> Iterator[Issue]:
-    usable = p.endurance_s * (1 - p.endurance_reserve)
+    usable = p.usable_endurance_s
     if plan.stats.duration_s > usable:
         yield issue(Level.ERROR, "VEHICLE_ENDURANCE", None, None,
                     f"estimated duration {_fmt(plan.stats.duration_s / 3600)} h exceeds the endurance "

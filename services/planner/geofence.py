@@ -73,6 +73,7 @@ class Geofence:
                 raise ProfileError(f"{source}: polygon {n} is not a valid area ({shapely.is_valid_reason(shape)})")
             shapes.append(shape)
         self.source = source
+        self.polygons = polygons  # as read: the draft's content hash and the map's drawing use them
         self.area = shapely.union_all(shapes)
         shapely.prepare(self.area)
         centre = self.area.centroid

@@ -14,7 +14,7 @@ from pyproj import Geod
 
 from shared.language import DEFAULT_SPEED_MPS, Command, Mission, print_mission, validate_mission
 from shared.language.validate import Issue
-from shared.plan import BoundingBox, Plan, PlanStats, Position, Waypoint
+from shared.plan import BoundingBox, Leg, Plan, PlanStats, Position, Waypoint
 
 from .limits import PlanLimits, limit_issues
 
@@ -139,23 +139,31 @@ def _step(state: _State, c: Command, index: int) -> None:
         _spiral(state, c, index)
 
 
+def _segments(waypoints) -> tuple[np.ndarray, np.ndarray]:
+    """Length (geodesic, m) and duration (s) of each leg between consecutive waypoints; a leg
+    is flown at its end waypoint's speed, and a change of depth within one z-mode lengthens it."""
+    if len(waypoints) < 2:
+        return np.zeros(0), np.zeros(0)
+    lats = np.array([w.lat for w in waypoints])
+    lons = np.array([w.lon for w in waypoints])
+    _, _, seg = GEOD.inv(lons[:-1], lats[:-1], lons[1:], lats[1:])
+    seg = np.atleast_1d(seg)
+    z = np.array([w.depth_m if w.depth_m is not None else w.altitude_m for w in waypoints], dtype=float)
+    same_mode = np.array([(a.depth_m is None) == (b.depth_m is None)
+                          for a, b in zip(waypoints[:-1], waypoints[1:])], dtype=bool)
+    dz = np.where(same_mode, np.abs(np.diff(z)), 0.0)
+    speeds = np.array([w.speed_mps for w in waypoints[1:]])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        durations = np.where(speeds > 0, np.hypot(seg, dz) / speeds, 0.0)
+    return seg, durations
+
+
 def _stats(waypoints: list[Waypoint]) -> PlanStats:
     if not waypoints:
         return PlanStats(waypoint_count=0, path_length_m=0.0, duration_s=0.0)
     lats = np.array([w.lat for w in waypoints])
     lons = np.array([w.lon for w in waypoints])
-    if len(waypoints) > 1:
-        _, _, seg = GEOD.inv(lons[:-1], lats[:-1], lons[1:], lats[1:])
-        seg = np.atleast_1d(seg)
-    else:
-        seg = np.zeros(0)
-    z = np.array([w.depth_m if w.depth_m is not None else w.altitude_m for w in waypoints])
-    same_mode = np.array([(a.depth_m is None) == (b.depth_m is None)
-                          for a, b in zip(waypoints[:-1], waypoints[1:])], dtype=bool)
-    dz = np.where(same_mode, np.abs(np.diff(z)) if len(z) > 1 else 0.0, 0.0)
-    speeds = np.array([w.speed_mps for w in waypoints[1:]])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        durations = np.where(speeds > 0, np.hypot(seg, dz) / speeds, 0.0)
+    seg, durations = _segments(waypoints)
     depths = [w.depth_m for w in waypoints if w.depth_m is not None]
     alts = [w.altitude_m for w in waypoints if w.altitude_m is not None]
     return PlanStats(
@@ -197,6 +205,28 @@ def plan_mission(mission: Mission, limits: PlanLimits | None = None) -> Plan:
             positions.append(Position(command=index, lat=state.lat, lon=state.lon))
     return Plan(tokens=print_mission(mission), waypoints=tuple(state.waypoints),
                 positions=tuple(positions), stats=_stats(state.waypoints), checks=tuple(issues))
+
+
+def plan_legs(plan: Plan) -> tuple[Leg, ...]:
+    """Per placed command: the length and duration of its path (the leg into it and its own
+    legs, as `_stats` counts them, so the legs add up to the plan's totals), its speed and the
+    time from the start at which it is done."""
+    seg, durations = _segments(plan.waypoints)
+    per: dict[int, list[float]] = {}
+    # leg n runs from waypoint n to n+1 and belongs to the command of its end waypoint
+    for n, w in enumerate(plan.waypoints[1:]):
+        acc = per.setdefault(w.command, [0.0, 0.0, math.inf])
+        acc[0] += float(seg[n])
+        acc[1] += float(durations[n])
+        acc[2] = min(acc[2], w.speed_mps)
+    legs, eta = [], 0.0
+    for command in dict.fromkeys(w.command for w in plan.waypoints):  # placed commands, in order
+        length, duration, speed = per.get(command, [0.0, 0.0, math.inf])
+        eta += duration
+        if speed == math.inf:  # a command with no leg of its own (the start): its waypoint's speed
+            speed = next(w.speed_mps for w in plan.waypoints if w.command == command)
+        legs.append(Leg(command=command, length_m=length, speed_mps=speed, duration_s=duration, eta_s=eta))
+    return tuple(legs)
 
 
 def command_paths(mission: Mission, plan: Plan) -> list[list[Waypoint]]:

@@ -8,6 +8,7 @@ from pathlib import Path
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from shared.language import W2WError, first_problem
+from shared.plan import VehicleEnvelope
 
 DEFAULT_PROFILE_PATH = Path(__file__).with_name("default_vehicle.toml")
 
@@ -29,6 +30,19 @@ class VehicleProfile(BaseModel):
     endurance_reserve: float = Field(ge=0, lt=1)
     max_leg_m: float = Field(gt=0)
     end_far_m: float = Field(gt=0)
+
+    @property
+    def usable_endurance_s(self) -> float:
+        """The endurance less the reserve the profile keeps in hand."""
+        return self.endurance_s * (1 - self.endurance_reserve)
+
+    def envelope(self, duration_s: float) -> VehicleEnvelope:
+        """These limits as a plan carries them, with the share of the usable endurance that a
+        mission of ``duration_s`` uses."""
+        return VehicleEnvelope(name=self.name, max_depth_m=self.max_depth_m, min_altitude_m=self.min_altitude_m,
+                               min_speed_mps=self.min_speed_mps, max_speed_mps=self.max_speed_mps,
+                               endurance_s=self.endurance_s, usable_endurance_s=self.usable_endurance_s,
+                               endurance_used=duration_s / self.usable_endurance_s)
 
     @model_validator(mode="after")
     def _speeds_ordered(self):

@@ -28,6 +28,7 @@ from shared.settings import ServiceSettings
 from .api import (MAX_VERSION, ApproveBody, ConflictBody, ErrorBody, Health, LoginBody, Me, PlanBody, StepBody, TranslateBody,
                   TranslateResponse, UploadBody)
 from .auth import COOKIE, Session, SessionStore, SignInThrottle, User, UserStore, retry_after_header
+from .routes import editor as editor_routes
 from .state import LiveState, attach
 
 log = logging.getLogger("w2w.ui")
@@ -282,6 +283,7 @@ def create_app(settings: UISettings | None = None, bus: Bus | None = None, clock
         return await call_next(request)
 
     mount_web(app)
+    app.include_router(editor_routes.router, dependencies=[viewer])
 
     @app.post("/api/login", response_model=Me,
               responses={401: {"model": ErrorBody}, 404: {"model": ErrorBody, "description": "sign-in is off"},

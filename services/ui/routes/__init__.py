@@ -1,0 +1,1 @@
+"""The UI service's API, one ``APIRouter`` per resource, each included from ``create_app()``."""
