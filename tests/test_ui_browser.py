@@ -4,28 +4,20 @@ request that is not to this machine refused (the page must work with the network
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 from urllib.parse import urlparse
 
 import pytest
 
 from services.translator.translate import DEFAULT_CHECKPOINT
-from services.ui.app import VENDOR, WEB
+from tests.browser_util import ARTIFACTS, BROWSER_MARKS, Operator, launched_browser, served_ui
 from tests.conftest import PAPER_1
 from tests.stack import RunningStack
 
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-playwright_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
 pytestmark = [
-    pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (make browser installs it)"),
-    pytest.mark.skipif(not all((WEB / "node_modules" / sub).is_dir() for sub in VENDOR.values()),
-                       reason="the page's npm packages are not installed (make web)"),
+    *BROWSER_MARKS,
     pytest.mark.skipif(not (DEFAULT_CHECKPOINT / "ct2-int8" / "model.bin").exists(), reason="no translator checkpoint"),
 ]
-ARTIFACTS = Path(__file__).parent / "artifacts"
-ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 PAPER_1_TEXT = ("Start at 38.7969 N, 75.1538 W. Circle once clockwise with a radius of 10 m at an altitude of 1 m. "
                 "Move south 30 m, then move south 10 m, then move south 100 m and track left for 100 m with a "
                 "spacing of 14 m. End at 38.7968 N, 75.1535 W.")
@@ -40,48 +32,8 @@ def stack(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def browser():
-    with playwright_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+    with launched_browser() as b:
         yield b
-        b.close()
-
-
-class Operator:
-    """One browser context: an operator's screen, offline except for this machine."""
-
-    def __init__(self, browser, stack, name: str) -> None:
-        self.ctx = browser.new_context(viewport={"width": 1280, "height": 800})
-        self.blocked: list[str] = []
-        self.errors: list[str] = []
-        self.ctx.route("**/*", self._only_local)
-        self.page = self.ctx.new_page()
-        self.page.on("pageerror", lambda e: self.errors.append(str(e)))
-        self.page.goto(stack.base + "/")
-        self.page.fill("#operator", name)
-        self.page.press("#operator", "Tab")
-        self.page.wait_for_selector("#link.ok")
-
-    def _only_local(self, route) -> None:
-        host = urlparse(route.request.url).hostname
-        if host in ("127.0.0.1", "localhost") or route.request.url.startswith("data:"):
-            route.continue_()
-        else:
-            self.blocked.append(route.request.url)
-            route.abort("internetdisconnected")
-
-    def layers(self) -> int:
-        return int(self.page.get_attribute("#map", "data-command-layers"))
-
-    def vertices(self) -> int:
-        return int(self.page.get_attribute("#map", "data-path-vertices"))
-
-    def wait_version(self, version: int) -> None:
-        self.page.wait_for_function(f"state.draft && state.draft.version >= {version}", timeout=5000)
-
-    def close(self) -> None:
-        assert not self.blocked, f"the page tried to reach the network: {self.blocked}"
-        assert not self.errors, self.errors
-        self.ctx.close()
 
 
 @pytest.fixture
@@ -302,38 +254,13 @@ def test_the_page_survives_a_planner_restart(ana, stack):
 @pytest.fixture(scope="module")
 def signin_page(tmp_path_factory):
     """The UI alone (real planner wiring, in-memory bus) with a user file, served by uvicorn."""
-    import threading
-
-    import uvicorn
-
-    from services.ui.app import UISettings, create_app
     from services.ui.auth import add_user
-    from shared.bus import MemoryBus, MemoryHub
-    from tests.planner_util import planner_on
-    from tests.stack import free_port
 
     users = tmp_path_factory.mktemp("users") / "users.txt"
     add_user(users, "sue", "supervisor", "supervisor-pass-1")
     add_user(users, "vic", "viewer", "viewer-pass-1")
-    hub = MemoryHub()
-    planner, ui_bus = MemoryBus("v", hub), MemoryBus("v", hub)
-    drafts = planner_on(planner, tmp_path_factory.mktemp("state"))
-    drafts.__enter__()
-    port = free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(UISettings(vessel="v", users=users, port=port), bus=ui_bus),
-                                           host="127.0.0.1", port=port, log_level="warning"))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    while not server.started:
-        if not thread.is_alive():
-            raise RuntimeError("the UI did not start")
-        threading.Event().wait(0.02)
-    yield f"http://127.0.0.1:{port}"
-    server.should_exit = True
-    thread.join(10)
-    planner.close()
-    ui_bus.close()
-    drafts.__exit__(None, None, None)
+    with served_ui(tmp_path_factory.mktemp("state"), users=users) as ui:
+        yield ui.base
 
 
 def test_operators_sign_in_and_roles_show(browser, signin_page):

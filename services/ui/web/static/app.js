@@ -1,11 +1,12 @@
 // Word2Wave operator page: one shared draft, drawn on an offline map, edited by several people.
 "use strict";
 
+// Each kind's colour and the ink of its map icon: 4.5:1 or more between them (WCAG AA).
 const KINDS = {
-  S: { name: "start", color: "#2e7d32", icon: "S" }, E: { name: "end", color: "#c62828", icon: "E" },
-  Mv: { name: "move", color: "#1e88e5", icon: "→" }, Tr: { name: "track", color: "#8e24aa", icon: "≋" },
-  Az: { name: "adjust", color: "#00897b", icon: "↕" }, Cr: { name: "circle", color: "#f9a825", icon: "○" },
-  Sp: { name: "spiral", color: "#ef6c00", icon: "@" },
+  S: { name: "start", color: "#2e7d32", icon: "S", ink: "#fff" }, E: { name: "end", color: "#c62828", icon: "E", ink: "#fff" },
+  Mv: { name: "move", color: "#1565c0", icon: "→", ink: "#fff" }, Tr: { name: "track", color: "#8e24aa", icon: "≋", ink: "#fff" },
+  Az: { name: "adjust", color: "#00796b", icon: "↕", ink: "#fff" }, Cr: { name: "circle", color: "#f9a825", icon: "○", ink: "#1b2430" },
+  Sp: { name: "spiral", color: "#ef6c00", icon: "@", ink: "#1b2430" },
 };
 const $ = (id) => document.getElementById(id);
 const state = { draft: null, history: new Map(), more: false, services: [], layers: [], layerControl: null, path: null,
@@ -22,8 +23,8 @@ function openDoubts(tokens) {
 }
 
 // ---------------------------------------------------------------- messages -------------
-function showError(text) { const b = $("banner"); b.className = ""; b.textContent = text; b.hidden = false; }
-function showInfo(text) { const b = $("banner"); b.className = "info"; b.textContent = text; b.hidden = false; }
+function showError(text) { const b = $("banner"); b.className = ""; b.textContent = text; b.hidden = false; delete b.dataset.ask; }
+function showInfo(text) { const b = $("banner"); b.className = "info"; b.textContent = text; b.hidden = false; delete b.dataset.ask; }
 $("banner").addEventListener("click", () => { $("banner").hidden = true; });
 window.addEventListener("error", (e) => showError(`page error: ${e.message}`));
 
@@ -56,6 +57,13 @@ new Readout({ position: "bottomright" }).addTo(map);
 map.on("mousemove", (e) => { $("readout").textContent = `${e.latlng.lat.toFixed(5)}, ${e.latlng.lng.toFixed(5)}`; });
 const base = L.layerGroup().addTo(map);
 const grid = L.layerGroup().addTo(map);
+const area = L.layerGroup().addTo(map);  // the operating area (geofence) and the home point
+// Natural Earth's 1:50 m coastline is off by up to a kilometre or so near shore: say so on the map
+const CoastNote = L.Control.extend({ onAdd() {
+  const d = L.DomUtil.create("div", "coast-note"); d.id = "coast-note";
+  d.textContent = "Coastline: Natural Earth 1:50 m, coarse (errors of ~1 km near shore): not for navigation";
+  return d; } });
+new CoastNote({ position: "bottomleft" }).addTo(map);
 
 async function loadCoast() {
   try {
@@ -88,6 +96,24 @@ function metres(a, b) {
   return 2 * 6371008.8 * Math.asin(Math.sqrt(h));
 }
 
+// The area the planner checks the path against, and home (the start: launch and recovery).
+function drawArea(plan) {
+  area.clearLayers();
+  const rings = (plan && plan.area) || [], polygons = new Map();
+  for (const r of rings) {
+    if (!polygons.has(r.polygon)) polygons.set(r.polygon, []);
+    polygons.get(r.polygon).push(r.lat.map((lat, k) => [lat, r.lon[k]]));  // outline first, then its holes
+  }
+  for (const latlngs of polygons.values()) {
+    L.polygon(latlngs, { className: "geofence", weight: 2, dashArray: "6 4", fillOpacity: 0.04, interactive: false }).addTo(area);
+  }
+  $("map").dataset.geofenceRings = String(rings.length);
+  if (plan && plan.home) {
+    L.marker([plan.home.lat, plan.home.lon], { icon: L.divIcon({ className: "", html: '<div class="w2w-home" style="width:18px;height:18px">⌂</div>', iconSize: [18, 18], iconAnchor: [9, 26] }),
+                                               title: "home: launch and recovery (the start)", keyboard: false, interactive: false }).addTo(area);
+  }
+}
+
 function clearMission() {
   for (const l of state.layers) { map.removeLayer(l.group); }
   if (state.layerControl) { map.removeControl(state.layerControl); state.layerControl = null; }
@@ -116,9 +142,13 @@ function drawMission(draft) {
     const anchor = pts.length ? pts[pts.length - 1] : prev;
     let marker = null;
     if (anchor) {
-      marker = L.marker(anchor, { icon: L.divIcon({ className: "", html: `<div class="w2w-icon" style="background:${k.color};width:22px;height:22px">${k.icon}</div>`, iconSize: [22, 22] }),
-                                  title: `${i + 1} ${cmd.text}`, keyboard: false }).addTo(group);
-      marker.bindTooltip(`${i + 1}. ${cmd.text}`);
+      // a move's end point can be dragged: its bearing and distance follow (items.js)
+      const drag = cmd.kind === "Mv" && pts.length > 0 && prev !== null;
+      marker = L.marker(anchor, { icon: L.divIcon({ className: `w2w-cmd${drag ? " w2w-drag" : ""}`, html: `<div class="w2w-icon" style="background:${k.color};--ink:${k.ink};width:22px;height:22px">${k.icon}</div>`, iconSize: [22, 22] }),
+                                  title: `${i + 1} ${cmd.text}`, keyboard: false, draggable: drag }).addTo(group);
+      marker.bindTooltip(`${i + 1}. ${cmd.text}${drag ? " (drag to move its end)" : ""}`);
+      marker.on("click", () => selectItem(i));
+      if (drag) { const from = prev; marker.on("dragend", () => dragMove(i, from, marker.getLatLng())); }
     }
     const entry = { index: i, group, poly, marker, kind: cmd.kind, points: line };
     for (const l of [poly, marker]) {
@@ -127,6 +157,7 @@ function drawMission(draft) {
       l.on("mouseout", () => highlight(i, false));
     }
     group.addTo(map);
+    if (marker) marker.getElement().dataset.index = String(i);  // its element exists once on the map
     state.layers.push(entry);
     overlays[`<span class="layer-name" data-index="${i}">${i + 1} ${k.name}</span>`] = group;
     if (pts.length) prev = pts[pts.length - 1];
@@ -150,6 +181,7 @@ function drawMission(draft) {
     }
   });
   state.layerControl = L.control.layers(null, overlays, { collapsed: false }).addTo(map);
+  drawArea(plan);
   $("map").dataset.pathVertices = String(all.length);
   $("map").dataset.commandLayers = String(state.layers.length);
 }
@@ -164,6 +196,17 @@ function highlight(i, on) {
   if (l && l.marker && l.marker._icon) l.marker._icon.firstChild.classList.toggle("hl", on);
   const chip = document.querySelector(`.chip[data-index="${i}"]`);
   if (chip) chip.classList.toggle("hl", on);
+  const row = document.querySelector(`#items li[data-index="${i}"]`);
+  if (row) row.classList.toggle("hl", on);
+  profileHighlight(i, on);
+}
+
+// Enter or Space on a focusable element that is not a button does its click (chips, checks, items).
+function pressable(el, label, action) {
+  el.tabIndex = 0; el.setAttribute("role", "button");
+  if (label) el.setAttribute("aria-label", label);
+  el.addEventListener("click", action);
+  el.addEventListener("keydown", (e) => { if (e.key === "Enter" || e.key === " ") { e.preventDefault(); action(); } });
 }
 
 // ---------------------------------------------------------------- tokens ---------------
@@ -241,7 +284,10 @@ function renderChips(draft, confidence) {
     }
     s.addEventListener("mouseenter", () => highlight(i, true));
     s.addEventListener("mouseleave", () => highlight(i, false));
-    s.addEventListener("click", () => focusCommand(i));
+    s.addEventListener("focus", () => highlight(i, true));
+    s.addEventListener("blur", () => highlight(i, false));
+    pressable(s, null, () => { selectItem(i); focusCommand(i); });
+    s.title = `command ${i + 1}: Enter shows it on the map`;
     box.appendChild(s);
     const doubt = state.doubts.tokens === draft.tokens ? state.doubts.items.get(i) : null;
     if (doubt) {
@@ -279,51 +325,41 @@ function renderChecks(plan) {
   for (const c of checks) {
     const li = document.createElement("li");
     li.className = c.level; li.dataset.code = c.code;
-    li.textContent = `${c.level === "error" ? "⛔" : "⚠"} ${c.code}: ${c.message}`;
-    li.tabIndex = 0;
-    li.addEventListener("click", () => (c.command === null ? fitMission() : focusCommand(c.command)));
+    li.innerHTML = `<span class="lvl ${c.level}" aria-hidden="true"></span><span class="check-text"></span>`;
+    li.lastChild.textContent = `${c.level}: ${c.code}: ${c.message}`;
+    const go = () => { if (c.command === null) fitMission(); else { selectItem(c.command); focusCommand(c.command); } };
+    pressable(li.lastChild, null, go);  // the list item keeps its role; its text is the control
+    li.addEventListener("click", (e) => { if (e.target === li) go(); });
     ul.appendChild(li);
   }
 }
 
-function fmtDuration(s) { const h = Math.floor(s / 3600), m = Math.round((s % 3600) / 60); return h ? `${h} h ${m} min` : `${m} min`; }
+// A range of depths or altitudes in the operator's units; a "range" that is the surface alone says so.
+function zRange(r, what) {
+  if (!r) return "—";
+  if (what === "depth" && r[0] === 0 && r[1] === 0) return "surface only";
+  return r[0] === r[1] ? units.length(r[0]) : `${units.length(r[0])} – ${units.length(r[1])}`;
+}
 
 function renderStats(plan) {
   const dl = $("stats"); dl.replaceChildren();
   if (!plan) return;
-  const s = plan.stats;
-  const rows = [["length", `${(s.path_length_m / 1000).toFixed(2)} km`], ["duration", fmtDuration(s.duration_s)],
+  const s = plan.stats, env = plan.vehicle;
+  const speeds = (plan.legs || []).filter((l) => l.length_m > 0).map((l) => l.speed_mps);
+  const rows = [["length", units.distance(s.path_length_m)], ["duration", fmtDuration(s.duration_s)],
     ["waypoints", String(s.waypoint_count)],
-    ["depth", s.depth_range_m ? `${s.depth_range_m[0]}–${s.depth_range_m[1]} m` : "—"],
-    ["altitude", s.altitude_range_m ? `${s.altitude_range_m[0]}–${s.altitude_range_m[1]} m` : "—"]];
+    ["speed", speeds.length ? (Math.min(...speeds) === Math.max(...speeds) ? units.speed(speeds[0]) : `${units.speed(Math.min(...speeds))} – ${units.speed(Math.max(...speeds))}`) : "—"],
+    ["depth", zRange(s.depth_range_m, "depth")],
+    ["altitude", s.altitude_range_m ? `${zRange(s.altitude_range_m, "altitude")} above seabed` : "—"]];
+  if (env) {
+    rows.push(["endurance", `${Math.round(env.endurance_used * 100)} % of ${fmtDuration(env.usable_endurance_s)} usable `
+      + `(${fmtDuration(env.endurance_s)} less reserve)`]);
+  }
   for (const [k, v] of rows) {
     const dt = document.createElement("dt"); dt.textContent = k; const dd = document.createElement("dd"); dd.textContent = v;
     dd.dataset.stat = k; dl.append(dt, dd);
+    if (k === "endurance" && env.endurance_used > 1) dd.classList.add("over");
   }
-}
-
-function renderProfile(plan) {
-  const svg = $("profile"); svg.replaceChildren();
-  if (!plan || plan.waypoints.length < 2) return;
-  const w = plan.waypoints; let d = 0; const pts = [];
-  w.forEach((p, i) => { if (i) d += metres([w[i - 1].lat, w[i - 1].lon], [p.lat, p.lon]); pts.push([d, p.depth_m, p.altitude_m]); });
-  const maxD = Math.max(d, 1), maxZ = Math.max(1, ...pts.map((p) => p[1] ?? p[2] ?? 0));
-  const ns = "http://www.w3.org/2000/svg";
-  const line = (sel, color) => {
-    let dstr = "", on = false;
-    for (const p of pts) {
-      const v = sel(p);
-      if (v === null || v === undefined) { on = false; continue; }
-      dstr += `${on ? "L" : "M"}${(p[0] / maxD * 296 + 2).toFixed(1)},${(v / maxZ * 80 + 5).toFixed(1)} `; on = true;
-    }
-    if (!dstr) return;
-    const el = document.createElementNS(ns, "path");
-    el.setAttribute("d", dstr); el.setAttribute("fill", "none"); el.setAttribute("stroke", color); el.setAttribute("stroke-width", "1.5");
-    el.setAttribute("vector-effect", "non-scaling-stroke"); svg.appendChild(el);
-  };
-  line((p) => p[1], "#4aa3ff"); line((p) => p[2], "#ffb347");
-  const t = document.createElementNS(ns, "title"); t.textContent = `depth (blue, down) and altitude above seabed (orange), 0–${maxZ} m over ${(maxD / 1000).toFixed(2)} km`;
-  svg.appendChild(t);
 }
 
 function label(v) {
@@ -396,15 +432,17 @@ function applyDraft(d, confidence) {
       $("token-stale").hidden = false;
     }
     renderChips(d, confidence);
+    renderItems(d);
     drawMission(d);
     renderChecks(d.plan); renderStats(d.plan); renderProfile(d.plan); renderHistory(); updateButtons();
-    if (fresh) fitMission();
+    if (fresh && !state.keepView) fitMission();  // not after this page's own row edit or drag: the view stays
+    state.keepView = false;
   } catch (e) { showError(`could not draw version ${d.version}: ${e.message}`); }
 }
 
 function clearDraft() {
   state.draft = null; state.history.clear(); state.more = false;
-  clearMission(); $("chips").replaceChildren();
+  clearMission(); drawArea(null); $("chips").replaceChildren(); renderItems(null);
   if (state.editBase === null) $("tokens").value = "";
   $("checks").replaceChildren(); $("check-count").textContent = "";
   renderStats(null); renderProfile(null); renderHistory(); updateButtons();
@@ -413,9 +451,19 @@ function clearDraft() {
 // ---------------------------------------------------------------- actions --------------
 function currentVersion() { return state.draft ? state.draft.version : 0; }
 
+function countText() {
+  const box = $("text"), max = Number(box.maxLength) > 0 ? box.maxLength : null, n = box.value.length;
+  $("text-count").textContent = max ? `${n.toLocaleString("en")} / ${max.toLocaleString("en")} characters${n >= max ? ": the limit" : ""}` : "";
+  $("text-count").classList.toggle("full", !!max && n >= max);
+}
+
 async function translate() {
-  const text = $("text").value.trim();
+  const text = $("text").value.trim(), max = $("text").maxLength;
   if (!text) { showError("type a mission first, e.g. “Start at 38.7969 N, 75.1538 W … end at …”"); return; }
+  if (max > 0 && text.length > max) {
+    showError(`the mission text is ${text.length.toLocaleString("en")} characters; a translation takes at most ${max.toLocaleString("en")}: shorten it or split the mission`);
+    return;
+  }
   $("translate").disabled = true; $("banner").hidden = true;
   const base = currentVersion(), baseTokens = state.draft ? state.draft.tokens : "";
   try {
@@ -454,8 +502,16 @@ async function replan() {
     endEdit(); applyDraft(d);
   } catch (e) {
     if (e.status === 409) showConflict({ kind: "edit", baseTokens, mine: tokens, body: e.data });
-    else { $("token-error").textContent = e.message; $("token-error").hidden = false; }
+    else { $("token-error").textContent = e.message; $("token-error").hidden = false; caretTo(e.message); }
   }
+}
+
+// A parse error names a column ("at column 12: …"): put the caret there in the token line.
+function caretTo(message) {
+  const m = /at column (\d+)/.exec(message || "");
+  if (!m) return;
+  const box = $("tokens"), at = Math.min(Number(m[1]) - 1, box.value.length);
+  box.focus(); box.setSelectionRange(at, at);
 }
 
 // ---------------------------------------------------------------- conflicts ------------
@@ -630,7 +686,11 @@ function signIn(reason) {
   return signedIn;
 }
 
+function signedInAs() { return state.me && state.me.sign_in ? state.me.name : null; }
+
 function showMe(me) {
+  state.me = me;
+  $("signout").hidden = !me.sign_in;  // without a user file there is no session to end
   if (!me.sign_in) return;
   state.operator = me.name;
   $("operator").value = me.name; $("operator").disabled = true;
@@ -691,7 +751,19 @@ async function loadOlder() {
 
 // ---------------------------------------------------------------- wiring ---------------
 $("operator").value = state.operator;
-$("operator").addEventListener("change", () => { state.operator = $("operator").value.trim(); localStorage.setItem("w2w.operator", state.operator); });
+$("operator").addEventListener("change", () => {
+  state.operator = $("operator").value.trim(); localStorage.setItem("w2w.operator", state.operator);
+  if (state.operator && $("banner").dataset.ask === "name") { $("banner").hidden = true; delete $("banner").dataset.ask; }
+});
+$("units").value = units.system;
+$("units").addEventListener("change", () => {
+  units.set($("units").value);
+  if (state.draft) { renderItems(state.draft); renderStats(state.draft.plan); renderProfile(state.draft.plan); }
+});
+$("item-add").addEventListener("click", insertItem);
+$("profile").addEventListener("mousemove", profileHover);
+$("profile").addEventListener("mouseleave", hideProfileCursor);
+$("text").addEventListener("input", countText);
 $("translate").addEventListener("click", translate);
 $("text").addEventListener("keydown", (e) => { if (e.key === "Enter" && !e.shiftKey) { e.preventDefault(); translate(); } });
 $("tokens").addEventListener("keydown", (e) => { if (e.key === "Enter") { e.preventDefault(); replan(); } });
@@ -706,7 +778,8 @@ $("redo").addEventListener("click", () => step("redo"));
 $("history-more").addEventListener("click", loadOlder);
 $("export-unapproved").addEventListener("change", updateButtons);
 $("mic").addEventListener("click", toggleMic);
-$("theme").addEventListener("click", () => document.body.classList.toggle("dark"));
+function toggleTheme() { $("theme").setAttribute("aria-pressed", String(document.body.classList.toggle("dark"))); }
+$("theme").addEventListener("click", toggleTheme);
 $("help").addEventListener("click", () => $("shortcuts").showModal());
 document.addEventListener("keydown", (e) => {
   const typing = ["INPUT", "TEXTAREA", "SELECT"].includes(document.activeElement.tagName);
@@ -714,7 +787,7 @@ document.addEventListener("keydown", (e) => {
   if (e.key.toLowerCase() === "z" && (e.ctrlKey || e.metaKey) && !typing) { e.preventDefault(); step(e.shiftKey ? "redo" : "undo"); return; }
   if (typing || e.ctrlKey || e.metaKey || e.altKey) return;
   const keys = { "/": () => $("text").focus(), t: () => $("tokens").focus(), a: approve, u: upload, f: fitMission,
-                 d: () => document.body.classList.toggle("dark"), "?": () => $("shortcuts").showModal() };
+                 d: toggleTheme, "?": () => $("shortcuts").showModal() };
   if (keys[e.key]) { e.preventDefault(); keys[e.key](); }
 });
 
@@ -727,11 +800,15 @@ $("signout").addEventListener("click", async () => { await api("POST", "/api/log
     $("vessel").textContent = `vessel ${h.vessel}`;
     renderServices(h.services);
     const cfg = await api("GET", "/api/config");
-    if (cfg.tiles_url) L.tileLayer(cfg.tiles_url, { maxZoom: 20 }).addTo(base);
+    if (cfg.tiles_url) { L.tileLayer(cfg.tiles_url, { maxZoom: 20, className: "tiles" }).addTo(base); $("map").dataset.tiles = cfg.tiles_url; }
+    const ed = await loadEditor();
+    $("text").maxLength = ed.text_max_chars; countText();
   } catch (e) { showError(e.message); }
   drawGraticule();
   loadCoast();
   connect();
   loadHistory();
-  if (!state.operator) { $("operator").focus(); showInfo("Give your name (top left) so others see who changed what."); }
+  if (!state.operator && !signedInAs()) {
+    $("operator").focus(); showInfo("Give your name (top left) so others see who changed what."); $("banner").dataset.ask = "name";
+  }
 })();
