@@ -270,6 +270,11 @@ def test_approval_with_the_keyboard_alone(ana, ui):
     p.keyboard.press("Enter")
     p.wait_for_function("state.draft && state.draft.approved", timeout=5000)
     assert current(ui)["approved_by"] == "ana"
+    # past the actions, the map's command markers: Enter on one selects its item
+    tab_to("e.classList.contains('w2w-cmd') && e.dataset.index === '3'")
+    assert "command 4, move" in p.evaluate("document.activeElement.getAttribute('aria-label')")
+    p.keyboard.press("Enter")
+    p.wait_for_selector("#items li[data-index='3'].selected")
 
 
 def test_checks_work_from_the_keyboard(ana, ui):

@@ -145,9 +145,10 @@ function drawMission(draft) {
       // a move's end point can be dragged: its bearing and distance follow (items.js)
       const drag = cmd.kind === "Mv" && pts.length > 0 && prev !== null;
       marker = L.marker(anchor, { icon: L.divIcon({ className: `w2w-cmd${drag ? " w2w-drag" : ""}`, html: `<div class="w2w-icon" style="background:${k.color};--ink:${k.ink};width:22px;height:22px">${k.icon}</div>`, iconSize: [22, 22] }),
-                                  title: `${i + 1} ${cmd.text}`, keyboard: false, draggable: drag }).addTo(group);
+                                  title: `${i + 1} ${cmd.text}`, keyboard: true, draggable: drag }).addTo(group);
       marker.bindTooltip(`${i + 1}. ${cmd.text}${drag ? " (drag to move its end)" : ""}`);
       marker.on("click", () => selectItem(i));
+      marker.on("keydown", (e) => { if (e.originalEvent.key === "Enter" || e.originalEvent.key === " ") { e.originalEvent.preventDefault(); selectItem(i); } });
       if (drag) { const from = prev; marker.on("dragend", () => dragMove(i, from, marker.getLatLng())); }
     }
     const entry = { index: i, group, poly, marker, kind: cmd.kind, points: line };
@@ -157,7 +158,11 @@ function drawMission(draft) {
       l.on("mouseout", () => highlight(i, false));
     }
     group.addTo(map);
-    if (marker) marker.getElement().dataset.index = String(i);  // its element exists once on the map
+    if (marker) {  // its element exists once on the map: Tab reaches it, Enter selects its item
+      const el = marker.getElement();
+      el.dataset.index = String(i);
+      el.setAttribute("aria-label", `command ${i + 1}, ${k.name}${cmd.kind === "Mv" ? " (its end point)" : ""}: select its item`);
+    }
     state.layers.push(entry);
     overlays[`<span class="layer-name" data-index="${i}">${i + 1} ${k.name}</span>`] = group;
     if (pts.length) prev = pts[pts.length - 1];

@@ -24,8 +24,18 @@ function renderProfile(plan) {
   profileState.pts = [];
   hideProfileCursor();
   if (!plan || plan.waypoints.length < 2) { svg.setAttribute("viewBox", "0 0 400 40"); svg.setAttribute("aria-label", "depth and altitude profile: no mission"); return; }
-  const w = plan.waypoints; let d = 0;
-  w.forEach((p, i) => { if (i) d += metres([w[i - 1].lat, w[i - 1].lon], [p.lat, p.lon]); profileState.pts.push({ d, depth: p.depth_m, alt: p.altitude_m, command: p.command, i }); });
+  const w = plan.waypoints;
+  // distance along the path: each command's legs add up to its geodesic length from the planner,
+  // shared out between its waypoints in proportion to the (spherical) length of each piece
+  const piece = w.map((p, i) => (i ? metres([w[i - 1].lat, w[i - 1].lon], [p.lat, p.lon]) : 0));
+  const sphere = new Map(), geodesic = new Map(((plan.legs) || []).map((leg) => [leg.command, leg.length_m]));
+  w.forEach((p, i) => sphere.set(p.command, (sphere.get(p.command) || 0) + piece[i]));
+  let d = 0;
+  w.forEach((p, i) => {
+    const s = sphere.get(p.command), g = geodesic.get(p.command);
+    d += s > 0 && g !== undefined ? piece[i] * (g / s) : piece[i];
+    profileState.pts.push({ d, depth: p.depth_m, alt: p.altitude_m, command: p.command, i });
+  });
   profileState.total = d;
   const env = plan.vehicle;
   const depths = w.map((p) => p.depth_m).filter((v) => v !== null && v !== undefined);
