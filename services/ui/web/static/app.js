@@ -207,9 +207,8 @@ function highlight(i, on) {
 }
 
 // Enter or Space on a focusable element that is not a button does its click (chips, checks, items).
-function pressable(el, label, action) {
+function pressable(el, action) {
   el.tabIndex = 0; el.setAttribute("role", "button");
-  if (label) el.setAttribute("aria-label", label);
   el.addEventListener("click", action);
   el.addEventListener("keydown", (e) => { if (e.key === "Enter" || e.key === " ") { e.preventDefault(); action(); } });
 }
@@ -291,7 +290,7 @@ function renderChips(draft, confidence) {
     s.addEventListener("mouseleave", () => highlight(i, false));
     s.addEventListener("focus", () => highlight(i, true));
     s.addEventListener("blur", () => highlight(i, false));
-    pressable(s, null, () => { selectItem(i); focusCommand(i); });
+    pressable(s, () => { selectItem(i); focusCommand(i); });
     s.title = `command ${i + 1}: Enter shows it on the map`;
     box.appendChild(s);
     const doubt = state.doubts.tokens === draft.tokens ? state.doubts.items.get(i) : null;
@@ -333,7 +332,7 @@ function renderChecks(plan) {
     li.innerHTML = `<span class="lvl ${c.level}" aria-hidden="true"></span><span class="check-text"></span>`;
     li.lastChild.textContent = `${c.level}: ${c.code}: ${c.message}`;
     const go = () => { if (c.command === null) fitMission(); else { selectItem(c.command); focusCommand(c.command); } };
-    pressable(li.lastChild, null, go);  // the list item keeps its role; its text is the control
+    pressable(li.lastChild, go);  // the list item keeps its role; its text is the control
     li.addEventListener("click", (e) => { if (e.target === li) go(); });
     ul.appendChild(li);
   }
@@ -440,8 +439,9 @@ function applyDraft(d, confidence) {
     renderItems(d);
     drawMission(d);
     renderChecks(d.plan); renderStats(d.plan); renderProfile(d.plan); renderHistory(); updateButtons();
-    if (fresh && !state.keepView) fitMission();  // not after this page's own row edit or drag: the view stays
+    const own = state.keepView;
     state.keepView = false;
+    if (fresh && !own) fitMission();  // not after this page's own row edit or drag: the view stays
   } catch (e) { showError(`could not draw version ${d.version}: ${e.message}`); }
 }
 
@@ -498,7 +498,7 @@ function endEdit() {
 async function replan() {
   const tokens = $("tokens").value.trim();
   $("token-error").hidden = true;
-  if (state.draft && tokens === state.draft.tokens) { endEdit(); return; }
+  if (state.draft && tokens === state.draft.tokens) { endEdit(); state.keepView = false; return; }
   // this line was already refused and is waiting for the operator's choice (Enter, then blur: two events)
   if (state.conflict && state.conflict.mine === tokens) return;
   const base = state.editBase ?? currentVersion(), baseTokens = state.editBaseTokens ?? (state.draft ? state.draft.tokens : "");
@@ -506,6 +506,7 @@ async function replan() {
     const d = await api("POST", "/api/plan", { tokens, author: author(), base_version: base });
     endEdit(); applyDraft(d);
   } catch (e) {
+    state.keepView = false;
     if (e.status === 409) showConflict({ kind: "edit", baseTokens, mine: tokens, body: e.data });
     else { $("token-error").textContent = e.message; $("token-error").hidden = false; caretTo(e.message); }
   }
@@ -806,9 +807,11 @@ $("signout").addEventListener("click", async () => { await api("POST", "/api/log
     renderServices(h.services);
     const cfg = await api("GET", "/api/config");
     if (cfg.tiles_url) { L.tileLayer(cfg.tiles_url, { maxZoom: 20, className: "tiles" }).addTo(base); $("map").dataset.tiles = cfg.tiles_url; }
+  } catch (e) { showError(e.message); }
+  try {
     const ed = await loadEditor();
     $("text").maxLength = ed.text_max_chars; countText();
-  } catch (e) { showError(e.message); }
+  } catch (e) { showError(`the item editor is not available: ${e.message}`); }
   drawGraticule();
   loadCoast();
   connect();

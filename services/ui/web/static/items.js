@@ -51,10 +51,9 @@ function itemRow(c, i, plan, leg) {
   li.className = "item"; li.dataset.index = String(i); li.style.setProperty("--c", k.color);
   const head = document.createElement("div"); head.className = "item-head";
   const title = document.createElement("span"); title.className = "item-title";
-  title.textContent = `${i + 1} ${k.name}`; title.tabIndex = 0; title.setAttribute("role", "button");
+  title.textContent = `${i + 1} ${k.name}`;
   title.setAttribute("aria-label", `command ${i + 1}, ${k.name}: show on the map`);
-  title.addEventListener("click", () => { selectItem(i); focusCommand(i); });
-  title.addEventListener("keydown", (e) => { if (e.key === "Enter" || e.key === " ") { e.preventDefault(); selectItem(i); focusCommand(i); } });
+  pressable(title, () => { selectItem(i); focusCommand(i); });
   head.append(title);
   const info = document.createElement("span"); info.className = "item-leg muted"; info.dataset.leg = String(i);
   if (leg) info.textContent = `${units.distance(leg.length_m)} · ${units.speed(leg.speed_mps)} · ${fmtEta(leg.eta_s)}`;
@@ -177,14 +176,14 @@ function deleteItem(i) {
   planItems(cmds);
 }
 
-// Insert a command of the chosen kind after the selected row (or at the end, before the E);
-// a start or an end is put where the mission stands there.
+// Insert a command of the chosen kind; a start or an end is put where the mission stands there.
 function insertItem() {
   const kind = $("item-kind").value, lay = layoutOf(kind);
   if (!lay) return;
   const cmds = [...items.commands];
-  const endAt = cmds.findIndex((c) => c.kind === "E");
-  const at = items.selected !== null ? items.selected + 1 : endAt >= 0 ? endAt : cmds.length;
+  const endAt = cmds.findIndex((c) => c.kind === "E"), last = endAt >= 0 ? endAt : cmds.length;
+  // a start goes first and an end last; anything else after the selected row, and before the end
+  const at = kind === "S" ? 0 : kind === "E" ? cmds.length : Math.min(items.selected !== null ? items.selected + 1 : last, last);
   const c = commandArgs(lay.template);
   if ((kind === "S" || kind === "E") && state.draft && state.draft.plan) {
     const pos = [...state.draft.plan.positions].reverse().find((p) => p.command < at) || state.draft.plan.positions[0];
