@@ -120,8 +120,9 @@ _PAIR_BARE = re.compile(
     r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark"
     r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec)"
     r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
-    r"(?!\.?\d)(?!\s*(?:,\s*-?\d|and\s+-?\d|m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
+    r"(?!\.?\d)(?!\s*(?:m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )
+_LIST_GOES_ON = re.compile(r"\s*(?:,\s*-?\d|and\s+-?\d)")
 
 
 class CoordinateError(ValueError):
@@ -176,7 +177,7 @@ _SHORTHAND = {
     "fnsh": "end at", "fini": "end at", "rcv": "recover at", "recov": "recover at",
     "hdg": "heading", "brg": "bearing", "crs": "course", "az": "bearing", "dpt": "depth", "dpth": "depth",
     "dep": "depth", "alt": "altitude", "spd": "speed", "ext": "extent", "rad": "radius", "dia": "diameter",
-    "diam": "diameter", "lm": "lawnmower", "circ": "circle", "loit": "loiter", "ltr": "loiter", "orb": "orbit", "spir": "spiral",
+    "diam": "diameter", "lm": "lawnmower", "circ": "circle", "circs": "circles", "orbs": "orbits", "loit": "loiter", "ltr": "loiter", "orb": "orbit", "spir": "spiral",
     "trk": "track", "mv": "move", "lt": "left", "rt": "right", "stbd": "right", "port": "left",
     "starboard": "right", "ea": "each", "spc": "spacing", "btm": "bottom", "bot": "bottom", "sprl": "spiral",
     "spirl": "spiral", "hex": "hexagon", "pent": "pentagon", "oct": "octagon", "tri": "triangle", "lnch": "launch at",
@@ -228,16 +229,24 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"\banti[\s-]?clk\b", "counterclockwise", t)
     t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(" + "|".join(_LABEL_AFTER) + r")\b",
                lambda m: f"{_LABEL_AFTER[m.group(2)]} {m.group(1)}", t)
+    t = re.sub(r"(?<![\w.])(\d+)t\b", r"\1 turns", t)  # "circ 1t r20": turns
+    t = re.sub(r"(?<![\w.])(1|2|3|4|5|6|7|8|9)(?:st|nd|rd|th)\b",
+               lambda m: ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth")[
+                   int(m.group(1)) - 1], t)  # "dpt20 on 1st": an ordinal, not a start
     t = re.sub(r"(?<=\d)(?=[a-z°])", " ", t)  # units glued to numbers: 900ft, 2.5kts, 20m
     t = re.sub(r"\b(ext|rad|dpt|dpth|dep|dp|alt|hdg|hd|brg|crs|spd|spc|ls|dia|diam|depth|radius|heading|bearing|course"
                r"|x)(?=\d)",
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
+    t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
     t = re.sub(r"\b(sp|r)\s*(?=\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
+    # "@1.5": a bare number after "@" is a speed, in the language's unit
+    t = re.sub(r"@\s*(\d+(?:\.\d+)?)(?![\d.])(?!\s*(?:[°'\"]|(?:m|ms|mps|ft|feet|foot|kn|kns|kt|kts|knots?|km|kph|kmh|nmi|nm"
+               r"|yd|yds|yards?|meters?|metres?|cm|mph|[nsew])\b))", r" at \1 m/s ", t)
     t = t.replace("@", " at ")
-    t = re.sub(r"(?<=\d)\s*/\s*(?=\d)", " , ", t)  # r10/20/30: a list, not two commands
+    t = re.sub(r"(?<=\d)/(?=\d)", " , ", t)  # r10/20/30: a list, not two commands ("alt4 / 135 250m" is)
     t = re.sub(r"\b(\d+)\s*x\b(?!\s*\d)", r" \1 times ", t)  # 3x (but not "100 x 200 m")
     # S and E as command letters right before a position that carries its own hemispheres
     t = re.sub(r"(?<![\w.])([se])\s*[:=]?\s*(?=-?\d+(?:\.\d+)?\s*°?\s*[ns]\b)",
@@ -303,9 +312,17 @@ def _prepare(text: str) -> str:
     t = re.sub(r"(?<=[a-z]),|,(?=[a-z])", " , ", t)
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
     t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
-    # "once" is a turn count, except as a conjunction: "once it is there", "once over the site"
-    t = re.sub(r"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
-               r"all|everything|at|back|clear|past|down|up|deployed|submerged|launched)\b)", " 1 times ", t)
+    # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
+    # "once at the buoy" — but "once at 20 m" is a count again
+    t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
+               rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b))|back|clear|past|down|up|deployed|"
+               rf"submerged|launched)\b)", " 1 times ", t)
+    # "one" as a pronoun ("it's a long one", "the next one") is no number
+    t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
+               r"which\b|is\b|was\b|of\b|for\b|to\b|we\b))", r"\1 thing", t)
+    # a value for every leg: "at 1.2 m/s the whole way"
+    t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route)|all the way(?! (?:back|home|to)\b)"
+               r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)
@@ -363,6 +380,8 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
             return m.group(0)  # "at 10, 20" is more likely two values than a position
         if not m.group("comma") and not all(len(x.partition(".")[2]) >= 2 for x in (a, b)):
             return m.group(0)  # without a comma only precise decimals ("38.7969 -75.1538") make a position
+        if _LIST_GOES_ON.match(m.string, m.end()) and not all(len(x.partition(".")[2]) >= 3 for x in (a, b)):
+            return m.group(0)  # "radii of 27.8, 55.6 and 83.4 m"; but "from -0.7794, -89.5213, 4 m off …" is one
         return m.group("cue") + pair(round(float(a), 7), round(float(b), 7))
 
     t = _PAIR_KEYWORD.sub(keyed, t)
