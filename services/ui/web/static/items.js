@@ -52,7 +52,7 @@ function itemRow(c, i, plan, leg) {
   const head = document.createElement("div"); head.className = "item-head";
   const title = document.createElement("span"); title.className = "item-title";
   title.textContent = `${i + 1} ${k.name}`;
-  title.setAttribute("aria-label", `command ${i + 1}, ${k.name}: show on the map`);
+  title.setAttribute("aria-label", `${i + 1} ${k.name}: show command ${i + 1} on the map`);  // starts with what it shows
   pressable(title, () => { selectItem(i); focusCommand(i); });
   head.append(title);
   const info = document.createElement("span"); info.className = "item-leg muted"; info.dataset.leg = String(i);
