@@ -112,3 +112,19 @@ def test_the_geodesic_for_a_drag_is_the_ellipsoids(client):
     assert bad.status_code == 422 and "from_lat" in bad.json()["detail"]
     assert client.get("/api/geodesic", params={"from_lat": "nan", "from_lon": 0, "to_lat": 0, "to_lon": 0}).status_code == 422
     assert json.loads(client.get("/openapi.json").text)["paths"]["/api/geodesic"]
+
+
+def test_the_editor_routes_need_a_signed_in_viewer_where_sign_in_is_on(tmp_path):
+    from services.ui.auth import add_user
+
+    users = tmp_path / "users.txt"
+    add_user(users, "vic", "viewer", "viewer-pass-1")
+    bus = MemoryBus("v", MemoryHub())
+    try:
+        with TestClient(create_app(UISettings(vessel="v", users=users), bus=bus), base_url="http://127.0.0.1:8000") as c:
+            assert c.get("/api/editor").status_code == 401
+            assert c.get("/api/geodesic", params={"from_lat": 0, "from_lon": 0, "to_lat": 0, "to_lon": 1}).status_code == 401
+            assert c.post("/api/login", json={"name": "vic", "password": "viewer-pass-1"}).status_code == 200
+            assert c.get("/api/editor").status_code == 200
+    finally:
+        bus.close()
