@@ -126,6 +126,13 @@ def test_clicking_a_waypoint_selects_its_row_and_a_parse_error_puts_the_caret_th
     p.locator(".w2w-cmd[data-index='4']").click()
     p.wait_for_selector("#items li[data-index='4'].selected")
     assert p.locator("#items li.selected").count() == 1
+    # a click on a command's line selects it too: the track's, away from its marker
+    p.evaluate("fitMission()")
+    x, y = p.evaluate("""(() => { const pts = state.layers[5].points, r = document.getElementById('map').getBoundingClientRect();
+        const a = map.latLngToContainerPoint(pts[2]), b = map.latLngToContainerPoint(pts[3]);
+        return [r.left + (a.x + b.x) / 2, r.top + (a.y + b.y) / 2]; })()""")
+    p.mouse.click(x, y)
+    p.wait_for_selector("#items li[data-index='5'].selected")
     p.fill("#tokens", "[S: 38.8 -75.1]")
     p.press("#tokens", "Enter")
     p.wait_for_selector("#token-error:not([hidden])")
@@ -262,7 +269,7 @@ def test_approval_with_the_keyboard_alone(ana, ui):
     tab_to("e.classList.contains('chip') && e.dataset.index === '2'")
     p.keyboard.press("Enter")
     p.wait_for_selector("#items li[data-index='2'].selected")
-    # a check is reachable and pressable too (a warning here: none block approval)
+    # on to Approve (past the item rows and the checks), then the dialog's Confirm
     tab_to("e.id === 'approve'")
     p.keyboard.press("Enter")
     p.wait_for_selector("#confirm[open]")

@@ -152,6 +152,7 @@ function drawMission(draft) {
       if (drag) { const from = prev; marker.on("dragend", () => dragMove(i, from, marker.getLatLng())); }
     }
     const entry = { index: i, group, poly, marker, kind: cmd.kind, points: line };
+    if (poly) poly.on("click", () => selectItem(i));  // a click on a command's line selects its item too
     for (const l of [poly, marker]) {
       if (!l) continue;
       l.on("mouseover", () => highlight(i, true));
