@@ -174,6 +174,15 @@ def test_dragging_a_moves_end_sets_its_geodesic_bearing_and_distance(ana, ui):
     _, _, off = GEOD.inv(dropped[1], dropped[0], end["lon"], end["lat"])
     assert off < 3 * per_px + 0.2
     assert p.locator("#items li[data-index='4'].selected").count() == 1
+    # the same from the keyboard: an arrow key on the focused end point moves it, the map stays
+    p.wait_for_selector(".w2w-cmd.w2w-drag[data-index='4']")
+    centre = p.evaluate("[map.getCenter().lat, map.getCenter().lng]")
+    p.focus(".w2w-cmd.w2w-drag[data-index='4']")
+    p.keyboard.press("ArrowRight")
+    ana.wait_version(d["version"] + 2)
+    moved = re.findall(r"\[Mv: ([^\]]+)\]", current(ui)["tokens"])[2].split(", ")
+    assert (float(moved[0]), float(moved[1])) != (bearing, distance)
+    assert p.evaluate("[map.getCenter().lat, map.getCenter().lng]") == pytest.approx(centre, abs=1e-9)
 
 
 def test_the_profile_has_axes_units_both_bands_and_the_limits(ana, ui):

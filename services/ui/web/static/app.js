@@ -162,7 +162,8 @@ function drawMission(draft) {
     if (marker) {  // its element exists once on the map: Tab reaches it, Enter selects its item
       const el = marker.getElement();
       el.dataset.index = String(i);
-      el.setAttribute("aria-label", `command ${i + 1}, ${k.name}${cmd.kind === "Mv" ? " (its end point)" : ""}: select its item`);
+      el.setAttribute("aria-label", `command ${i + 1}, ${k.name}${cmd.kind === "Mv" ? " (its end point: arrow keys move it)" : ""}: select its item`);
+      if (marker.options.draggable) el.addEventListener("keydown", (e) => nudgeMove(e, i, marker, line[0]));
     }
     state.layers.push(entry);
     overlays[`<span class="layer-name" data-index="${i}">${i + 1} ${k.name}</span>`] = group;
@@ -190,6 +191,18 @@ function drawMission(draft) {
   drawArea(plan);
   $("map").dataset.pathVertices = String(all.length);
   $("map").dataset.commandLayers = String(state.layers.length);
+}
+
+// The keyboard's drag: an arrow key moves a move's end point 10 pixels that way (Shift: 1 pixel),
+// and its bearing and distance follow as they do for a drag. The map itself does not pan.
+function nudgeMove(e, i, marker, from) {
+  const step = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] }[e.key];
+  if (!step) return;
+  e.preventDefault(); e.stopPropagation();
+  const px = e.shiftKey ? 1 : 10, p = map.latLngToContainerPoint(marker.getLatLng());
+  const to = map.containerPointToLatLng([p.x + step[0] * px, p.y + step[1] * px]);
+  marker.setLatLng(to);
+  dragMove(i, from, to);
 }
 
 function fitMission() {
@@ -739,7 +752,9 @@ async function loadHistory() {
       api("GET", "/api/draft").catch((e) => { if (e.status === 404) return null; throw e; }),
       api("GET", "/api/history?limit=50")]);
     const held = state.draft;
-    if (held && cur && held.store_id === cur.store_id && held.version > cur.version) return;  // a newer one came meanwhile
+    // a newer one came meanwhile (over the live link): also the first draft of an empty store, read as none
+    const store = cur ? cur.store_id : page.store_id;
+    if (held && held.store_id === store && (!cur || held.version > cur.version)) return;
     state.draft = null; state.history.clear();
     for (const v of page.versions) state.history.set(v.version, v);
     state.more = page.more;
