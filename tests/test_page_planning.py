@@ -122,15 +122,16 @@ def test_clicking_a_waypoint_selects_its_row_and_a_parse_error_puts_the_caret_th
     d = plan(ui, PAPER_1)
     shown(ana, d)
     p = ana.page
-    p.evaluate("map.setView(state.layers[4].marker.getLatLng(), 18)")
+    p.evaluate("map.setView(state.layers[4].marker.getLatLng(), 18, { animate: false })")
     p.locator(".w2w-cmd[data-index='4']").click()
     p.wait_for_selector("#items li[data-index='4'].selected")
     assert p.locator("#items li.selected").count() == 1
     # a click on a command's line selects it too: the track's, away from its marker
-    p.evaluate("fitMission()")
+    p.evaluate("map.fitBounds(state.path.getBounds().pad(0.15), { animate: false })")
+    # a third of the way along one of its lines (the middle holds the direction arrow)
     x, y = p.evaluate("""(() => { const pts = state.layers[5].points, r = document.getElementById('map').getBoundingClientRect();
         const a = map.latLngToContainerPoint(pts[2]), b = map.latLngToContainerPoint(pts[3]);
-        return [r.left + (a.x + b.x) / 2, r.top + (a.y + b.y) / 2]; })()""")
+        return [r.left + a.x + (b.x - a.x) / 3, r.top + a.y + (b.y - a.y) / 3]; })()""")
     p.mouse.click(x, y)
     p.wait_for_selector("#items li[data-index='5'].selected")
     p.fill("#tokens", "[S: 38.8 -75.1]")
@@ -146,7 +147,7 @@ def test_dragging_a_moves_end_sets_its_geodesic_bearing_and_distance(ana, ui):
     d = plan(ui, PAPER_1)
     shown(ana, d)
     p = ana.page
-    p.evaluate("map.fitBounds(L.latLngBounds(state.layers[4].points).pad(1.5))")
+    p.evaluate("map.fitBounds(L.latLngBounds(state.layers[4].points).pad(1.5), { animate: false })")
     marker = p.locator(".w2w-cmd.w2w-drag[data-index='4']")
     box = marker.bounding_box()
     x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
