@@ -98,6 +98,39 @@ def read(text: str) -> str:
     # a distance that says where a place is belongs to no command; "a long one" is no number
     (f"It's a long one. {START}, which is about 250 m north of the buoy. Run east 120 m, then sink to "
      f"18 m. {END}", "[Mv: 90, 120, 1, n, n] [Az: d, 18]"),
+    # shorthand speeds after "@", glued depth letters and turn counts
+    ("st 38.7969N 75.1538W | NE 300m @1.3 d15 | circ 1t r20 cw | fin 38.7968N 75.1535W",
+     "[Mv: 45, 300, 1.3, d, 15] [Cr: 1, 20, cw, n, n]"),
+    # a depth change said while the next leg runs is that leg's depth; surfacing is a depth of 0 m
+    (f"{START} Descending to 12 m on the way, it heads west 200 m. Then bring it up to the surface. {END}",
+     "[Mv: 270, 200, 1, d, 12] [Az: d, 0]"),
+    (f"{START} Sink to 6 m while heading south 90 m. {END}", "[Mv: 180, 90, 1, d, 6]"),
+    # "hold/keep it … off the bottom" before a leg is a command of its own
+    (f"{START} Keep it 3 m off the bottom, then drive north 70 m. {END}", "[Az: a, 3] [Mv: 0, 70, 1, n, n]"),
+    # circles said by their turns alone, one after another; "repeat … 5 m shallower" and "once more"
+    (f"{START} Go east 100 m at 20 m depth, then one lap at a 10 m radius anticlockwise, one at 20 m and one at "
+     f"30 m. Repeat that circle 5 m shallower. {END}",
+     "[Mv: 90, 100, 1, d, 20] [Cr: 1, 10, ccw, n, n] [Cr: 1, 20, ccw, n, n] [Cr: 1, 30, ccw, n, n] "
+     "[Cr: 1, 30, ccw, d, 15]"),
+    # a bearing said before the verb is its leg's; "the same orbit" repeats; "at the same speed"
+    (f"{START} On course 200, 5 m above the seabed, it runs 400 m at 1.4 m/s, then circles once clockwise at "
+     f"15 m radius. Then east 80 m at the same speed and the same orbit. {END}",
+     "[Mv: 200, 400, 1.4, a, 5] [Cr: 1, 15, cw, n, n] [Mv: 90, 80, 1.4, n, n] [Cr: 1, 15, cw, n, n]"),
+    # a count said before the head noun is not its turns: "all three loops …, two laps each"
+    (f"{START} Then all three loops clockwise, two laps each, with radii of 5, 10 and 15 m. {END}",
+     "[Cr: 2, 5, cw, n, n] [Cr: 2, 10, cw, n, n] [Cr: 2, 15, cw, n, n]"),
+    # a list said with "then": "headings 30 then 90 then 150", "at 10 m radius then 20 then 30"
+    ("start at thirty eight point seven nine six nine north seventy five point one five three eight west square "
+     "fifty meters each side headings ten then one hundred then one ninety end at thirty eight point seven nine "
+     "six eight north seventy five point one five three five west",
+     "[Mv: 10, 50, 1, n, n] [Mv: 100, 50, 1, n, n] [Mv: 190, 50, 1, n, n]"),
+    (f"{START} Then two circles clockwise, one turn each, at 10 m radius then 20. {END}",
+     "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n]"),
+    # "the same again: another …" says what it repeats; "again at 2 m/s" after a leg is that leg's speed
+    (f"{START} Go 100 m on bearing 045 and spiral out clockwise, two turns, to 20 m. Then the same again: "
+     f"another 100 m on 045 and the same spiral. Back on bearing 225 the same 200 m, again at 1.5 m/s. {END}",
+     "[Mv: 45, 100, 1, n, n] [Sp: 2, 20, cw, n, n] [Mv: 45, 100, 1, n, n] [Sp: 2, 20, cw, n, n] "
+     "[Mv: 225, 200, 1.5, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -168,3 +201,10 @@ def test_any_text_gives_a_reading_or_a_clear_refusal(words):
         assert str(exc)
         return
     assert r.mission.commands[0].kind == "S" and r.mission.commands[-1].kind == "E"
+
+
+def test_values_said_in_the_start_sentence_are_the_missions_and_a_story_is_not():
+    assert read(f"At 1.5 m/s and 12 m depth, starting from 38.7969 N, 75.1538 W, head east 300 m. {END}") == (
+        f"{S} [Mv: 90, 300, 1.5, d, 12] {E}")
+    assert read(f"It is a short test, so we keep it at 30 m depth: start at 38.7969 N, 75.1538 W, head east "
+                f"300 m. {END}") == f"{S} [Mv: 90, 300, 1, n, n] {E}"

@@ -119,7 +119,7 @@ _PAIR_KEYWORD = re.compile(
 _PAIR_BARE = re.compile(
     r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark"
     r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec)"
-    r"\s*:?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
+    r"\s*[:,]?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
     r"(?!\.?\d)(?!\s*(?:m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )
 _LIST_GOES_ON = re.compile(r"\s*(?:,\s*-?\d|and\s+-?\d)")
@@ -312,19 +312,34 @@ def _prepare(text: str) -> str:
     t = re.sub(r"(?<=[a-z]),|,(?=[a-z])", " , ", t)
     t = re.sub(r"\bcounter ?clockwise\b|\banti ?clockwise\b|\bccw\b", " ccw ", t)
     t = re.sub(r"\bclockwise\b|\bcw\b", " cw ", t)
+    # "right next to the boat", "right over the wreck": an intensifier, not a side
+    t = re.sub(r"(?<!\bthe )(?<!\bto )(?<!\bits )(?<!\bher )\bright (?=(?:next|there|here|over|above|where|after|before|away|now|beside|behind|below|under|near"
+               r"|alongside|opposite)\b)", "", t)
+    # references and time words that carry no number: "does that spiral once more", "one after the
+    # other", "to finish, at 20 m depth, a spiral" (a last step, not the end position)
+    t = re.sub(r"\bonce (?:more|again)\b(?= *(?:[.,;:!?]|$|and\b|then\b|before\b|after\b|end\b))", " again ", t)
+    t = re.sub(r"\bone (?:after (?:the other|another)|by one|at a time)\b", " ", t)
+    t = re.sub(r"\bto (?:finish|end|close|wrap up|come home|finish off|round off)(?: the (?:mission|dive|day|run))? ,",
+               " finally , ", t)
+    # surfacing is a depth change to 0 m: "bring it up to the surface", "surface it"; "on the
+    # surface" is a depth of 0 m for what is said with it
+    t = re.sub(r"\b(?:(?:comes?|coming|brings?|bringing|gets?|take|takes|goes|go|rises?|rising|returns?|heads?|climbs?"
+               r"|ascends?)(?: it| her| the vehicle| the auv)?(?: back)? )?up to the surface\b", " surface ", t)
+    t = re.sub(r"\b(?:on|at) the surface\b", " at 0 m depth ", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
                rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b))|back|clear|past|down|up|deployed|"
                rf"submerged|launched)\b)", " 1 times ", t)
     # "one" as a pronoun ("it's a long one", "the next one") is no number
-    t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
-               r"which\b|is\b|was\b|of\b|for\b|to\b|we\b))", r"\1 thing", t)
+    t = re.sub(rf"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
+               rf"which\b|is\b|was\b|of\b|for\b|to\b|we\b|at\b(?![^.;,]{{0,25}}\b(?:m|ft|feet|yards?|yd|km|meters?|metres?)\b)))", r"\1 thing", t)
     # a value for every leg: "at 1.2 m/s the whole way"
     t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route)|all the way(?! (?:back|home|to)\b)"
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
+    t = re.sub(r"\b(?:a|one) single\s+((?:(?:cw|ccw)\s+)?(?:circle|orbit|ring|loiter))\b", r"\1 1 times", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)
     t = re.sub(r"\bx ?(\d+)\b", r" \1 times ", t)
     # text2num reads "second" as the ordinal 2nd; as a unit it is always a second of time or arc.

@@ -52,6 +52,7 @@ STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subseque
                  "thereafter", "lastly"}
 LIGHT_VERBS = {"do", "does", "make", "run", "fly", "perform", "complete", "repeat", "again", "same"}
 REPEAT_WORDS = {"repeat", "repeats", "repeated", "repeating", "again", "redo", "another", "same"}
+SAME_VALUE = "same-value"  # "same" naming a value said before ("at the same speed"), not a command
 # after a compass word, a word that makes it a place: "north-west of the dock", "the west coast"
 PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner",
                "slope", "rim", "entrance", "breakwater", "quay", "pier", "harbour", "harbor", "mole"}
@@ -91,6 +92,7 @@ FILLER = {"of", "a", "an", "the", "to", "at", "is", "about", "approximately", "r
 ROLES_OF = {"Mv": ("bear", "dist", "speed", "depth", "alt"), "Tr": ("spacing", "extent", "depth", "alt"),
             "Az": ("depth", "alt"), "Cr": ("turns", "radius", "depth", "alt"), "Sp": ("turns", "radius", "depth", "alt")}
 REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp": ("radius",), "Az": ()}
+LENGTH_ROLES = {"dist", "depth", "alt", "spacing", "extent", "radius"}
 UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "spacing", "extent", "radius"}}
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
@@ -124,6 +126,10 @@ class Segment:
     before_start: bool = False  # said before the start position: context ("the team wants one long run")
     head_word: str = ""
     ignored: list[int] = field(default_factory=list)  # numbers that describe a place, not the mission
+    leads: bool = False  # a depth change said "while" the next leg is flown: the leg's depth
+    sentence: int = 0  # which sentence of the text it is in
+    kind_guess: str = ""  # why its kind was guessed, where no word said it
+    repeat_pos: int = -1  # where its repeat word is
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -139,6 +145,10 @@ class Reading:
     # guessed — and the model, which never saw such text, is no better judge of it
     notes: set[int] = field(default_factory=set)
 
+    # commands with a length said without its unit ("radius 20"): normal in shorthand, and in a
+    # transcript, where every unit is said, the mark of a slip ("fifty foot" heard "fifty four")
+    unitless: dict[int, str] = field(default_factory=dict)
+
     def guessed(self) -> bool:
         return any(i not in self.notes for i in self.doubts)
 
@@ -152,13 +162,17 @@ class Cmd:
     compass: str | None = None
     doubts: list[str] = field(default_factory=list)
     distributive: str = ""  # the word that shares this command's values with its run ("both", "each" …)
+    surfacing: bool = False  # headed by "surface": a depth of 0 m unless one is said
     said: set[str] = field(default_factory=set)
+    unitless: list[str] = field(default_factory=list)  # lengths said without their unit
+    sentence: int = 0  # the sentence it was said in
 
 
 def _is(tok: str, prefix: str) -> bool:
     return tok.startswith(prefix) and tok.endswith(">")
 
 
+SUBJECTS = {"vehicle", "auv", "it", "she", "robot", "glider", "sub", "unit", "boat", "drone"}
 DETERMINERS = {"the", "every", "each", "that", "this", "those", "these", "our", "its", "all"}
 AFTER_WORDS = {"after", "once", "when", "following", "until", "before", "finishing", "completing", "past", "behind"}
 
@@ -170,9 +184,13 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
     j = i - 1
     while j >= 0 and i - j <= 3 and words[j] not in DETERMINERS and not words[j].startswith("<") and (
             words[j] not in KIND_OF_HEAD and words[j] not in MOVE_VERBS and words[j] not in LIGHT_VERBS):
+        if words[j] in SUBJECTS:
+            return False  # "the vehicle spirals out …": a verb with its subject
         j -= 1
     if j < 0 or words[j] not in DETERMINERS or any(breaks[k] for k in range(j + 1, i + 1)):
         return False
+    if {"same", "identical"} & set(words[j + 1:i]):
+        return False  # "and the same orbit": a repeat, read as one
     if j > 0 and words[j - 1] in AFTER_WORDS:
         return True
     if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
@@ -210,7 +228,7 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
             "depth", "altitude", "the", "to"):
         kind = "Az"  # "change altitude to 3 m", "set depth 10"
-    if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS or (
+    if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS | {"get", "gets", "getting"} or (
             words[i - 1] in ("it", "her", "vehicle", "auv") and i > 1 and words[i - 2] in (
                 "take", "bring", "get", "send", "put"))):
         kind = "Az"  # "go down to 5 m", "come up to 2 m"
@@ -230,6 +248,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     segs: list[Segment] = []
     positions: list[int] = []
     cur = Segment()
+    sentence, start_sentence = 0, -1
 
     def close(next_strong: bool) -> None:
         nonlocal cur
@@ -237,12 +256,18 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.before_start = not positions
         if not cur.empty():
             segs.append(cur)
-        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [])
+        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [], sentence=sentence)
 
     i = 0
     while i < len(words):
         w = words[i]
         brk = breaks[i] if i < len(breaks) else ""
+        if brk == ";":
+            sentence += 1
+        if w == "then" and _list_goes_on(words, breaks, i, norm):
+            cur.words.append("then")  # "at 15 m radius then 30 then 45": one list, said with "then"
+            i += 1
+            continue
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
@@ -253,8 +278,17 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w in STRONG_BREAKS:
             i += 1
             continue
+        if w in ("while", "whilst") and cur.head == "Az" and cur.values and not cur.compass:
+            cur.leads = True  # "dive to 10 m while heading west 200 m"
+            close(False)
+            i += 1
+            continue
         if _is(w, "<p"):
-            close(True)
+            if not positions:
+                start_sentence = sentence
+            nxt_brk = breaks[i + 1] if i + 1 < len(breaks) else ";"
+            if not (cur.head and not cur.values and not cur.repeat and not positions and nxt_brk != ";"):
+                close(True)  # … but "it spirals out from the start point, <p>, three turns …" goes on
             positions.append(int(w[2:-1]))
             i += 1
             continue
@@ -262,7 +296,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 close(False)  # "east for 100 m, circle …": the leg is complete
-            if cur.repeat and not cur.values:
+            if cur.repeat and not cur.values and i - cur.repeat_pos > 3:
+                pass  # "the same again so that it zig-zags": a description, not what is repeated
+            elif cur.repeat and not cur.values:
                 cur.head, cur.head_word = kind, w  # "repeat that circle": the repeat names what it repeats
             elif cur.head is None and not cur.verb:
                 cur.head, cur.head_word = kind, w
@@ -294,15 +330,18 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         nxt_word = words[i + 1] if i + 1 < len(words) else ""
         if w == "same" and not (i > 0 and words[i - 1] == "the" and (
-                nxt_word in ("there", "again", "here", "thing", "pattern", "") or (i + 1 < len(breaks) and breaks[i + 1]))):
-            w = ""  # "the same speed", "of the same kind": a reference to a value, not a repeat
-        if w == "again" and brk == "," and (cur.compass or cur.values or cur.head) and (
-                nxt_word in ("at", "with", "in", "on", "cw", "ccw") or _is(nxt_word, "<n")):
-            w = ""  # "back west the same 120 m, again at 0.8 m/s": the same speed as before, no repeat
+                nxt_word in ("there", "again", "here", "thing", "pattern", "") or nxt_word in KIND_OF_HEAD or (
+                    i + 1 < len(breaks) and breaks[i + 1]))):
+            w = SAME_VALUE  # "the same speed", "of the same kind": a reference to a value, not a repeat
+        if w == "identical" and nxt_word in KIND_OF_HEAD:
+            w = "same"  # "one last identical orbit"
+        if w == "again" and cur.values and (cur.compass or cur.head or cur.verb):
+            w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values):
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
             cur.repeat = w != "another"
+            cur.repeat_pos = i
             cur.words.append(w)
             i += 1
             continue
@@ -335,8 +374,15 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
-                    and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS for x in cur.values)):
+                    and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS
+                            and not (cur.head and words[x.end + 1] == cur.head_word) for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
+            elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
+                  and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
+                  and norm.units[int(words[end + 2][2:-1])] == "m" and any(
+                      _counts_turns(words, x.end) or (
+                          not norm.units[x.index] and words[x.end + 1] in ("at", "with")) for x in cur.values)):
+                close(False)  # "one turn at a 15 m radius, one at 30 m": the next circle
             if (not norm.units[k] and cur.head is None and _has_bearing(cur, norm) and _has_distance(cur, norm)
                     and _distance_follows(words, end, norm)):
                 close(False)  # "060 for 120 m, 150 for 80 m": the next bearing starts the next leg
@@ -349,10 +395,38 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.words.append(w)
         i += 1
     close(True)
+    for seg in segs:
+        if seg.before_start and seg.sentence == start_sentence and seg.values and not set(seg.words) & STORY_WORDS:
+            seg.before_start = False  # "at 1.3 m/s and 25 m depth, starting from <p>, steer …": the mission's
     return segs, positions
 
 
 REPEAT_NOTE = "a repeat of an earlier command"
+# words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
+STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
+def _counts_turns(words: list[str], end: int) -> bool:
+    """Whether the number ending at ``end`` counts turns: "2 turns", "2 ccw turns"."""
+    j = end + 1
+    while j < len(words) and _is(words[j], "<w"):
+        j += 1
+    return j < len(words) and words[j] in TURN_WORDS
+
+
+def _list_goes_on(words: list[str], breaks: list[str], i: int, norm: Normalized) -> bool:
+    """Whether "then" at ``i`` joins a list of bare numbers ("headings 30 then 90 then 150") rather
+    than starting the next command: a number with a unit or a role word before it, then only a bare
+    number and another joiner or the end of the sentence."""
+    if not (i > 0 and i + 1 < len(words) and _is(words[i + 1], "<n") and not norm.units[int(words[i + 1][2:-1])]):
+        return False
+    before = words[i - 1]
+    if not (_is(before, "<n") or (before in ("m", "mps", "deg") and i > 1 and _is(words[i - 2], "<n")) or (
+            before in CUE_ROLES and any(_is(w, "<n") for w in words[max(0, i - 4):i - 1]))):
+        return False  # "headings 30 then 90", "at 15 m then 30", "at 15 m radius then 30"
+    after = words[i + 2] if i + 2 < len(words) else ""
+    return after in ("then", "and", "end", "") or after.startswith("<p") or bool(
+        i + 2 < len(breaks) and breaks[i + 2])
+
+
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
 
@@ -503,7 +577,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
     for a, b in zip(values, values[1:]):
         joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
         if joined and not any(sentence_break(j) for j in range(a.end + 1, b.pos + 1)):
-            if a.role and not b.role and norm.units[a.index] == norm.units[b.index]:
+            # the unit may be said with the first only: "at 15 m radius then 30 then 45"
+            if a.role and not b.role and norm.units[b.index] in (norm.units[a.index], ""):
                 b.role, b.cue = a.role, a.cue
 
 
@@ -518,6 +593,10 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
         return "Mv"
     if seg.dirs and prev is not None and prev.kind in ("Cr", "Sp"):
         return prev.kind
+    if any(v.role == "turns" and v.cue in TURN_WORDS for v in seg.values) and any(
+            norm.units[v.index] == "m" for v in seg.values) and not (prev is not None and prev.kind in ("Cr", "Sp")):
+        seg.kind_guess = "no command word: a circle assumed from its turns and radius"
+        return "Cr"  # "… north 300 m, then one turn at a 15 m radius clockwise": turns and a radius make a circle
     vals = [v for v in seg.values if v.role != "count"]
     for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
         if (not v.role and not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0
@@ -525,7 +604,8 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
             v.role = "bear"
             return "Mv"
     if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and norm.units[vals[1].index] == "m"
-            and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides):
+            and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides
+            and not {"at", "with"} & set(norm.words[vals[0].end + 1:vals[1].pos])):  # not "one at 20 m"
         vals[0].role = "bear"  # "/ 072 60m alt5 /", "060 for 120 m": a leg, bearing then distance
         return "Mv"
     roles = {v.role for v in seg.values if v.role}
@@ -606,6 +686,9 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
     for n in range(count):
         c = Cmd(kind=kind, doubts=list(doubts))
         for role, ks in by_role.items():
+            k = ks[n] if len(ks) == count else ks[0] if len(ks) == 1 else ks[n] if n < len(ks) else None
+            if k is not None and role in LENGTH_ROLES and not norm.units[k]:
+                c.unitless.append(f"{norm.numbers[k]:g} has no unit; read as the {role}")
             if len(ks) == count:
                 c.values[role] = norm.numbers[ks[n]]
             elif len(ks) == 1:
@@ -620,6 +703,7 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
         if seg.dirs:
             c.direction = seg.dirs[min(n, len(seg.dirs) - 1)]
         c.distributive = _distributive_word(seg.words)
+        c.surfacing = kind == "Az" and seg.head_word == "surface"
         c.said = set(c.values)
         cmds.append(c)
     placed = {k for ks in by_role.values() for k in ks} | {v.index for v in seg.values if v.role == "count"}
@@ -650,6 +734,17 @@ def _read(norm: Normalized) -> Reading:
     for s_i, seg in enumerate(segs):
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
+        nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
+                nxt.verb or nxt.compass) and nxt.head is None:
+            seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
+        if seg.repeat and seg.head is None and prev is not None and seg.values and (
+                (prev.kind != "Mv" and any(norm.units[v.index] == "m" and v.role not in ("depth", "alt")
+                                           for v in seg.values))
+                or (not seg.strong_before and all(v.role in ("speed", "depth", "alt") for v in seg.values))):
+            # "then the same again: another 150 m on 060 …" says what it repeats; "… the same 1200 m,
+            # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
+            seg.repeat = False
         if seg.repeat and prev is not None:
             # "do the same spiral again": the last command of that kind; "go to the second reef and do
             # the same there": the pattern flown at the last place, not the leg that led here
@@ -657,6 +752,15 @@ def _read(norm: Normalized) -> Reading:
                 prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev)
             elif prev.kind == "Mv" and set(seg.words) & {"there", "here"}:
                 prev = next((c for c in reversed(cmds) if c.kind != "Mv"), prev)
+            group = [c for c in cmds if c.sentence == seg.sentence] or [c for c in cmds if c.sentence == cmds[-1].sentence]
+            if (seg.head is None and not seg.values and not seg.dirs and {"same", "again"} <= set(seg.words)
+                    and not {"there", "here"} & set(seg.words) and len(group) >= 2):
+                # "run NE 150 m and then SE 150 m, then the same again": all that sentence said
+                for c in group:
+                    cmds.append(Cmd(kind=c.kind, values=dict(c.values), direction=c.direction, side=c.side,
+                                    compass=c.compass, doubts=[REPEAT_NOTE], said=set(c.values),
+                                    sentence=seg.sentence))
+                continue
             copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
                        direction=seg.dirs[-1] if seg.dirs else prev.direction,
                        doubts=[REPEAT_NOTE])
@@ -689,7 +793,21 @@ def _read(norm: Normalized) -> Reading:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
                 continue
+        if seg.head == "Az" and seg.values and not seg.compass and not seg.strong_after and nxt is not None and (
+                seg.leads or _participle(seg)) and (nxt.compass or nxt.verb) and nxt.head is None:
+            # "going down to 10 m on the way, the vehicle runs north 300 m": the depth of that leg
+            for v in seg.values:
+                v.role = v.role if v.role in ("depth", "alt") else "depth"
+                used.add(v.index)
+            pending.append(seg)
+            continue
         kind = _kind(seg, prev, norm)
+        if (kind == "Mv" and seg.head is None and not seg.verb and not seg.compass and not _has_distance(seg, norm)
+                and not seg.strong_after and nxt is not None and nxt.verb and nxt.head is None
+                and not _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
+            pending.append(seg)  # "on course 160, 6 m above the seabed, it should run 300 m": that leg's
+            used.update(v.index for v in seg.values)
+            continue
         like: Cmd | None = None  # the command an elliptical one repeats, but for what it says
         if kind is None:
             roles = {v.role for v in seg.values}
@@ -748,9 +866,14 @@ def _read(norm: Normalized) -> Reading:
         pending = []
         new, placed = _assign(kind, seg, norm)
         used |= placed
-        if "same" in seg.words and "speed" in seg.words and prev is not None and "speed" in prev.values:
+        for c in new:
+            c.sentence = seg.sentence
+        for c in new if seg.kind_guess else ():
+            c.doubts.append(seg.kind_guess)
+        fast = next((c for c in reversed(cmds) if "speed" in c.values), None)
+        if SAME_VALUE in seg.words and "speed" in seg.words and fast is not None:
             for c in new:
-                c.values.setdefault("speed", prev.values["speed"])  # "at the same speed"
+                c.values.setdefault("speed", fast.values["speed"])  # "at the same speed"
         for c in new if like is not None else ():
             c.direction = c.direction or like.direction
             c.side = c.side or like.side
@@ -799,6 +922,14 @@ def _read(norm: Normalized) -> Reading:
         reading.doubts[0] = "words before the start position were read as context, not as commands"
         reading.notes.add(0)  # the model reads no context better: not a guess that it should settle
     return reading
+
+
+PARTICIPLES = {"going", "diving", "descending", "dropping", "rising", "climbing", "ascending", "sinking", "coming",
+               "getting", "settling", "way"}  # "… on the way", "going down to 10 m"
+
+
+def _participle(seg: Segment) -> bool:
+    return bool(set(seg.words) & PARTICIPLES)
 
 
 def _z_in_force(cmds: list[Cmd]) -> tuple[str, float]:
@@ -859,8 +990,9 @@ def _distribute(cmds: list[Cmd]) -> None:
             for n, c in enumerate(run):
                 if role in c.values:
                     continue
+                # "both legs": the two said with it, the giver and the one before (or, said with the first, after)
                 sharing = [g for g in givers if g.distributive and not (
-                    g.distributive == "both" and run.index(g) - n not in (0, 1))]  # "both legs": the two said
+                    g.distributive == "both" and n - run.index(g) not in ((0, 1) if run.index(g) == 0 else (0, -1)))]
                 if role in REQUIRED.get(c.kind, ()) or (shared and sharing) or (
                         shared and role not in ("depth", "alt", "speed")):
                     later = [g for g in run[n + 1:] if role in g.said and role in g.values]
@@ -886,6 +1018,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
     out = []
     doubts: dict[int, str] = {}
     notes: set[int] = set()
+    unitless: dict[int, str] = {}
     lat, lon = norm.coords[positions[0]]
     out.append(Start(lat_deg=lat, lon_deg=lon))
     for c in cmds:
@@ -906,6 +1039,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
                 raise TranslationError("survey lines without their side, spacing or extent")
             cmd = Track(side=c.side, spacing_m=v["spacing"], extent_m=v["extent"], **z)
         elif c.kind == "Az":
+            if not z and c.surfacing:
+                z = {"z_mode": "d", "z_m": 0.0}  # "bring it up to the surface"
             if not z:
                 raise TranslationError("a depth change without its depth")
             cmd = Adjust(**z)
@@ -922,6 +1057,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
             if set(c.doubts) == {REPEAT_NOTE}:
                 notes.add(len(out))
+        if c.unitless:
+            unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
         out.append(cmd)
     if len(positions) >= 2:
         if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
@@ -941,4 +1078,4 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if v == int(v) and 1 <= v <= 20 and kinds and max(kinds.count(x) for x in set(kinds)) >= v:
             continue  # a count: "three circles of 10, 20 and 30 m"
         raise TranslationError(f"the text says {v:g} but no command uses it")
-    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes)
+    return Reading(mission=Mission(commands=tuple(out)), doubts=doubts, used=used, notes=notes, unitless=unitless)
