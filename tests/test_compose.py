@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from services.launcher import SERVICE_COMMANDS
+from services.cli import SERVICES
+from services.launcher import START_ORDER
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -22,12 +23,12 @@ def compose():
 
 def test_services_and_commands_match_the_launcher(compose):
     services = compose["services"]
-    assert set(services) == set(SERVICE_COMMANDS)
+    assert set(services) == set(SERVICES) == set(START_ORDER)
     assert services["router"]["image"].startswith("eclipse/zenoh:")
     for name, svc in services.items():
         if name == "router":
             continue
-        assert svc["command"] == SERVICE_COMMANDS[name], name
+        assert svc["command"] == [name], name  # `w2w <service>`, as the launcher runs it
         assert "healthcheck" in svc and svc["healthcheck"]["test"][0] == "CMD"
         assert svc["env_file"] == "deploy/compose/${COMPOSE_PROFILES:-local}.env"
 
@@ -85,7 +86,7 @@ def test_compose_stack_comes_up_where_an_engine_exists(compose):
     try:
         client = docker.from_env()
         client.ping()
-    except Exception as exc:  # the SDK raises DockerException subclasses and socket errors alike
+    except Exception as exc:  # noqa: BLE001 -- the SDK raises DockerException subclasses and socket errors alike
         pytest.skip(f"no Docker engine reachable here ({type(exc).__name__}); compose validated by parsing only")
     tag = "word2wave:compose-test"
     client.images.build(path=str(ROOT), tag=tag, rm=True)

@@ -114,7 +114,8 @@ def test_editing_a_radius_in_its_row_changes_the_tokens_and_the_map(ana, ui):
     p.select_option("#item-kind", "Az")
     p.click("#item-add")
     ana.wait_version(d["version"] + 5)
-    assert "[Mv: 180, 30, 1, n, n] [Az: d, 5]" in current(ui)["tokens"]
+    template = next(c["template"] for c in ui.call("GET", "/api/editor")[1]["commands"] if c["symbol"] == "Az")
+    assert f"[Mv: 180, 30, 1, n, n] {template}" in current(ui)["tokens"]
     assert p.input_value("#tokens") == current(ui)["tokens"]
 
 

@@ -16,7 +16,7 @@ from services.planner.pipeline import plan_and_check
 from services.planner.profile import load_profile
 from services.ui.app import UISettings, create_app
 from shared.bus import MemoryBus, MemoryHub
-from shared.language.tokens import LAYOUT
+from shared.language import COMMANDS
 from shared.messages import Draft
 from shared.plan import Plan
 from tests.conftest import PAPER_1
@@ -89,9 +89,9 @@ def test_the_editor_layout_is_the_languages_with_units_from_the_names(client):
     assert r.status_code == 200
     body = r.json()
     commands = {c["symbol"]: c for c in body["commands"]}
-    assert list(commands) == list(LAYOUT)
-    for symbol, layout in LAYOUT.items():
-        assert [f["name"] for f in commands[symbol]["fields"]] == [n for n, _ in layout]
+    assert list(commands) == list(COMMANDS)
+    for symbol, spec in COMMANDS.items():
+        assert [(f["name"], f["kind"]) for f in commands[symbol]["fields"]] == list(spec.layout)
     mv = {f["name"]: f for f in commands["Mv"]["fields"]}
     assert (mv["bearing_deg"]["unit"], mv["distance_m"]["unit"], mv["speed_mps"]["unit"]) == ("°", "m", "m/s")
     assert mv["z_mode"]["choices"] == ["d", "a", "n"] and mv["distance_m"]["label"] == "distance"

@@ -1,1 +1,1 @@
-"""The UI service's API, one ``APIRouter`` per resource, each included from ``create_app()``."""
+"""The UI's HTTP and WebSocket routes, one router per resource; `services.ui.app` includes them."""

@@ -23,7 +23,7 @@ async function loadEditor() {
   const e = await api("GET", "/api/editor");
   items.layout = new Map(e.commands.map((c) => [c.symbol, c]));
   const sel = $("item-kind");
-  sel.replaceChildren(...e.commands.map((c) => new Option(`${c.symbol} — ${KINDS[c.symbol] ? KINDS[c.symbol].name : c.symbol}`, c.symbol)));
+  sel.replaceChildren(...e.commands.map((c) => new Option(`${c.symbol} — ${kindOf(c.symbol).name}`, c.symbol)));
   sel.value = "Mv";
   return e;
 }
@@ -46,7 +46,7 @@ function renderItems(draft) {
 }
 
 function itemRow(c, i, plan, leg) {
-  const lay = layoutOf(c.kind), k = KINDS[c.kind] || KINDS.Mv;
+  const lay = layoutOf(c.kind), k = kindOf(c.kind);
   const li = document.createElement("li");
   li.className = "item"; li.dataset.index = String(i); li.style.setProperty("--c", k.color);
   const head = document.createElement("div"); head.className = "item-head";
