@@ -97,6 +97,9 @@ def test_the_editor_layout_is_the_languages_with_units_from_the_names(client):
     assert mv["z_mode"]["choices"] == ["d", "a", "n"] and mv["distance_m"]["label"] == "distance"
     assert {f["name"]: f for f in commands["Tr"]["fields"]}["side"]["choices"] == ["left", "right"]
     assert body["text_max_chars"] == 4000
+    assert [s for s, c in commands.items() if c["starts"]] == ["S"] and [s for s, c in commands.items() if c["ends"]] == ["E"]
+    assert [s for s, c in commands.items() if c["leg"]] == ["Mv"]
+    assert [s for s, c in commands.items() if c["position"]] == ["S", "E"]
     # every template is a command the planner takes
     plan_and_check(" ".join(c["template"] for c in body["commands"]))
 

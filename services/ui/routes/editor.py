@@ -35,6 +35,10 @@ class EditorCommand(BaseModel):
     symbol: str
     fields: list[EditorField]
     template: str
+    starts: bool = Field(description="the mission's first command")
+    ends: bool = Field(description="the mission's last command")
+    position: bool = Field(description="a position (latitude, longitude): a new one is put where the mission is")
+    leg: bool = Field(description="a leg on a bearing for a distance: its end point can be dragged on the map")
 
 
 class Editor(BaseModel):
@@ -54,7 +58,8 @@ def _text_max() -> int:
 @router.get("/editor", response_model=Editor)
 def editor(_user: Viewer) -> Editor:
     """Each command's fields as the item editor shows them, and a new row's tokens."""
-    return Editor(commands=[EditorCommand(symbol=symbol, template=print_command(spec.example()), fields=[
+    return Editor(commands=[EditorCommand(symbol=symbol, template=print_command(spec.example()), starts=spec.starts,
+                                          ends=spec.ends, position=spec.position, leg=spec.sets_leg, fields=[
         EditorField(name=name, label=FIELDS[name].label, kind=kind, unit=FIELDS[name].unit, choices=list(WORDS.get(kind, ())))
         for name, kind in spec.layout]) for symbol, spec in COMMANDS.items()], text_max_chars=_text_max())
 

@@ -159,7 +159,7 @@ function drawMission(draft) {
     let marker = null;
     if (anchor) {
       // a move's end point can be dragged: its bearing and distance follow (items.js)
-      const drag = cmd.kind === "Mv" && pts.length > 0 && prev !== null;
+      const lay = layoutOf(cmd.kind), drag = !!(lay && lay.leg) && pts.length > 0 && prev !== null;
       marker = L.marker(anchor, { icon: L.divIcon({ className: `w2w-cmd${drag ? " w2w-drag" : ""}`, html: `<div class="w2w-icon" style="background:${k.color};--ink:${inkOn(k.color)};width:22px;height:22px">${k.icon}</div>`, iconSize: [22, 22] }),
                                   title: `${i + 1} ${cmd.text}`, keyboard: true, draggable: drag }).addTo(group);
       marker.bindTooltip(`${i + 1}. ${cmd.text}${drag ? " (drag to move its end)" : ""}`);
@@ -178,7 +178,7 @@ function drawMission(draft) {
     if (marker) {  // its element exists once on the map: Tab reaches it, Enter selects its item
       const el = marker.getElement();
       el.dataset.index = String(i);
-      el.setAttribute("aria-label", `command ${i + 1}, ${k.name}${cmd.kind === "Mv" ? " (its end point: arrow keys move it)" : ""}: select its item`);
+      el.setAttribute("aria-label", `command ${i + 1}, ${k.name}${marker.options.draggable ? " (its end point: arrow keys move it)" : ""}: select its item`);
       if (marker.options.draggable) el.addEventListener("keydown", (e) => nudgeMove(e, i, marker, line[0]));
     }
     state.layers.push(entry);

@@ -5,11 +5,11 @@
 
 const items = { layout: null, selected: null, commands: [] };
 
-// "[Mv: 180, 30, 1, n, n]" -> { kind: "Mv", args: ["180", "30", "1", "n", "n"] }
+// "[Mv: 180, 30, 1, n, n]" -> { kind: "Mv", args: ["180", "30", "1", "n", "n"] } (an alias: its symbol)
 function commandArgs(text) {
   const m = text.match(/^\[\s*([A-Za-z]+)\s*:(.*)\]$/s);
   if (!m) return { kind: "?", args: [] };
-  return { kind: m[1] === "SP" ? "Sp" : m[1], args: m[2].split(",").map((a) => a.trim()) };
+  return { kind: ALIASES[m[1]] || m[1], args: m[2].split(",").map((a) => a.trim()) };
 }
 function commandText(c) { return `[${c.kind}: ${c.args.join(", ")}]`; }
 function tokensOf(commands) { return commands.map(commandText).join(" "); }
@@ -24,7 +24,7 @@ async function loadEditor() {
   items.layout = new Map(e.commands.map((c) => [c.symbol, c]));
   const sel = $("item-kind");
   sel.replaceChildren(...e.commands.map((c) => new Option(`${c.symbol} — ${kindOf(c.symbol).name}`, c.symbol)));
-  sel.value = "Mv";
+  sel.value = (e.commands.find((c) => c.leg) || e.commands[0]).symbol;
   return e;
 }
 
@@ -181,11 +181,12 @@ function insertItem() {
   const kind = $("item-kind").value, lay = layoutOf(kind);
   if (!lay) return;
   const cmds = [...items.commands];
-  const endAt = cmds.findIndex((c) => c.kind === "E"), last = endAt >= 0 ? endAt : cmds.length;
+  const isEnd = (c) => { const l = layoutOf(c.kind); return !!(l && l.ends); };
+  const endAt = cmds.findIndex(isEnd), last = endAt >= 0 ? endAt : cmds.length;
   // a start goes first and an end last; anything else after the selected row, and before the end
-  const at = kind === "S" ? 0 : kind === "E" ? cmds.length : Math.min(items.selected !== null ? items.selected + 1 : last, last);
+  const at = lay.starts ? 0 : lay.ends ? cmds.length : Math.min(items.selected !== null ? items.selected + 1 : last, last);
   const c = commandArgs(lay.template);
-  if ((kind === "S" || kind === "E") && state.draft && state.draft.plan) {
+  if (lay.position && state.draft && state.draft.plan) {
     const pos = [...state.draft.plan.positions].reverse().find((p) => p.command < at) || state.draft.plan.positions[0];
     if (pos) c.args = [tokenNumber(pos.lat), tokenNumber(pos.lon)];
   }
@@ -207,14 +208,14 @@ function selectItem(i) { items.selected = i; markSelected(i, true); }
 // The drag of a move's end point: its bearing and distance from where the move starts, on the
 // ellipsoid (the UI service answers with the planner's geodesic).
 async function dragMove(i, from, to) {
-  const c = items.commands[i], lay = layoutOf("Mv");
-  if (!c || c.kind !== "Mv" || !lay) return;
+  const c = items.commands[i], lay = c && layoutOf(c.kind);
+  if (!lay || !lay.leg) return;
   try {
     const g = await api("GET", `/api/geodesic?from_lat=${from[0]}&from_lon=${from[1]}&to_lat=${to.lat}&to_lon=${to.lng}`);
     const args = [...c.args];
     args[lay.fields.findIndex((f) => f.name === "bearing_deg")] = tokenNumber(Math.round(g.bearing_deg * 10) / 10 % 360);
     args[lay.fields.findIndex((f) => f.name === "distance_m")] = tokenNumber(Math.max(0.1, Math.round(g.distance_m * 10) / 10));
     selectItem(i);
-    planItems(items.commands.map((x, j) => (j === i ? { kind: "Mv", args } : x)));
+    planItems(items.commands.map((x, j) => (j === i ? { kind: c.kind, args } : x)));
   } catch (e) { showError(`the move was not changed: ${e.message}`); if (state.draft) drawMission(state.draft); }
 }
