@@ -107,16 +107,25 @@ def _circle_items(c: Circle, index: int, points: list[Waypoint], plan: Plan, out
                                  lat, lon, item_alt(points[0])))
 
 
-def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
+def commanded_items(mission: Mission, plan: Plan) -> list[tuple[MissionItem, int]]:
+    """The mission items after home, each with the 0-based index of the W2W command it flies
+    (what the vehicle service reports progress by)."""
     out = _Items()
     by_command: dict[int, list[Waypoint]] = {}
     for w in plan.waypoints:
         by_command.setdefault(w.command, []).append(w)
+    pairs: list[tuple[MissionItem, int]] = []
     for index, c in enumerate(mission.commands):
         points = by_command.get(index, [])
         if points:
+            before = len(out.items)
             command_items(c, index, points, plan, out)
-    return out.items
+            pairs += [(item, index) for item in out.items[before:]]
+    return pairs
+
+
+def mission_items(mission: Mission, plan: Plan) -> list[MissionItem]:
+    return [item for item, _ in commanded_items(mission, plan)]
 
 
 def home_item(plan: Plan) -> MissionItem:

@@ -18,6 +18,8 @@ class UISettings(ServiceSettings):
     port: int = Field(default=8000, ge=1, le=65535)
     translate_timeout_s: float = Field(default=10.0, gt=0, le=120)
     plan_timeout_s: float = Field(default=10.0, gt=0, le=120)
+    vehicle_timeout_s: float = Field(default=30.0, gt=0, le=300, description="longest a start, pause or abort "
+                                     "may wait for the vehicle's acknowledgements")
     tiles_url: str | None = Field(default=None, description="optional tile layer, e.g. http://127.0.0.1:8080/{z}/{x}/{y}.png")
     users: Path | None = Field(default=None, description="user file (w2w users add): operators sign in; "
                                "without it the page is open to anyone who reaches it")

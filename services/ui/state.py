@@ -9,9 +9,10 @@ import threading
 
 from shared.bus import Bus, BusError
 from shared.keys import BadKeyName, Keys
-from shared.messages import (Draft, DraftEvent, DraftQuery, PlanReply, PositionEvent, ServiceInfo, ServicesEvent,
-                             ServiceStatus, Speaking, SpeakingEvent, StatusQuery, Transcript, TranscriptEvent, UIEvent,
-                             UploadEvent, UploadStatus, VehiclePosition)
+from shared.messages import (Draft, DraftEvent, DraftQuery, MissionProgress, PlanReply, PositionEvent, ProgressEvent,
+                             ServiceInfo, ServicesEvent, ServiceStatus, Speaking, SpeakingEvent, StatusQuery, Transcript,
+                             TranscriptEvent, UIEvent, UploadEvent, UploadStatus, VehicleCommandEvent, VehicleCommandReply,
+                             VehicleEvent, VehiclePosition, VehicleState)
 
 log = logging.getLogger("w2w.ui")
 Client = tuple[asyncio.AbstractEventLoop, "asyncio.Queue[UIEvent]"]
@@ -45,6 +46,11 @@ class LiveState:
         self.seen: set[tuple[str, str]] = set()
         self.statuses: dict[tuple[str, str], ServiceStatus] = {}
         self.draft: Draft | None = None
+        # the vehicle as last heard (live, or from a recording being replayed)
+        self.vehicle: VehicleState | None = None
+        self.progress: MissionProgress | None = None
+        self.upload: UploadStatus | None = None
+        self.vehicle_event: VehicleCommandReply | None = None
         self._lock = threading.Lock()
         self._clients: set[Client] = set()
         self._streams: dict[str, tuple[Client, str]] = {}  # audio stream → the browser it came from, who speaks
@@ -99,7 +105,20 @@ class LiveState:
             self._send(client, words if client == owner else speaking)
 
     def on_upload(self, _key: str, u: UploadStatus) -> None:
+        self.upload = u
         self.broadcast(UploadEvent(data=u))
+
+    def on_vehicle(self, _key: str, v: VehicleState) -> None:
+        self.vehicle = v
+        self.broadcast(VehicleEvent(data=v))
+
+    def on_progress(self, _key: str, p: MissionProgress) -> None:
+        self.progress = p
+        self.broadcast(ProgressEvent(data=p))
+
+    def on_vehicle_event(self, _key: str, e: VehicleCommandReply) -> None:
+        self.vehicle_event = e
+        self.broadcast(VehicleCommandEvent(data=e))
 
     def on_position(self, _key: str, p: VehiclePosition) -> None:
         self.broadcast(PositionEvent(data=p))
@@ -198,4 +217,7 @@ def attach(bus: Bus, state: LiveState) -> None:
     bus.subscribe(k.transcript(), Transcript, state.on_transcript)
     bus.subscribe(k.upload_status, UploadStatus, state.on_upload)
     bus.subscribe(k.vehicle_position, VehiclePosition, state.on_position)
+    bus.subscribe(k.vehicle_state, VehicleState, state.on_vehicle)
+    bus.subscribe(k.mission_progress, MissionProgress, state.on_progress)
+    bus.subscribe(k.vehicle_event, VehicleCommandReply, state.on_vehicle_event)
     bus.watch_alive(k.alive(), on_alive)
