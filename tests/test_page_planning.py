@@ -356,6 +356,7 @@ def test_layout_at_1024_by_700_keeps_approve_and_export_in_view(browser, ui):
     try:
         shown(op, d)
         p = op.page
+        p.wait_for_selector(".exports a[data-format='qgc']")  # the formats come from the planner once it is seen
         for sel in ("#approve", "#upload", ".exports a[data-format='qgc']", "#export-unapproved"):
             box = p.locator(sel).bounding_box()
             assert box is not None and box["y"] >= 0 and box["y"] + box["height"] <= 700, f"{sel} is out of view: {box}"
