@@ -20,7 +20,7 @@ from .auth import SignInThrottle
 from .deps import Auth
 from .guard import request_refusal
 from .responses import on_validation_error
-from .routes import auth, drafts, events, exports, language, system, translate, upload, vehicle
+from .routes import auth, drafts, editor, events, exports, language, system, translate, upload, vehicle
 from .routes.system import health_status
 from .settings import UISettings
 from .state import LiveState, attach
@@ -75,5 +75,6 @@ def create_app(settings: UISettings, bus: Bus | None = None, clock: Callable[[],
     app.include_router(system.router)
     app.include_router(exports.router)
     app.include_router(language.router)
+    app.include_router(editor.router)
     app.include_router(events.router)
     return app
