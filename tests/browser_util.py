@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import os
 import shutil
 import threading
 import urllib.request
@@ -24,6 +25,16 @@ BROWSER_MARKS = [
                        reason="the page's npm packages are not installed (make web)"),
 ]
 ARTIFACTS = Path(__file__).parent / "artifacts"
+
+
+def screenshot_path(name: str) -> Path:
+    """Where a test's screenshot goes: the committed one (``tests/artifacts/<name>``) only when
+    ``W2W_SCREENSHOTS=1`` asks to refresh them, else an ignored ``<name>.latest.png`` beside it,
+    so that running the tests leaves the tree as it was."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    if os.environ.get("W2W_SCREENSHOTS") == "1":
+        return ARTIFACTS / name
+    return ARTIFACTS / (Path(name).stem + ".latest.png")
 ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 

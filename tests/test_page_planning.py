@@ -1,7 +1,8 @@
 """The page as a planning tool, in Debian's Chromium against the UI and a real planner (an
 in-memory bus, no translator): the mission item editor, dragging a move on the map, the
 depth/altitude profile, the operator's units, the geofence and home, keyboard-only operation,
-WCAG 2.1 AA (axe-core) and the layout at 1024×700. Screenshots go to tests/artifacts/."""
+WCAG 2.1 AA (axe-core) and the layout at 1024×700. Screenshots go to tests/artifacts/
+(`W2W_SCREENSHOTS=1` refreshes the committed ones; otherwise `*.latest.png`, ignored)."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from pathlib import Path
 import pytest
 from pyproj import Geod
 
-from tests.browser_util import ARTIFACTS, BROWSER_MARKS, Operator, launched_browser, served_ui
+from tests.browser_util import BROWSER_MARKS, Operator, launched_browser, screenshot_path, served_ui
 from tests.conftest import PAPER_1
 
 pytestmark = BROWSER_MARKS
@@ -336,14 +337,13 @@ def test_wcag_aa_in_light_and_dark_with_axe_core(ana, ui):
     shown(ana, d)
     p = ana.page
     p.evaluate("showError('not approved: an example of the error banner')")
-    ARTIFACTS.mkdir(exist_ok=True)
     for theme in ("dark", "light"):
         if ("dark" in p.get_attribute("body", "class")) != (theme == "dark"):
             p.click("#theme")
         p.wait_for_timeout(50)
         found = serious_violations(p)
         assert not found, f"{theme}: {found}"
-        p.screenshot(path=str(ARTIFACTS / f"page-{theme}.png"))
+        p.screenshot(path=str(screenshot_path(f"page-{theme}.png")))
     assert p.get_attribute("#theme", "aria-label") and p.get_attribute("#help", "aria-label")
     for field in ("#text", "#tokens", "#vehicle-url"):
         name = p.evaluate(f"(() => {{ const e = document.querySelector('{field}'); return (e.labels && e.labels.length ? e.labels[0].textContent : '') + (e.getAttribute('aria-labelledby') ? document.getElementById(e.getAttribute('aria-labelledby')).textContent : ''); }})()")
@@ -361,8 +361,7 @@ def test_layout_at_1024_by_700_keeps_approve_and_export_in_view(browser, ui):
             box = p.locator(sel).bounding_box()
             assert box is not None and box["y"] >= 0 and box["y"] + box["height"] <= 700, f"{sel} is out of view: {box}"
         assert p.locator("#map").bounding_box()["width"] > 500
-        ARTIFACTS.mkdir(exist_ok=True)
-        p.screenshot(path=str(ARTIFACTS / "page-1024x700.png"))
+        p.screenshot(path=str(screenshot_path("page-1024x700.png")))
     finally:
         op.close()
 
