@@ -968,7 +968,7 @@ def _told_before(context: list[Segment], segs: list[Segment], norm: Normalized) 
     contractor wants rings at 15, 30 and 45 m radius … The AUV starts at <p> … then fly the rings"
     takes the rings' values; a text that says only the start and end after its description ("the
     polygon follows bearings 20, 110 … with legs of 300, 450 … m. The vehicle starts at <p> and
-    ends at <p>") is that description. Both change ``segs`` in place; returned: the sentences of
+    ends at <p>") is that description. Both change ``segs`` and ``context`` in place; returned: the sentences of
     the segments taken from the story (their commands are marked as such)."""
     def described(i: int) -> list[Segment]:  # a head and the attribute-only segments after it
         out = [context[i]]
