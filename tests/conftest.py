@@ -1,6 +1,8 @@
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
@@ -14,3 +16,12 @@ DATA = ROOT / "tests" / "data"
 # The hand-written evaluation cases the tests use: the project's own copy of the shared set
 # (shared/eval/dev.jsonl), so that a clone of the repository alone runs every test.
 DEV_CASES = DATA / "dev.jsonl"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """One Debian Chromium for a module's browser tests (skipped where Playwright is missing)."""
+    from tests.browser_util import launched_browser
+
+    with launched_browser() as b:
+        yield b

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from pyproj import Geod
 
-from tests.browser_util import BROWSER_MARKS, Operator, launched_browser, screenshot_path, served_ui
+from tests.browser_util import BROWSER_MARKS, Operator, screenshot_path, served_ui
 from tests.conftest import PAPER_1
 
 pytestmark = BROWSER_MARKS
@@ -37,12 +37,6 @@ def ui(tmp_path_factory):
     with served_ui(tmp_path_factory.mktemp("state"), geofence=fence,
                    ui={"tiles_url": "http://127.0.0.1:9/{z}/{x}/{y}.png"}) as s:
         yield s
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with launched_browser() as b:
-        yield b
 
 
 @pytest.fixture

@@ -10,7 +10,7 @@ from urllib.parse import urlparse
 import pytest
 
 from services.translator.translate import DEFAULT_CHECKPOINT
-from tests.browser_util import ARTIFACTS, BROWSER_MARKS, Operator, launched_browser, served_ui
+from tests.browser_util import ARTIFACTS, BROWSER_MARKS, Operator, served_ui
 from tests.conftest import PAPER_1
 from tests.stack import RunningStack
 
@@ -28,12 +28,6 @@ def stack(tmp_path_factory):
     # the ASR service asked for Vosk with no model: the page must say how to get one
     with RunningStack(tmp_path_factory.mktemp("ui"), vessel="uitest", env={"W2W_ENGINE": "vosk"}) as s:
         yield s
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with launched_browser() as b:
-        yield b
 
 
 @pytest.fixture

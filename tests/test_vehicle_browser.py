@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from tests.stack import RunningStack, free_port
-from tests.test_ui_browser import ARTIFACTS, Operator, browser, pytestmark  # noqa: F401  (the fixture and the skips)
+from tests.test_ui_browser import ARTIFACTS, Operator, pytestmark  # noqa: F401  (the skips)
 from tests.test_vehicle_service import TOKENS
 from tests.test_vehicle_system import poll
 from tests.vehicle_sim import SimVehicle
@@ -36,7 +36,7 @@ def confirm(page, button: str) -> str:
     return text
 
 
-def test_the_vehicle_is_drawn_flying_and_controlled_from_the_page(browser, stack):  # noqa: F811
+def test_the_vehicle_is_drawn_flying_and_controlled_from_the_page(browser, stack):
     code, draft = stack.call("POST", "/api/plan", {"tokens": TOKENS, "author": "ana"})
     assert code == 200, draft
     version = draft["version"]
