@@ -9,7 +9,7 @@ from services.planner.vehicle.base import VehicleError
 from shared.language import parse_mission
 from tests.conftest import PAPER_1, PAPER_2
 from tests.stack import free_port
-from tests.vehicle_sim import SimVehicle
+from tests.vehicle_sim import SimVehicle, simulated_vehicle
 
 
 def items_for(tokens):
@@ -20,17 +20,11 @@ def items_for(tokens):
 
 @pytest.fixture
 def vehicle(request):
-    opts = getattr(request, "param", {})
-    port = free_port()
-    sim = SimVehicle(port, **opts)
-    sim.start()
-    sim.ready.wait(5)
-    link = MAVLinkVehicle(f"tcp:127.0.0.1:{port}")
-    link.connect(timeout_s=10)
-    yield sim, link
-    link.close()
-    sim.stop()
-    sim.join(5)
+    with simulated_vehicle(**getattr(request, "param", {})) as (sim, url):
+        link = MAVLinkVehicle(url)
+        link.connect(timeout_s=10)
+        yield sim, link
+        link.close()
 
 
 @pytest.mark.parametrize("vehicle", [{}, {"legacy_requests": True}], indirect=True, ids=["request_int", "legacy"])
@@ -98,16 +92,9 @@ def test_cli_upload(tmp_path):
 
     from tests.conftest import ROOT
 
-    port = free_port()
-    sim = SimVehicle(port)
-    sim.start()
-    sim.ready.wait(5)
-    try:
-        r = subprocess.run([sys.executable, "-m", "services.cli", "upload", "--tokens", PAPER_2,
-                            "--to", f"tcp:127.0.0.1:{port}"], cwd=ROOT, capture_output=True, text=True, timeout=120)
-    finally:
-        sim.stop()
-        sim.join(5)
+    with simulated_vehicle() as (_sim, url):
+        r = subprocess.run([sys.executable, "-m", "services.cli", "upload", "--tokens", PAPER_2, "--to", url],
+                           cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert "MAV_MISSION_ACCEPTED" in r.stdout and "uploaded and verified" in r.stdout
     assert "END_FAR" in r.stderr  # the warning is shown, and does not block

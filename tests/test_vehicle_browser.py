@@ -6,26 +6,18 @@ from __future__ import annotations
 
 import pytest
 
-from tests.stack import RunningStack, free_port
+from tests.stack import RunningStack
 from tests.test_ui_browser import ARTIFACTS, Operator, pytestmark  # noqa: F401  (the skips)
 from tests.test_vehicle_service import TOKENS
 from tests.test_vehicle_system import poll
-from tests.vehicle_sim import SimVehicle
+from tests.vehicle_sim import simulated_vehicle
 
 
 @pytest.fixture(scope="module")
 def stack(tmp_path_factory):
-    port = free_port()
-    sim = SimVehicle(port, time_scale=10)
-    sim.start()
-    sim.ready.wait(5)
-    try:
-        with RunningStack(tmp_path_factory.mktemp("vui"), vessel="vuitest",
-                          env={"W2W_VEHICLE_URL": f"tcp:127.0.0.1:{port}"}) as s:
-            yield s
-    finally:
-        sim.stop()
-        sim.join(5)
+    with simulated_vehicle(time_scale=10) as (_sim, url), RunningStack(
+            tmp_path_factory.mktemp("vui"), vessel="vuitest", env={"W2W_VEHICLE_URL": url}) as s:
+        yield s
 
 
 def confirm(page, button: str) -> str:

@@ -12,26 +12,18 @@ from shared.profiles import load
 from tests.stack import RunningStack, free_port
 from tests.test_vehicle_service import TOKENS
 from tests.test_vehicle_system import poll
-from tests.vehicle_sim import SimVehicle
+from tests.vehicle_sim import simulated_vehicle
 
 
 @pytest.fixture(scope="module")
 def secure(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("secure")
     init(tmp / "certs")
-    port = free_port()
-    sim = SimVehicle(port, time_scale=20)
-    sim.start()
-    sim.ready.wait(5)
     profile = load("vessel", env={"W2W_CERTS": str(tmp / "certs"), "W2W_ROUTER_LISTEN": f"tls/127.0.0.1:{free_port()}",
                                   "W2W_SHORE": f"tls/127.0.0.1:{free_port()}"})  # no shore: translation is not the point
-    stack = RunningStack(tmp, vessel="sec", env={"W2W_VEHICLE_URL": f"tcp:127.0.0.1:{port}"}, profile=profile)
-    try:
-        with stack:
-            yield stack, sim
-    finally:
-        sim.stop()
-        sim.join(5)
+    with simulated_vehicle(time_scale=20) as (sim, url), RunningStack(
+            tmp, vessel="sec", env={"W2W_VEHICLE_URL": url}, profile=profile) as stack:
+        yield stack, sim
 
 
 def test_the_vehicle_service_works_under_the_acl_over_tls(secure):

@@ -17,8 +17,7 @@ from services.vehicle.progress import LoadedMission, mission_progress, mission_s
 from services.vehicle.telemetry import LOST_AFTER_S, LinkQuality, Telemetry, absorb, link_state, vehicle_state
 from shared.messages import Draft, VehicleCommand
 from tests.planner_util import machine_scale
-from tests.stack import free_port
-from tests.vehicle_sim import SimVehicle
+from tests.vehicle_sim import simulated_vehicle
 
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mav  # noqa: E402
@@ -188,22 +187,17 @@ def flying(request):
     from services.vehicle.node import VehicleSettings, wire
     from shared.bus import MemoryBus, MemoryHub
 
-    port = free_port()
-    sim = SimVehicle(port, time_scale=20, **getattr(request, "param", {}))
-    sim.start()
-    sim.ready.wait(5)
-    hub = MemoryHub()
-    service, client = MemoryBus("v", hub), MemoryBus("v", hub)
-    seen = Seen(client)
-    link, status = wire(service, VehicleSettings(vessel="v", vehicle_url=f"tcp:127.0.0.1:{port}"), "surface")
-    try:
-        yield sim, link, client, seen, status
-    finally:
-        link.close()
-        service.close()
-        client.close()
-        sim.stop()
-        sim.join(5)
+    with simulated_vehicle(time_scale=20, **getattr(request, "param", {})) as (sim, url):
+        hub = MemoryHub()
+        service, client = MemoryBus("v", hub), MemoryBus("v", hub)
+        seen = Seen(client)
+        link, status = wire(service, VehicleSettings(vessel="v", vehicle_url=url), "surface")
+        try:
+            yield sim, link, client, seen, status
+        finally:
+            link.close()
+            service.close()
+            client.close()
 
 
 def load_and_wait(link, client, seen, version=3):
@@ -362,18 +356,11 @@ def test_cli_status_links_to_a_vehicle_directly_one_line_a_second():
 
     from tests.conftest import ROOT
 
-    port = free_port()
-    sim = SimVehicle(port)
-    sim.start()
-    sim.ready.wait(5)
-    try:
-        r = subprocess.run([sys.executable, "-m", "services.cli", "vehicle", "status", "--to", f"tcp:127.0.0.1:{port}",
-                            "--count", "4"], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    with simulated_vehicle() as (_sim, url):
+        r = subprocess.run([sys.executable, "-m", "services.cli", "vehicle", "status", "--to", url, "--count", "4"],
+                           cwd=ROOT, capture_output=True, text=True, timeout=60)
         bad = subprocess.run([sys.executable, "-m", "services.cli", "vehicle", "status", "--to", "http://x"], cwd=ROOT,
                              capture_output=True, text=True, timeout=60)
-    finally:
-        sim.stop()
-        sim.join(5)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert len(lines) == 4 and "link ok" in lines[-1], lines

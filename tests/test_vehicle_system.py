@@ -11,8 +11,8 @@ import pytest
 
 from shared.recording import read_recording
 from tests.planner_util import machine_scale
-from tests.stack import RunningStack, free_port
-from tests.vehicle_sim import SimVehicle
+from tests.stack import RunningStack
+from tests.vehicle_sim import simulated_vehicle
 from tests.test_vehicle_service import TOKENS
 
 
@@ -30,17 +30,9 @@ def poll(stack, pred, timeout_s: float, what: str):
 
 @pytest.fixture(scope="module")
 def flying(tmp_path_factory):
-    port = free_port()
-    sim = SimVehicle(port, time_scale=20)
-    sim.start()
-    sim.ready.wait(5)
-    tmp = tmp_path_factory.mktemp("vehicle")
-    try:
-        with RunningStack(tmp, vessel="vtest", env={"W2W_VEHICLE_URL": f"tcp:127.0.0.1:{port}"}) as stack:
-            yield stack, sim
-    finally:
-        sim.stop()
-        sim.join(5)
+    with simulated_vehicle(time_scale=20) as (sim, url), RunningStack(
+            tmp_path_factory.mktemp("vehicle"), vessel="vtest", env={"W2W_VEHICLE_URL": url}) as stack:
+        yield stack, sim
 
 
 def test_an_approved_mission_is_uploaded_started_flown_paused_and_aborted(flying):

@@ -20,6 +20,7 @@ which), MISSION_START while disarmed, AUTO without a mission. ``silence(s)`` sto
 
 from __future__ import annotations
 
+import contextlib
 import os
 import struct
 import threading
@@ -300,3 +301,20 @@ class SimVehicle(threading.Thread):
             self._reply(lambda m: m.mission_ack_send(255, 190, mav.MAV_MISSION_ACCEPTED, mav.MAV_MISSION_TYPE_MISSION))
         elif kind == "COMMAND_LONG":
             self._command(msg)
+
+
+@contextlib.contextmanager
+def simulated_vehicle(**opts):
+    """A simulator on a free local port, started and listening; yields it and its MAVLink URL
+    (``W2W_VEHICLE_URL``), and stops it afterwards."""
+    from tests.stack import free_port
+
+    port = free_port()
+    sim = SimVehicle(port, **opts)
+    sim.start()
+    sim.ready.wait(5)
+    try:
+        yield sim, f"tcp:127.0.0.1:{port}"
+    finally:
+        sim.stop()
+        sim.join(5)
