@@ -107,6 +107,8 @@ def read(text: str) -> str:
     (f"{START} Sink to 6 m while heading south 90 m. {END}", "[Mv: 180, 90, 1, d, 6]"),
     # "hold/keep it … off the bottom" before a leg is a command of its own
     (f"{START} Keep it 3 m off the bottom, then drive north 70 m. {END}", "[Az: a, 3] [Mv: 0, 70, 1, n, n]"),
+    # … but joined to the leg by "and" it is the leg's
+    (f"{START} Keep 3 m off the bottom and head east for 70 m. {END}", "[Mv: 90, 70, 1, a, 3]"),
     # circles said by their turns alone, one after another; "repeat … 5 m shallower" and "once more"
     (f"{START} Go east 100 m at 20 m depth, then one lap at a 10 m radius anticlockwise, one at 20 m and one at "
      f"30 m. Repeat that circle 5 m shallower. {END}",
@@ -131,6 +133,34 @@ def read(text: str) -> str:
      f"another 100 m on 045 and the same spiral. Back on bearing 225 the same 200 m, again at 1.5 m/s. {END}",
      "[Mv: 45, 100, 1, n, n] [Sp: 2, 20, cw, n, n] [Mv: 45, 100, 1, n, n] [Sp: 2, 20, cw, n, n] "
      "[Mv: 225, 200, 1.5, n, n]"),
+    # a number in a name said before the start is no value ("Hornsea 3", "Formosa 1, off Miaoli")
+    (f"Hornsea 3 array, cable 2: {START} Go north 300 m at 10 m depth. {END}", "[Mv: 0, 300, 1, d, 10]"),
+    (f"Formosa 1 off Miaoli. {START} Go north 300 m. {END}", "[Mv: 0, 300, 1, n, n]"),
+    # "spacing 10 m total extent 60 m": a cue word before another cue goes with the next number
+    (f"{START} Boustrophedon to the right: line spacing 10 m total extent 60 m. {END}",
+     "[Tr: right, 10, 60, n, n]"),
+    # a repeat says what it repeats and what it changes
+    (f"{START} It goes southwest 120 m and does a lawnmower to the left, 12 m line spacing, 60 m extent. "
+     f"After that it heads northwest 120 m and does the same pattern again. {END}",
+     "[Mv: 225, 120, 1, n, n] [Tr: left, 12, 60, n, n] [Mv: 315, 120, 1, n, n] [Tr: left, 12, 60, n, n]"),
+    (f"{START} Mow the lawn to the left with 10 m spacing over 50 m. Then it goes south 60 m and does the same "
+     f"survey again, but to the right this time. {END}",
+     "[Tr: left, 10, 50, n, n] [Mv: 180, 60, 1, n, n] [Tr: right, 10, 50, n, n]"),
+    (f"{START} At 20 m depth, run a 150 m box: east, south, west and north, in that order. Then the same box "
+     f"again, 5 m deeper. {END}",
+     "[Mv: 90, 150, 1, d, 20] [Mv: 180, 150, 1, n, n] [Mv: 270, 150, 1, n, n] [Mv: 0, 150, 1, n, n] "
+     "[Mv: 90, 150, 1, d, 25] [Mv: 180, 150, 1, n, n] [Mv: 270, 150, 1, n, n] [Mv: 0, 150, 1, n, n]"),
+    (f"{START} Loiter clockwise x1 at 30 m radius, then x1 at 60 m radius; same two circles again "
+     f"counter-clockwise. {END}",
+     "[Cr: 1, 30, cw, n, n] [Cr: 1, 60, cw, n, n] [Cr: 1, 30, ccw, n, n] [Cr: 1, 60, ccw, n, n]"),
+    (f"{START} At 4 m depth, circle counter-clockwise twice with a 15 m radius, then repeat the ring twice as "
+     f"wide. {END}", "[Cr: 2, 15, ccw, d, 4] [Cr: 2, 30, ccw, n, n]"),
+    # a ripple of rings is the rings; a depth said for the rings is the first's, the rest hold it
+    (f"{START} Ripple of three rings, 50 m, 100 m and 150 m radius, one clockwise turn each. {END}",
+     "[Cr: 1, 50, cw, n, n] [Cr: 1, 100, cw, n, n] [Cr: 1, 150, cw, n, n]"),
+    (f"{START} Then ripple out with four concentric orbits of 10, 25, 40 and 55 m radius, a turn each, "
+     f"clockwise, 2 m off the seabed. {END}",
+     "[Cr: 1, 10, cw, a, 2] [Cr: 1, 25, cw, n, n] [Cr: 1, 40, cw, n, n] [Cr: 1, 55, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -337,8 +337,11 @@ def _prepare(text: str) -> str:
     # a value for every leg: "at 1.2 m/s the whole way"
     t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route)|all the way(?! (?:back|home|to)\b)"
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
+    # "repeat the ring twice as wide": a radius doubled, not two turns
+    t = re.sub(r"\btwice (?:as (?:wide|large|big|broad)|the (?:radius|size|diameter|width))\b", " doubled ", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
+    t = re.sub(r"\ba (lap|turn|loop|orbit|revolution|circuit) (each|apiece)\b", r"1 \1 \2", t)
     t = re.sub(r"\b(?:a|one) single\s+((?:(?:cw|ccw)\s+)?(?:circle|orbit|ring|loiter))\b", r"\1 1 times", t)
     t = re.sub(r"\bthrice\b", " 3 times ", t)
     t = re.sub(r"\bx ?(\d+)\b", r" \1 times ", t)

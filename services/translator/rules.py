@@ -203,6 +203,25 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
     return True
 
 
+# nouns for a command said again without its kind: "does the same pattern again"
+REPEATED_NOUNS = {"there", "again", "here", "thing", "pattern", "survey", "routine", "sequence", "procedure", "way",
+                  "manoeuvre", "maneuver", "job", "run", "one", "ones"}
+
+
+def _repeat_same(words: list[str], breaks: list[str], i: int) -> bool:
+    """Whether "same" at ``i`` says a command again ("the same spiral", "same two rings", "the same
+    box again", "and the same there") rather than a value ("at the same depth")."""
+    j = i + 1
+    if j < len(words) and _is(words[j], "<n"):
+        j += 1  # "the same two rings"
+    while j < len(words) and words[j] in COUNT_ADJECTIVES:
+        j += 1
+    nxt = words[j] if j < len(words) else ""
+    if i > 0 and words[i - 1] == "the" and (nxt == "" or (i + 1 < len(breaks) and breaks[i + 1])):
+        return True  # "… and then the same."
+    return nxt in REPEATED_NOUNS or nxt in KIND_OF_HEAD or nxt in POLYGONS or nxt in COUNT_NOUNS - {"legs", "leg"}
+
+
 def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None = None) -> str | None:
     """The kind of command word ``i`` heads, if any, given the segment it falls in ("Poly" for a
     shape said before its legs). Words that can head a command but here do not are told apart."""
@@ -308,8 +327,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             elif cur.head == kind and not cur.values and not cur.dirs:
                 pass  # "circle, loiter …": one command said twice
             elif cur.head == "Cr" and kind == "Cr" and cur.head_word in ("ripple", "ripples") and not (
-                    cur.dirs or any(v for v in cur.values if norm.units[v.index] != "m")):
-                cur.head_word = w  # "a ripple: a 40 m diameter circle clockwise, then …": the first circle
+                    cur.dirs or any(v for v in cur.values if norm.units[v.index] != "m"
+                                    and _count_noun(words, v.end + 1) != w)):
+                # "a ripple: a 40 m diameter circle clockwise, then …": the first circle; "a ripple of
+                # three rings, 50, 100 and 150 m": the rings are the ripple
+                cur.head_word = w
             elif cur.head is None and cur.verb and kind in ("Az", "Poly") and not cur.compass:
                 cur.head = kind  # "go down to 5 m", "run a 200 m square": the verb's values are the shape's
             else:
@@ -329,9 +351,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             i += 1
             continue
         nxt_word = words[i + 1] if i + 1 < len(words) else ""
-        if w == "same" and not (i > 0 and words[i - 1] == "the" and (
-                nxt_word in ("there", "again", "here", "thing", "pattern", "") or nxt_word in KIND_OF_HEAD or (
-                    i + 1 < len(breaks) and breaks[i + 1]))):
+        if w == "same" and not _repeat_same(words, breaks, i):
             w = SAME_VALUE  # "the same speed", "of the same kind": a reference to a value, not a repeat
         if w == "identical" and nxt_word in KIND_OF_HEAD:
             w = "same"  # "one last identical orbit"
@@ -397,9 +417,33 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         i += 1
     close(True)
     for seg in segs:
+        if seg.before_start:
+            for v in list(seg.values):
+                if _names_a_place(words, v, norm):
+                    seg.values.remove(v)
+                    seg.ignored.append(v.index)  # "Baltic 2 array", "Formosa 1, off Miaoli": a name
         if seg.before_start and seg.sentence == start_sentence and seg.values and not set(seg.words) & STORY_WORDS:
             seg.before_start = False  # "at 1.3 m/s and 25 m depth, starting from <p>, steer …": the mission's
     return segs, positions
+
+
+# words of the mission's own language: a bare number after any other word, before the start
+# position, is part of a name ("Hornsea 3", "Formosa 1, off Miaoli") and no value
+MISSION_WORDS = (set(CUE_ROLES) | FILLER | set(KIND_OF_HEAD) | MOVE_VERBS | LIGHT_VERBS | REPEAT_WORDS | STRONG_BREAKS
+                 | TURN_WORDS | COUNT_NOUNS | POLYGONS | DISTRIBUTIVE | HOLD_VERBS | DETERMINERS | DESCENDING
+                 | {"x", "by", "from", "then", "legs", "leg", "first", "second", "third", "last"})
+
+
+def _names_a_place(words: list[str], v: Value, norm: Normalized) -> bool:
+    """Whether a number said before the start position is part of a name: a whole number without a
+    unit, right after a word that is not of the mission and not followed by a count's noun."""
+    number = norm.numbers[v.index]
+    if norm.units[v.index] or number != int(number) or v.pos == 0:
+        return False
+    before = words[v.pos - 1]
+    after = words[v.end + 1] if v.end + 1 < len(words) else ""
+    return (before.isalpha() and before not in MISSION_WORDS
+            and after not in TURN_WORDS | COUNT_NOUNS | {"times", "x", "m", "ft"})
 
 
 REPEAT_NOTE = "a repeat of an earlier command"
@@ -430,6 +474,13 @@ def _list_goes_on(words: list[str], breaks: list[str], i: int, norm: Normalized)
 
 COUNT_ADJECTIVES = {"concentric", "full", "more", "identical", "nested", "complete", "separate", "equal", "clockwise",
                     "counterclockwise", "further", "additional", "straight"}
+
+
+def _skip_adjectives(words: list[str], j: int) -> str:
+    """The first word from ``j`` on that is no compass word or count adjective."""
+    while j < len(words) and (_is(words[j], "<w") or words[j] in COUNT_ADJECTIVES):
+        j += 1
+    return words[j] if j < len(words) else ""
 
 
 def _count_noun(words: list[str], j: int) -> str:
@@ -533,7 +584,10 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
                and words[j + 1] in CUE_ROLES and not sentence_break(j) and not sentence_break(j + 1)):
             j += 1
         if (j < len(words) and not sentence_break(j) and words[j] in CUE_ROLES
-                and (n + 1 >= len(values) or j < values[n + 1].pos)):
+                and (n + 1 >= len(values) or j < values[n + 1].pos)
+                and not (n + 1 < len(values) and values[n + 1].pos == j + 2
+                         and set(CUE_ROLES[words[j]]) & set(CUE_ROLES.get(words[j + 1], ())))):
+            # … but in "spacing 10 m total extent 60 m" "total" goes with the cue after it, to 60
             post[n] = (j, CUE_ROLES[words[j]])
     claimed: set[int] = set()  # cue words already given to the number before them
     for n, v in enumerate(values):
@@ -572,6 +626,10 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             choices = ["bear"]
         if own_post and choices and choices[0] in own_post[1]:
             claimed.add(own_post[0])
+        number = norm.numbers[v.index]
+        if not unit and not own_post and number == int(number) and 1 < number <= 20 and _skip_adjectives(
+                words, v.end + 1) in COUNT_NOUNS - {"leg", "run", "pass", "transit"}:
+            choices = []  # "ripple out with four concentric orbits": a count, whatever is before it
         if choices:
             v.role, v.cue = choices[0], cue_word
         elif not unit and _count_noun(words, v.end + 1):
@@ -694,6 +752,8 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
                 c.unitless.append(f"{norm.numbers[k]:g} has no unit; read as the {role}")
             if len(ks) == count:
                 c.values[role] = norm.numbers[ks[n]]
+            elif len(ks) == 1 and role in ("depth", "alt") and n > 0:
+                pass  # "four orbits of 10, 25, 40 and 55 m, 2 m off the seabed": the first goes there, the rest hold it
             elif len(ks) == 1:
                 c.values[role] = norm.numbers[ks[0]]
             elif n < len(ks):
@@ -752,41 +812,7 @@ def _read(norm: Normalized) -> Reading:
             # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
             seg.repeat = False
         if seg.repeat and prev is not None:
-            # "do the same spiral again": the last command of that kind; "go to the second reef and do
-            # the same there": the pattern flown at the last place, not the leg that led here
-            if seg.head:
-                prev = next((c for c in reversed(cmds) if c.kind == seg.head), prev)
-            elif prev.kind == "Mv" and set(seg.words) & {"there", "here"}:
-                prev = next((c for c in reversed(cmds) if c.kind != "Mv"), prev)
-            group = [c for c in cmds if c.sentence == seg.sentence] or [c for c in cmds if c.sentence == cmds[-1].sentence]
-            if (seg.head is None and not seg.values and not seg.dirs and {"same", "again"} <= set(seg.words)
-                    and not {"there", "here"} & set(seg.words) and len(group) >= 2):
-                # "run NE 150 m and then SE 150 m, then the same again": all that sentence said
-                for c in group:
-                    cmds.append(Cmd(kind=c.kind, values=dict(c.values), direction=c.direction, side=c.side,
-                                    compass=c.compass, doubts=[REPEAT_NOTE], said=set(c.values),
-                                    sentence=seg.sentence))
-                continue
-            copy = Cmd(kind=prev.kind, values=dict(prev.values), compass=prev.compass, side=prev.side,
-                       direction=seg.dirs[-1] if seg.dirs else prev.direction,
-                       doubts=[REPEAT_NOTE])
-            z_mode, z_m = _z_in_force(cmds)
-            for v in seg.values:
-                used.add(v.index)
-                word = norm.words[v.pos + 2] if v.pos + 2 < len(norm.words) else ""
-                delta = norm.numbers[v.index]
-                if word in ("deeper", "lower", "shallower", "higher") and z_mode == "depth":
-                    copy.values.pop("alt", None)
-                    copy.values["depth"] = z_m + delta if word in ("deeper", "lower") else z_m - delta
-                elif word in ("deeper", "lower", "shallower", "higher") and z_mode == "alt":
-                    copy.values.pop("depth", None)
-                    copy.values["alt"] = z_m - delta if word in ("deeper", "lower") else z_m + delta
-                elif word in ("wider", "larger", "bigger", "further", "out") and "radius" in prev.values:
-                    copy.values["radius"] = prev.values["radius"] + delta
-                elif v.role and v.role in ROLES_OF.get(prev.kind, ()):
-                    copy.values[v.role] = delta
-            copy.said = set(copy.values)
-            cmds.append(copy)
+            cmds += _repeat(seg, cmds, norm, used)
             continue
         if seg.head == "Poly":
             if seg.compass or any(v.role == "bear" for v in seg.values):
@@ -829,8 +855,10 @@ def _read(norm: Normalized) -> Reading:
             nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
             z_only = bool(roles) and roles <= {"depth", "alt"} and not seg.dirs and not seg.sides
             if z_only and seg.strong_before and set(seg.words) & HOLD_VERBS and nxt is not None and (
-                    nxt.head or nxt.verb or nxt.compass):
-                kind = "Az"  # "keep it 5 yards off the bottom, go 1200 yards …": a command of its own
+                    nxt.head or nxt.verb or nxt.compass) and seg.words[-1:] != ["and"]:
+                # "keep it 5 yards off the bottom, go 1200 yards …": a command of its own; but "keep
+                # 2 m off the bottom and run south 400 m" joins the two into one command
+                kind = "Az"
             elif attrs_only:
                 if seg.strong_before and nxt is not None and not seg.strong_after and (
                         nxt.head or nxt.verb or nxt.compass):
@@ -1043,7 +1071,9 @@ def _merge(cmd: Cmd, seg: Segment, norm: Normalized) -> None:
 
 
 def _distributive_word(words: list[str]) -> str:
-    return "both" if "both" in words else next((w for w in words if w in DISTRIBUTIVE), "")
+    # "one turn each" shares only the turns (the list's own business), not a depth said beside it
+    return "both" if "both" in words else next((w for i, w in enumerate(words) if w in DISTRIBUTIVE and not (
+        w in ("each", "apiece") and i > 0 and words[i - 1] in TURN_WORDS)), "")
 
 
 def _distribute(cmds: list[Cmd]) -> None:
@@ -1085,6 +1115,84 @@ def _z(values: dict[str, float]) -> dict:
     if "alt" in values:
         return {"z_mode": "a", "z_m": values["alt"]}
     return {}
+
+
+def _counts_commands(v: Value, norm: Normalized) -> bool:
+    """Whether a number says how many commands: "the same two circles", "3 rings"."""
+    return v.role == "count" or (not norm.units[v.index] and _count_noun(norm.words, v.end + 1) != "")
+
+
+def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
+    """The commands a repeat says again: "do the same spiral again" the last of that kind; "the same
+    two rings" the last two; "the same box" the legs of the last shape; "go to the second reef and do
+    the same there" or "head NW 120 m and do the same pattern again" the pattern flown at the last
+    place, not the leg that led here; "run NE 150 m and then SE 150 m, then the same again" all that
+    sentence said."""
+    prev = cmds[-1]
+    counts = [norm.numbers[v.index] for v in seg.values if _counts_commands(v, norm)]
+    if seg.head == "Poly":
+        run = [c for c in cmds if c.sentence == next(c.sentence for c in reversed(cmds) if c.kind == "Mv")]
+        legs = [c for c in run if c.kind == "Mv"]
+        if legs:
+            return legs
+    if seg.head in ("Cr", "Sp", "Tr", "Mv", "Az"):
+        of_kind = [c for c in cmds if c.kind == seg.head]
+        n = int(counts[0]) if counts and counts[0] == int(counts[0]) else 1
+        if of_kind and n > 1 and len(of_kind) >= n:
+            return of_kind[-n:]
+        return of_kind[-1:] or [prev]
+    if prev.kind == "Mv" and (set(seg.words) & {"there", "here"} or (
+            not seg.strong_before and set(seg.words) & REPEATED_NOUNS - {"again"} and prev.sentence == seg.sentence)):
+        return [next((c for c in reversed(cmds) if c.kind != "Mv"), prev)]
+    group = [c for c in cmds if c.sentence == seg.sentence] or [c for c in cmds if c.sentence == cmds[-1].sentence]
+    if (not seg.values and not seg.dirs and {"same", "again"} <= set(seg.words)
+            and not {"there", "here"} & set(seg.words) and len(group) >= 2):
+        return group
+    return [prev]
+
+
+def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> list[Cmd]:
+    """Copies of what a repeat says again, with what it changes: a turn direction or side ("the same
+    lawnmower again but to the right"), a depth or altitude relative to the one in force ("5 m
+    deeper", on the first copy), a radius ("10 m wider", "twice as wide") or any value it names."""
+    originals = _repeated(seg, cmds, norm)
+    copies = [Cmd(kind=c.kind, values=dict(c.values), compass=c.compass, direction=c.direction, side=c.side,
+                  doubts=[REPEAT_NOTE], sentence=seg.sentence if len(originals) > 1 else 0) for c in originals]
+    z_mode, z_m = _z_in_force(cmds)
+    for copy, original in zip(copies, originals):
+        if seg.dirs and copy.kind in ("Cr", "Sp"):
+            copy.direction = seg.dirs[-1]
+        if seg.sides and copy.kind == "Tr":
+            copy.side = seg.sides[-1]
+        if "doubled" in seg.words and "radius" in copy.values:
+            copy.values["radius"] = original.values["radius"] * 2
+    for v in seg.values:
+        used.add(v.index)
+        if _counts_commands(v, norm):
+            continue  # "the same two circles": how many, said above
+        word = norm.words[v.pos + 2] if v.pos + 2 < len(norm.words) else ""
+        delta = norm.numbers[v.index]
+        first = copies[0]
+        if word in ("deeper", "lower", "shallower", "higher") and z_mode == "depth":
+            first.values.pop("alt", None)
+            first.values["depth"] = z_m + delta if word in ("deeper", "lower") else z_m - delta
+        elif word in ("deeper", "lower", "shallower", "higher") and z_mode == "alt":
+            first.values.pop("depth", None)
+            first.values["alt"] = z_m - delta if word in ("deeper", "lower") else z_m + delta
+        else:
+            for copy, original in zip(copies, originals):
+                if word in ("wider", "larger", "bigger", "further", "out") and "radius" in original.values:
+                    copy.values["radius"] = original.values["radius"] + delta
+                elif v.role and v.role in ROLES_OF.get(copy.kind, ()):
+                    copy.values[v.role] = delta
+    z_mode, z_m = _z_in_force(cmds)
+    for copy in copies:
+        # a copy flown at the depth already held says none: "[Cr: …, d, 4]" again is "[Cr: …, n, n]"
+        if z_mode in copy.values and copy.values[z_mode] == z_m and len(copy.values.keys() & {"depth", "alt"}) == 1:
+            del copy.values[z_mode]
+        z_mode, z_m = _z_in_force(cmds + [copy])
+        copy.said = set(copy.values)
+    return copies
 
 
 def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[int]) -> Reading:
