@@ -30,6 +30,7 @@ def resolved(n) -> str:
     ("lat: 38.7969, lon: -75.1538", (38.7969, -75.1538)),
     ("N38.7969 W75.1538", (38.7969, -75.1538)),
     ("38 47.814 N 75 09.228 W", (38.7969, -75.1538)),
+    ("N38 47.814 W075 09.228", (38.7969, -75.1538)),
     ("latitude 38.7969 N, longitude 75.1538 W", (38.7969, -75.1538)),
     ("thirty eight point seven nine six nine north seventy five point one five three eight west", (38.7969, -75.1538)),
     ("latitude thirty eight point seven nine six nine longitude minus seventy five point one five three eight",
@@ -96,6 +97,11 @@ def test_words_are_canonical(text, words):
     # "right next to" is an intensifier; "to the right over 100 m" is a side
     ("end right next to the boat", "end next to the boat", [], []),
     ("to the right over 100 m", "to the right over <n0> m", [100], ["m"]),
+    # more abbreviations; "a turn each" counts; "twice as wide" doubles, it is no count of turns
+    ("boustro L sp50m | cir 1x r20", "boustrophedon left spacing <n0> m circle <n1> times radius <n2>", [50, 1, 20],
+     ["m", "", ""]),
+    ("a turn each", "<n0> turn each", [1], [""]),
+    ("repeat the ring twice as wide", "repeat the ring doubled", [], []),
 ])
 def test_shorthand_and_narrative_forms(text, words, numbers, units):
     n = normalize(text)

@@ -161,6 +161,15 @@ def read(text: str) -> str:
     (f"{START} Then ripple out with four concentric orbits of 10, 25, 40 and 55 m radius, a turn each, "
      f"clockwise, 2 m off the seabed. {END}",
      "[Cr: 1, 10, cw, a, 2] [Cr: 1, 25, cw, n, n] [Cr: 1, 40, cw, n, n] [Cr: 1, 55, cw, n, n]"),
+    # "two circles of 12 m radius": one circle flown twice
+    (f"{START} Then two anticlockwise circles of 12 m radius at 2.5 m altitude. {END}", "[Cr: 2, 12, ccw, a, 2.5]"),
+    # a compass word in the story ("the swell is from the north-west") is no leg when the leg says its own bearing
+    (f"{START} The swell is from the north-west, so the lines must run with it: head 315 for 400 m at 25 m depth. {END}",
+     "[Mv: 315, 400, 1, d, 25]"),
+    # "her track" is a path, not survey lines; a participle after a leg is that leg's depth
+    (f"{START} Steer on 135 for 700 m at 20 m depth, which follows her track. {END}", "[Mv: 135, 700, 1, d, 20]"),
+    (f"{START} Run her on a heading of 315 for 500 m at 1.2 m/s, descending to 40 m on that leg. Bring her up at "
+     f"38.7968 N, 75.1535 W.", "[Mv: 315, 500, 1.2, d, 40]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -185,7 +185,8 @@ _SHORTHAND = {
     "aclk": "counterclockwise", "acw": "counterclockwise", "lch": "launch at", "som": "start at", "eom": "end at",
     "splash": "start at", "wet": "start at", "pu": "end at", "pickup": "end at", "rec": "recover at",
     "dp": "depth", "hd": "heading", "hdgs": "headings", "brgs": "bearings", "ls": "spacing", "xfer": "transit",
-    "spl": "spiral", "mab": "m altitude",
+    "spl": "spiral", "mab": "m altitude", "boustro": "boustrophedon", "cir": "circle", "cirs": "circles",
+    "orbt": "orbit",
     "mtr": "m", "mtrs": "m", "kt": "kn", "kts": "kn", "knt": "kn", "knts": "kn",
 }
 _SHORTHAND_RE = re.compile(r"\b(" + "|".join(sorted(map(re.escape, _SHORTHAND), key=len, reverse=True)) + r")\b\.?")
@@ -206,6 +207,9 @@ def _coordinate_forms(t: str) -> str:
 
     t = re.sub(r"(?<![\w.-])([NSEWnsew])?\s?(\d{1,3})-(\d{1,2}(?:\.\d+)?)(?:-(\d{1,2}(?:\.\d+)?))?\s?([NSEWnsew])?(?![\w-])",
                lambda m: dashed(m) if (m.group(1) or m.group(5)) else m.group(0), t)
+    # a hemisphere before degrees and decimal minutes, no signs: "S64 46.380 W064 03.150"
+    t = re.sub(r"(?<![\w.])([NSns])\s?(\d{1,2})\s+(\d{1,2}\.\d+)\s*,?\s*([EWew])\s?(\d{1,3})\s+(\d{1,2}\.\d+)(?![\w.])",
+               r" \1 \2° \3' \4 \5° \6' ", t)
     t = re.sub(r"(?<![\w.])(\d{2})(\d{2}\.\d+)\s?([NSns])\b", r"\1° \2' \3", t)
     return re.sub(r"(?<![\w.])(\d{3})(\d{2}\.\d+)\s?([EWew])\b", r"\1° \2' \3", t)
 
@@ -239,7 +243,7 @@ def _shorthand(t: str) -> str:
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
     t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
     t = re.sub(r"\b(sp|r)\s*(?=\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)
-    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
+    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
     # "@1.5": a bare number after "@" is a speed, in the language's unit

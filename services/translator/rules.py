@@ -241,6 +241,9 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
     if kind in ("Cr", "Sp", "Tr") and _reference(words, breaks, i):
         kind = None
+    if w == "track" and ({"her", "his", "its", "their", "own", "on"} & set(words[max(0, i - 3):i])
+                         or (i > 0 and _is(words[i - 1], "<w"))):
+        kind = None  # "follows her track", "came off on a north-westerly track": a path, not survey lines
     if kind == "Az" and w != "surface" and i > 0 and words[i - 1] in DETERMINERS and not (
             i > 1 and (words[i - 2] in LIGHT_VERBS or words[i - 2] in REPEAT_WORDS)):
         kind = None  # "finish the dive with a spiral": the whole mission, not a depth change
@@ -742,6 +745,10 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
         by_role["turns"].remove(counted[0].index)
         if not by_role["turns"]:
             del by_role["turns"]
+    circles = [v for v in seg.values if v.role == "count" and v.cue in ("circles", "loops", "orbits", "laps")]
+    if kind == "Cr" and circles and "turns" not in by_role and len(by_role.get("radius", [])) == 1 and len(
+            seg.dirs) <= 1:
+        by_role["turns"] = [circles[0].index]  # "two anticlockwise circles of 12 m radius": one circle, twice
     count = max([len(v) for v in by_role.values()] + [len(seg.compass) or 1, len(seg.dirs) if kind in ("Cr", "Sp") else 1])
     cmds = []
     for n in range(count):
@@ -800,6 +807,11 @@ def _read(norm: Normalized) -> Reading:
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
         nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        if (seg.compass and not (seg.head or seg.verb or seg.values or seg.dirs or seg.sides) and nxt is not None
+                and not nxt.compass and _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
+            continue  # "the swell is from the north-west, so … head 315 for 400 m": why, not where
+        if seg.head == "Az" and not seg.values and nxt is None and "up" in seg.words and not _participle(seg):
+            continue  # "… and bring her up at <end>": the recovery, not a depth change
         if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
                 nxt.verb or nxt.compass) and nxt.head is None:
             seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
@@ -825,6 +837,16 @@ def _read(norm: Normalized) -> Reading:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
                 continue
+        if (seg.head == "Az" and seg.values and not seg.compass and not seg.strong_before and not seg.leads
+                and _participle(seg) and prev is not None and prev.kind == "Mv"
+                and not prev.values.keys() & {"depth", "alt"} and set(seg.words) & {"on", "during", "along"}):
+            # "run her on 315 for 500 m, descending to 40 m on that leg": the leg's depth
+            for v in seg.values:
+                v.role = v.role if v.role in ("depth", "alt") else "depth"
+                prev.values[v.role] = norm.numbers[v.index]
+                prev.said.add(v.role)
+                used.add(v.index)
+            continue
         if seg.head == "Az" and seg.values and not seg.compass and not seg.strong_after and nxt is not None and (
                 seg.leads or _participle(seg)) and (nxt.compass or nxt.verb) and nxt.head is None:
             # "going down to 10 m on the way, the vehicle runs north 300 m": the depth of that leg
