@@ -170,6 +170,16 @@ def read(text: str) -> str:
     (f"{START} Steer on 135 for 700 m at 20 m depth, which follows her track. {END}", "[Mv: 135, 700, 1, d, 20]"),
     (f"{START} Run her on a heading of 315 for 500 m at 1.2 m/s, descending to 40 m on that leg. Bring her up at "
      f"38.7968 N, 75.1535 W.", "[Mv: 315, 500, 1.2, d, 40]"),
+    # a depth said after "and", right before the next command, is that command's
+    (f"{START} Then north 150 m and, 4 m off the bottom, circle counterclockwise twice with a 20 m radius. {END}",
+     "[Mv: 0, 150, 1, n, n] [Cr: 2, 20, ccw, a, 4]"),
+    (f"{START} Next west 150 m and at 12 m depth circle counter-clockwise twice at 10 m radius. {END}",
+     "[Mv: 270, 150, 1, n, n] [Cr: 2, 10, ccw, d, 12]"),
+    (f"{START} Go southwest 400 m at 1.2 m/s and 25 m depth, circle once clockwise, radius 30 m. {END}",
+     "[Mv: 225, 400, 1.2, d, 25] [Cr: 1, 30, cw, n, n]"),
+    # a participle before survey lines is their depth
+    (f"{START} Then, dropping to 2 m off the bottom for better resolution, run a lawnmower to the left with 20 m "
+     f"between lines over an extent of 120 m. {END}", "[Tr: left, 20, 120, a, 2]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -317,7 +317,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         kind = _head_kind(words, i, cur, breaks)
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
+                moved = _z_for_next(cur, norm, i) if kind in ("Cr", "Sp", "Tr") else []
                 close(False)  # "east for 100 m, circle …": the leg is complete
+                cur.values = moved  # "north 150 m and, 4 m off the bottom, circle …": the circle's
             if cur.repeat and not cur.values and i - cur.repeat_pos > 3:
                 pass  # "the same again so that it zig-zags": a description, not what is repeated
             elif cur.repeat and not cur.values:
@@ -520,6 +522,28 @@ def _distance_follows(words: list[str], end: int, norm: Normalized) -> bool:
 
 def _has_distance(seg: Segment, norm: Normalized) -> bool:
     return any(norm.units[v.index] == "m" and not _cued(norm.words, v.pos, v.end) for v in seg.values)
+
+
+def _z_for_next(seg: Segment, norm: Normalized, head_pos: int) -> list[Value]:
+    """The depth or altitude at the end of a leg's segment that the command after it is said with:
+    "go west 150 m and at 12 m depth circle …", "goes east 40 m and, at the bommie, 2 m off the
+    bottom, it spirals …" — after an "and" that follows the leg's own numbers, with nothing but its
+    cue words, a subject or a place between it and the next command's head. Taken out of ``seg``."""
+    if len(seg.values) < 2:
+        return []
+    last = seg.values[-1]
+    words = norm.words
+    _cue_roles(norm, seg.values)
+    if last.role not in ("depth", "alt") or norm.units[last.index] != "m":
+        return []
+    between = words[seg.values[-2].end + 1:last.pos]
+    if "and" not in between or seg.values[-2].role in ("depth", "alt", "speed") or norm.units[
+            seg.values[-2].index] == "mps":
+        return []  # "at 1.2 m/s and 25 m depth circle …": the leg's attributes, said together
+    after = set(words[last.end + 1:head_pos])
+    if not after <= Z_CUES | FILLER | SUBJECTS | {"bottom", "seabed", "seafloor", "off", "above", "m"}:
+        return []
+    return [seg.values.pop()]
 
 
 def _is_leg(seg: Segment, norm: Normalized) -> bool:
@@ -848,7 +872,8 @@ def _read(norm: Normalized) -> Reading:
                 used.add(v.index)
             continue
         if seg.head == "Az" and seg.values and not seg.compass and not seg.strong_after and nxt is not None and (
-                seg.leads or _participle(seg)) and (nxt.compass or nxt.verb) and nxt.head is None:
+                seg.leads or _participle(seg)) and (nxt.compass or nxt.verb or nxt.head in ("Tr", "Cr", "Sp")) and (
+                nxt.head in (None, "Tr", "Cr", "Sp")):
             # "going down to 10 m on the way, the vehicle runs north 300 m": the depth of that leg
             for v in seg.values:
                 v.role = v.role if v.role in ("depth", "alt") else "depth"
@@ -1208,9 +1233,11 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                 elif v.role and v.role in ROLES_OF.get(copy.kind, ()):
                     copy.values[v.role] = delta
     z_mode, z_m = _z_in_force(cmds)
-    for copy in copies:
-        # a copy flown at the depth already held says none: "[Cr: …, d, 4]" again is "[Cr: …, n, n]"
-        if z_mode in copy.values and copy.values[z_mode] == z_m and len(copy.values.keys() & {"depth", "alt"}) == 1:
+    for copy, original in zip(copies, originals):
+        # a copy flown right after its original, at the depth already held, says none: "circle at
+        # 4 m depth, then repeat the ring twice as wide" is "[Cr: …, d, 4] [Cr: …, n, n]"
+        if (original is cmds[-1] and z_mode in copy.values and copy.values[z_mode] == z_m
+                and len(copy.values.keys() & {"depth", "alt"}) == 1):
             del copy.values[z_mode]
         z_mode, z_m = _z_in_force(cmds + [copy])
         copy.said = set(copy.values)
