@@ -180,6 +180,18 @@ def read(text: str) -> str:
     # a participle before survey lines is their depth
     (f"{START} Then, dropping to 2 m off the bottom for better resolution, run a lawnmower to the left with 20 m "
      f"between lines over an extent of 120 m. {END}", "[Tr: left, 20, 120, a, 2]"),
+    # legs named with what they share before they are said: the shape's values
+    (f"{START} All four sides at 1.5 m/s and 8 m above the bottom: 300 m to the north-east, 120 m to the "
+     f"south-east, 300 m to the south-west and 120 m to the north-west. {END}",
+     "[Mv: 45, 300, 1.5, a, 8] [Mv: 135, 120, 1.5, n, n] [Mv: 225, 300, 1.5, n, n] [Mv: 315, 120, 1.5, n, n]"),
+    (f"{START} Three 300 m legs at 1.5 m/s and 4 m altitude, headings 060, 180, 300. {END}",
+     "[Mv: 60, 300, 1.5, a, 4] [Mv: 180, 300, 1.5, n, n] [Mv: 300, 300, 1.5, n, n]"),
+    (f"Pentagon over the seagrass, all legs 60 m at 0.8 m/s, 2 m off the bottom:\n1. {START}\n2. Bearing 000\n"
+     f"3. Bearing 072\n4. Bearing 144\n5. {END}",
+     "[Mv: 0, 60, 0.8, a, 2] [Mv: 72, 60, 0.8, n, n] [Mv: 144, 60, 0.8, n, n]"),
+    # … but said after the legs they are the legs' ("…, all legs 6 m above the bottom")
+    (f"{START} Pentagon, 200 m legs, bearings 0, 72, 144, all legs 6 m above the bottom. {END}",
+     "[Mv: 0, 200, 1, a, 6] [Mv: 72, 200, 1, a, 6] [Mv: 144, 200, 1, a, 6]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -80,6 +80,9 @@ CUES = {
              "courses"},
     "dist": {"distance", "ahead", "forward", "away", "further", "onward", "onwards", "out"},
 }
+# cue words that only ever follow their number ("8 m above the bottom", "20 m apart"): in "… above
+# the bottom: 300 m to the north-east" the 300 is not an altitude
+POST_CUES = {"bottom", "seabed", "seafloor", "floor", "bed", "apart", "deep"}
 CUE_ROLES: dict[str, list[str]] = {}
 for _role, _words in CUES.items():
     for _w in _words:
@@ -222,7 +225,24 @@ def _repeat_same(words: list[str], breaks: list[str], i: int) -> bool:
     return nxt in REPEATED_NOUNS or nxt in KIND_OF_HEAD or nxt in POLYGONS or nxt in COUNT_NOUNS - {"legs", "leg"}
 
 
-def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None = None) -> str | None:
+def _legs_follow(words: list[str], breaks: list[str], i: int, norm: Normalized | None) -> bool:
+    """Whether legs are still to be said after word ``i``, past a break: a compass point or a
+    bearing word before the next position ("three 300 m legs at 1.5 m/s, headings 060, …"; not
+    "six legs of 80 m on bearings …", whose bearings are its own)."""
+    broken = False
+    for j in range(i + 1, len(words)):
+        w = words[j]
+        broken = broken or bool(breaks[j])
+        if _is(w, "<p"):
+            return False
+        if broken and (w in ("heading", "bearing", "course", "headings", "bearings", "courses") or (
+                norm is not None and _is(w, "<w") and norm.slots[int(w[2:-1])] in COMPASS_DEG)):
+            return True
+    return False
+
+
+def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None = None,
+               norm: Normalized | None = None) -> str | None:
     """The kind of command word ``i`` heads, if any, given the segment it falls in ("Poly" for a
     shape said before its legs). Words that can head a command but here do not are told apart."""
     w = words[i]
@@ -241,6 +261,10 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
     if kind in ("Cr", "Sp", "Tr") and _reference(words, breaks, i):
         kind = None
+    if w in ("legs", "sides") and cur.head is None and not cur.compass and not cur.verb and (
+            set(words[max(0, i - 4):i]) & (DISTRIBUTIVE - {"them"}) or any(_is(x, "<n") for x in words[max(0, i - 3):i])
+    ) and _legs_follow(words, breaks, i, norm):
+        kind = "Poly"  # "all four sides at 1.5 m/s and 8 m above the bottom: …", "three 300 m legs at 1.5 m/s"
     if w == "track" and ({"her", "his", "its", "their", "own", "on"} & set(words[max(0, i - 3):i])
                          or (i > 0 and _is(words[i - 1], "<w"))):
         kind = None  # "follows her track", "came off on a north-westerly track": a path, not survey lines
@@ -293,7 +317,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if brk == ";" or w in STRONG_BREAKS:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
-                and w not in DISTRIBUTIVE:  # "a box at 2 m altitude, all legs at 1.2 m/s: …" is still the shape
+                and w not in DISTRIBUTIVE and not (_is(w, "<n") and set(words[i + 1:i + 4]) & (
+                    Z_CUES | {"off", "mps"})):
+            # "a box at 2 m altitude, all legs at 1.2 m/s: …", "all legs 60 m at 0.8 m/s, 2 m off the
+            # bottom: …" are still the shape
             close(False)  # "a 200 m square at 1 m/s: north …": the shape's words end at the break
         elif brk == ",":
             cur.strong_after = False
@@ -314,7 +341,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             positions.append(int(w[2:-1]))
             i += 1
             continue
-        kind = _head_kind(words, i, cur, breaks)
+        kind = _head_kind(words, i, cur, breaks, norm)
         if kind is not None:
             if cur.head is None and _is_leg(cur, norm):
                 moved = _z_for_next(cur, norm, i) if kind in ("Cr", "Sp", "Tr") else []
@@ -510,7 +537,7 @@ def _cued(words: list[str], pos: int, end: int) -> bool:
     j = pos - 1
     while j >= 0 and words[j] in FILLER:
         j -= 1
-    return after in Z_CUES or after in ("of", "the") or (j >= 0 and words[j] in CUE_ROLES)
+    return after in Z_CUES or after in ("of", "the") or (j >= 0 and words[j] in CUE_ROLES and words[j] not in POST_CUES)
 
 
 def _distance_follows(words: list[str], end: int, norm: Normalized) -> bool:
@@ -603,7 +630,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         j = v.pos - 1
         while j >= 0 and not sentence_break(j + 1) and words[j] in FILLER:
             j -= 1
-        if j >= 0 and not sentence_break(j + 1) and words[j] in CUE_ROLES and (n == 0 or j > values[n - 1].end):
+        if j >= 0 and not sentence_break(j + 1) and words[j] in CUE_ROLES and (n == 0 or j > values[n - 1].end) and (
+                words[j] not in POST_CUES):
             pre[n] = (j, CUE_ROLES[words[j]])
         # a cue right after it: "5 m depth", "20 m apart", "3 m off the bottom", "10 m radius"
         j = v.end + 1
@@ -857,6 +885,8 @@ def _read(norm: Normalized) -> Reading:
                 shape = {}
                 for v in seg.values:
                     role = v.role or ("dist" if norm.units[v.index] in ("m", "") else "")
+                    if role in ("extent", "radius"):
+                        role = "dist"  # "all four legs are 250 m long": a length of a shape's legs is their distance
                     if role in ROLES_OF["Mv"]:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
@@ -1070,6 +1100,19 @@ def _told_before(context: list[Segment], segs: list[Segment], norm: Normalized) 
             taken.add(seg.sentence)
     for seg in context:
         _cue_roles(norm, seg.values)
+    # "Pentagon, all legs 60 m at 0.8 m/s, 2 m off the bottom: 1. Start … 2. Bearing 000 …": a shape
+    # named before the start whose legs, after it, say only their bearings
+    shape_at = next((i for i, seg in enumerate(context) if seg.head == "Poly" and seg.values), None)
+    for seg in segs if shape_at is not None else ():
+        _cue_roles(norm, seg.values)
+    legs = [seg for seg in segs if seg.compass or any(v.role == "bear" for v in seg.values)]
+    if shape_at is not None and legs and not any(_has_distance(seg, norm) for seg in segs if seg.head != "Poly"):
+        parts = described(shape_at)
+        for part in parts:
+            part.before_start = False
+            context.remove(part)
+            taken.add(part.sentence)
+        segs[:0] = parts
     if not any(seg.head or seg.verb or seg.compass or seg.values for seg in segs) and any(
             (seg.head or seg.compass or any(v.role == "bear" for v in seg.values)) and seg.values for seg in context):
         for seg in context:
