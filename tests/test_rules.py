@@ -192,6 +192,18 @@ def read(text: str) -> str:
     # … but said after the legs they are the legs' ("…, all legs 6 m above the bottom")
     (f"{START} Pentagon, 200 m legs, bearings 0, 72, 144, all legs 6 m above the bottom. {END}",
      "[Mv: 0, 200, 1, a, 6] [Mv: 72, 200, 1, a, 6] [Mv: 144, 200, 1, a, 6]"),
+    # a title before the start in its own sentence names no command; "so that it lines up" is no survey
+    (f"CVOW pilot turbine scour rings {START} Go NE 300 m at 20 m depth, then three concentric circles clockwise, "
+     f"radius 15 m, 30 m and 45 m, 2 turns each. {END}",
+     "[Mv: 45, 300, 1, d, 20] [Cr: 2, 15, cw, n, n] [Cr: 2, 30, cw, n, n] [Cr: 2, 45, cw, n, n]"),
+    (f"{START} Send it northeast for 400 m so that it lines up along the cable. Then mow the lawn to the right "
+     f"with 20 m between lines covering 100 m. {END}", "[Mv: 45, 400, 1, n, n] [Tr: right, 20, 100, n, n]"),
+    # "at 25 m depth: 200 m north, 200 m east": the cue ends the depth's phrase
+    (f"{START} At 25 m depth: 200 m north, 200 m east, 200 m south. {END}",
+     "[Mv: 0, 200, 1, d, 25] [Mv: 90, 200, 1, n, n] [Mv: 180, 200, 1, n, n]"),
+    # "the circle should be 40 m in diameter": what the circle just said lacked
+    (f"{START} Then circle it counter-clockwise twice; the circle should be 40 m in diameter. {END}",
+     "[Cr: 2, 20, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

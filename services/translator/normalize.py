@@ -289,7 +289,7 @@ def _diameters(t: str) -> str:
     # "diameters 20 m, 40 m and 60 m": every number of the list
     t = re.sub(r"\bdiameters\b\s*(?:of\s*)?((?:\d+(?:\.\d+)?(?:\s*[a-z]{1,6})?\s*(?:,|and|or)?\s*)+)",
                lambda m: "radii " + re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)", lambda x: half(x.group(1)), m.group(1)), t)
-    t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(\s*(?:m|meters?|metres?|ft|feet|foot|yd|yards?|km)?\s*)(?:-\s*)?diameter\b",
+    t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(\s*(?:m|meters?|metres?|ft|feet|foot|yd|yards?|km)?\s*)(?:-\s*|in\s+|across\s+(?:the\s+)?)?diameter\b",
                lambda m: f"{half(m.group(1))}{m.group(2)} radius", t)
     return re.sub(r"\bdiameter\b\s*(?:of|is|:|=)?\s*(?:about |approximately |roughly )?(\d+(?:\.\d+)?)",
                   lambda m: f"radius {half(m.group(1))}", t)

@@ -265,6 +265,8 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
             set(words[max(0, i - 4):i]) & (DISTRIBUTIVE - {"them"}) or any(_is(x, "<n") for x in words[max(0, i - 3):i])
     ) and _legs_follow(words, breaks, i, norm):
         kind = "Poly"  # "all four sides at 1.5 m/s and 8 m above the bottom: …", "three 300 m legs at 1.5 m/s"
+    if w in ("lines", "line") and i + 1 < len(words) and words[i + 1] == "up":
+        kind = None  # "so that it lines up along the cable"
     if w == "track" and ({"her", "his", "its", "their", "own", "on"} & set(words[max(0, i - 3):i])
                          or (i > 0 and _is(words[i - 1], "<w"))):
         kind = None  # "follows her track", "came off on a north-westerly track": a path, not survey lines
@@ -336,7 +338,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if not positions:
                 start_sentence = sentence
             nxt_brk = breaks[i + 1] if i + 1 < len(breaks) else ";"
-            if not (cur.head and not cur.values and not cur.repeat and not positions and nxt_brk != ";"):
+            if not (cur.head and not cur.values and not cur.repeat and not positions and nxt_brk != ";"
+                    and "from" in cur.words):
                 close(True)  # … but "it spirals out from the start point, <p>, three turns …" goes on
             positions.append(int(w[2:-1]))
             i += 1
@@ -440,7 +443,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                     and _distance_follows(words, end, norm)):
                 close(False)  # "060 for 120 m, 150 for 80 m": the next bearing starts the next leg
             if norm.units[k] == "m" and _is_leg(cur, norm) and cur.head in (None, "Poly") and _has_distance(
-                    cur, norm) and not _cued(words, i, end):
+                    cur, norm) and not _cued(words, i, end, breaks):
                 close(False)  # "SE 60 m, 60 m SW": a second distance starts the next leg
             cur.values.append(Value(index=k, pos=i, end=end))
             i = end + 1
@@ -531,13 +534,16 @@ def _fits_unit(roles: list[str], unit: str) -> bool:
 Z_CUES = CUES["depth"] | CUES["alt"] | CUES["radius"] | CUES["spacing"] | CUES["extent"] | {"deep", "altitude"}
 
 
-def _cued(words: list[str], pos: int, end: int) -> bool:
-    """Whether a number has a role word right before or after it ("at a depth of 40 m", "5 m deep")."""
+def _cued(words: list[str], pos: int, end: int, breaks: list[str] | None = None) -> bool:
+    """Whether a number has a role word right before or after it ("at a depth of 40 m", "5 m deep");
+    not one that ends the phrase of the number before a break ("at 25 m depth: 200 m north")."""
     after = words[end + 1] if end + 1 < len(words) else ""
     j = pos - 1
     while j >= 0 and words[j] in FILLER:
         j -= 1
-    return after in Z_CUES or after in ("of", "the") or (j >= 0 and words[j] in CUE_ROLES and words[j] not in POST_CUES)
+    before = j >= 0 and words[j] in CUE_ROLES and words[j] not in POST_CUES and not (
+        breaks and breaks[pos] and j > 0 and (words[j - 1] in ("m", "mps") or _is(words[j - 1], "<n")))
+    return after in Z_CUES or after in ("of", "the") or before
 
 
 def _distance_follows(words: list[str], end: int, norm: Normalized) -> bool:
@@ -548,7 +554,7 @@ def _distance_follows(words: list[str], end: int, norm: Normalized) -> bool:
 
 
 def _has_distance(seg: Segment, norm: Normalized) -> bool:
-    return any(norm.units[v.index] == "m" and not _cued(norm.words, v.pos, v.end) for v in seg.values)
+    return any(norm.units[v.index] == "m" and not _cued(norm.words, v.pos, v.end, norm.breaks) for v in seg.values)
 
 
 def _z_for_next(seg: Segment, norm: Normalized, head_pos: int) -> list[Value]:
@@ -878,6 +884,11 @@ def _read(norm: Normalized) -> Reading:
         if seg.repeat and prev is not None:
             cmds += _repeat(seg, cmds, norm, used)
             continue
+        if seg.head in ("Cr", "Sp", "Tr") and prev is not None and prev.kind == seg.head and seg.values and (
+                _describes_last(seg, prev, norm)):
+            _merge(prev, seg, norm)  # "circle it twice. The circle should be 40 m in diameter": what it lacked
+            used.update(v.index for v in seg.values)
+            continue
         if seg.head == "Poly":
             if seg.compass or any(v.role == "bear" for v in seg.values):
                 seg.head = "Mv"  # "a hexagon of 100 m sides on headings 0, 60, …": the legs themselves
@@ -1147,6 +1158,17 @@ def _fits(cmd: Cmd, seg: Segment, norm: Normalized) -> bool:
     return True
 
 
+def _describes_last(seg: Segment, prev: Cmd, norm: Normalized) -> bool:
+    """Whether a segment headed "the circle …" only says what the command of that kind just before
+    it lacked: its head word after "the", no direction of its own, and roles that command has not."""
+    at = seg.words.index(seg.head_word) if seg.head_word in seg.words else -1
+    if at < 1 or seg.words[at - 1] != "the" or seg.dirs or seg.sides:
+        return False
+    _cue_roles(norm, seg.values)
+    roles = [v.role or ("radius" if norm.units[v.index] == "m" and seg.head in ("Cr", "Sp") else "") for v in seg.values]
+    return all(r and r in ROLES_OF[prev.kind] and r not in prev.values for r in roles)
+
+
 def _merge(cmd: Cmd, seg: Segment, norm: Normalized) -> None:
     for v in seg.values:
         role = v.role or "turns"
@@ -1250,6 +1272,8 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                   doubts=[REPEAT_NOTE], sentence=seg.sentence if len(originals) > 1 else 0) for c in originals]
     z_mode, z_m = _z_in_force(cmds)
     for copy, original in zip(copies, originals):
+        if "speed" in seg.words and set(seg.words) & {"normal", "default", "standard", "usual", "nominal"}:
+            copy.values.pop("speed", None)  # "the same approach leg again, at normal speed"
         if seg.dirs and copy.kind in ("Cr", "Sp"):
             copy.direction = seg.dirs[-1]
         if seg.sides and copy.kind == "Tr":
