@@ -102,6 +102,14 @@ def test_words_are_canonical(text, words):
      ["m", "", ""]),
     ("a turn each", "<n0> turn each", [1], [""]),
     ("repeat the ring twice as wide", "repeat the ring doubled", [], []),
+    # a number that names a thing, a time or a year is no value
+    ("cable IA-07, target T-112, WTG B04, the J4 sub, pile D09", "cable tag target tag wtg tag the tag sub pile tag",
+     [], []),
+    ("launch at 23:30, back before the 0300 hrs crew change", "launch at time back before the time crew change", [],
+     []),
+    ("she went down in 1791; the 1960s plans", "she went down in the plans", [], []),
+    ("Sector 2\ndesc 60ft", "descend to <n0> m", [18.288], ["m"]),
+    ("brg 090 -> 162 -> 234", "bearing <n0> <n1> <n2>", [90, 162, 234], ["", "", ""]),
 ])
 def test_shorthand_and_narrative_forms(text, words, numbers, units):
     n = normalize(text)

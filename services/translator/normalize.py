@@ -186,15 +186,19 @@ _SHORTHAND = {
     "splash": "start at", "wet": "start at", "pu": "end at", "pickup": "end at", "rec": "recover at",
     "dp": "depth", "hd": "heading", "hdgs": "headings", "brgs": "bearings", "ls": "spacing", "xfer": "transit",
     "spl": "spiral", "mab": "m altitude", "boustro": "boustrophedon", "cir": "circle", "cirs": "circles",
-    "orbt": "orbit",
+    "orbt": "orbit", "desc": "descend to", "dsc": "descend to", "asc": "ascend to",
     "mtr": "m", "mtrs": "m", "kt": "kn", "kts": "kn", "knt": "kn", "knts": "kn",
 }
+# a line that only names a part of the plan: "Sector 2", "Site 3:", "Dive 1 -"
+_HEADING_LINE = re.compile(r"^\s*(?:sector|area|zone|site|part|section|block|phase|target|dive|mission|job|task|day|"
+                           r"box|transect|station)\s*#?\s*\d+\s*[:.\-]?\s*$", re.IGNORECASE)
 _SHORTHAND_RE = re.compile(r"\b(" + "|".join(sorted(map(re.escape, _SHORTHAND), key=len, reverse=True)) + r")\b\.?")
 
 
 def _structure(text: str) -> str:
     """One command per line, numbered or bulleted: the markers go, the line ends stay as breaks."""
     lines = [_STEP_MARK.sub("", line) for line in re.split(r"[\r\n|]+", text)]
+    lines = [line for line in lines if not _HEADING_LINE.match(line)]
     return " ; ".join(line.strip() for line in lines if line.strip())
 
 
@@ -217,11 +221,34 @@ def _coordinate_forms(t: str) -> str:
 def _capital_letters(t: str) -> str:
     """Before lower-casing: a capital A or D glued to a number is an altitude or a depth (A1.5, D10),
     a T after one is its turns (3T), and a four-digit Zulu time (1340Z) is no value."""
+    t = _names_and_times(t)
     t = re.sub(r"(?<![\w.])O(?=\s+(?:[rx]\s*\d|\d))", "orbit", t)  # "O r12 x3 cw": an orbit
     t = re.sub(r"(?<![\w.])A(\d+(?:\.\d+)?)\b", r"altitude \1", t)
     t = re.sub(r"(?<![\w.])D(\d+(?:\.\d+)?)\b", r"depth \1", t)
     t = re.sub(r"(?<![\w.])(\d+)\s?T\b", r"\1 turns", t)
     return re.sub(r"(?<![\w.])\d{4}\s?Z\b", " ", t)
+
+
+# a number that names a thing, a time or a year is no value: "cable IA-07", "target T-112", "WTG
+# B04", "the J4 submarine", "at 16:10", "0300 hrs", "went down in 1791", "the 1960s plans"
+_LABEL_LETTERS_KEPT = {"sp", "ext", "rad", "dia", "alt", "dpt", "dep", "dp", "hdg", "hd", "brg", "crs", "spd", "spc",
+                       "ls", "km", "nm", "nmi", "ft", "kt", "kts", "kn", "mps", "lm", "trk", "orb", "cir", "circ",
+                       "spir", "sprl", "mab", "yd", "yds", "st", "fin", "end", "az", "deg", "mtr", "mtrs"}
+_UNIT_AFTER = r"(?!\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?|km|nm|nmi|kn|kts?|knots?|mps|m/s|°|deg|degrees)\b)"
+
+
+def _names_and_times(t: str) -> str:
+    t = re.sub(r"(?<![\w.:])(?:[01]?\d|2[0-3])[:h][0-5]\d(?::[0-5]\d)?(?:\s*(?:hrs|h|utc|z|local|lt)\b)?(?![\w.:])",
+               " time ", t)
+    t = re.sub(r"(?<![\w.])(?:[01]\d|2[0-3])[0-5]\d\s*(?:hrs|h|utc|local|lt)\b", " time ", t)
+    t = re.sub(r"(?<![\w.])([A-Za-z]{2,5})-?(\d{1,4})([A-Za-z]?)(?![\w.])",
+               lambda m: m.group(0) if m.group(1).lower() in _LABEL_LETTERS_KEPT or m.group(3).lower() in (
+                   "m", "t", "x") or not m.group(1).isupper() else " tag ", t)
+    t = re.sub(r"(?<![\w.])[A-Z]-(\d{1,4})(?![\w.])", " tag ", t)
+    t = re.sub(r"(?<![\w.])[BCFGHJKPQUVYZ]\d{1,3}(?![\w.])|(?<![\w.])[AD]0\d{1,2}(?![\w.])", " tag ", t)
+    t = re.sub(rf"\b(in|since|from|until|of|year|circa|by|around|the|c\.)\s+(?:1[5-9]\d\d|20\d\d)\b{_UNIT_AFTER}", r"\1 ", t,
+               flags=re.IGNORECASE)
+    return re.sub(r"(?<![\w.])(?:1[5-9]\d0|20\d0)'?s\b", " ", t)
 
 
 # a label glued after its number: "15sp 90ext", "8mab", "20dp"
@@ -303,6 +330,7 @@ def _prepare(text: str) -> str:
     t = _coordinate_forms(t)
     t = _capital_letters(t)
     t = t.lower()
+    t = re.sub(r"(?<=\d)\s*(?:->|=>|→)\s*(?=\d)", " , ", t)  # "brg 090 -> 162 -> 234": a list of bearings
     t = re.sub(r"->|=>|→|\|", " ; ", t)
     t = re.sub(r"\bm\s*/\s*s(?:ec)?\b", " mps ", t)
     t = re.sub(r"\bkm\s*/\s*h(?:r)?\b", " kph ", t)
