@@ -204,6 +204,15 @@ def read(text: str) -> str:
     # "the circle should be 40 m in diameter": what the circle just said lacked
     (f"{START} Then circle it counter-clockwise twice; the circle should be 40 m in diameter. {END}",
      "[Cr: 2, 20, ccw, n, n]"),
+    # "dive to 10 m, run …": the depth change is complete when a leg begins
+    (f"{START} Dive to 10 m, run south-east 500 m along the cable. {END}", "[Az: d, 10] [Mv: 135, 500, 1, n, n]"),
+    # "at the north end" is a place; "do the same at the south end" a repeat
+    (f"{START} Run north 1.5 km. At the north end, orbit twice clockwise, 15 m radius. Then head back south 1.5 km "
+     f"and do the same at the south end. {END}",
+     "[Mv: 0, 1500, 1, n, n] [Cr: 2, 15, cw, n, n] [Mv: 180, 1500, 1, n, n] [Cr: 2, 15, cw, n, n]"),
+    # "4 m between the vehicle and the seabed" is an altitude; "lines every 15 m" their spacing
+    (f"{START} With 4 m between the vehicle and the seabed, steer south 220 m, then lay lines to the right every "
+     f"15 m over 45 m. {END}", "[Mv: 180, 220, 1, a, 4] [Tr: right, 15, 45, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -358,6 +358,10 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(?:(?:comes?|coming|brings?|bringing|gets?|take|takes|goes|go|rises?|rising|returns?|heads?|climbs?"
                r"|ascends?)(?: it| her| the vehicle| the auv)?(?: back)? )?up to the surface\b", " surface ", t)
     t = re.sub(r"\b(?:on|at) the surface\b", " at 0 m depth ", t)
+    # "with 4 m between the vehicle and the seabed" is an altitude; "lines every 35 m" their spacing
+    t = re.sub(r"\bbetween (?:the )?(?:vehicle|auv|it|sub|robot) and the (?:seabed|bottom|seafloor|floor|sea floor)\b",
+               " above the bottom ", t)
+    t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"

@@ -208,7 +208,7 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
 
 # nouns for a command said again without its kind: "does the same pattern again"
 REPEATED_NOUNS = {"there", "again", "here", "thing", "pattern", "survey", "routine", "sequence", "procedure", "way",
-                  "manoeuvre", "maneuver", "job", "run", "one", "ones"}
+                  "manoeuvre", "maneuver", "job", "run", "one", "ones", "at", "on", "over", "around", "for"}
 
 
 def _repeat_same(words: list[str], breaks: list[str], i: int) -> bool:
@@ -378,7 +378,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w in MOVE_VERBS and i > 0 and words[i - 1] in ("without", "no", "any", "not", "never"):
             w = ""  # "without any transit": no leg
         if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
-                                    and cur.head is not None):
+                                    and cur.head is not None and not (cur.head == "Az" and cur.values)):
+            # … but "dive to 10 m, run south-east 500 m": the depth change is complete, a leg begins
             if cur.head is not None or cur.compass or _core_move(cur, norm):
                 close(False)
             cur.verb = True
@@ -403,7 +404,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         if _is(w, "<w"):
             slot = norm.slots[int(w[2:-1])]
-            if slot in COMPASS_DEG and i + 1 < len(words) and words[i + 1] in PLACE_NOUNS:
+            if slot in COMPASS_DEG and i + 1 < len(words) and (words[i + 1] in PLACE_NOUNS or (
+                    words[i + 1] == "end" and words[i - 1] == "the")):  # "at the north end" is a place
                 cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
                 if cur.values and cur.values[-1].end == i - 1 and norm.units[cur.values[-1].index] == "m" and \
                         words[i + 1] == "of":
@@ -688,7 +690,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         if own_post and choices and choices[0] in own_post[1]:
             claimed.add(own_post[0])
         number = norm.numbers[v.index]
-        if not unit and not own_post and number == int(number) and 1 < number <= 20 and _skip_adjectives(
+        if not unit and not own_post and number == int(number) and 1 < number <= 20 and not (
+                v.end + 1 < len(breaks) and breaks[v.end + 1]) and _skip_adjectives(
                 words, v.end + 1) in COUNT_NOUNS - {"leg", "run", "pass", "transit"}:
             choices = []  # "ripple out with four concentric orbits": a count, whatever is before it
         if choices:
