@@ -405,7 +405,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if _is(w, "<w"):
             slot = norm.slots[int(w[2:-1])]
             if slot in COMPASS_DEG and i + 1 < len(words) and (words[i + 1] in PLACE_NOUNS or (
-                    words[i + 1] == "end" and words[i - 1] == "the")):  # "at the north end" is a place
+                    words[i + 1] == "end" and words[i - 1] == "the" and not breaks[i + 1])):  # "at the north end"
                 cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
                 if cur.values and cur.values[-1].end == i - 1 and norm.units[cur.values[-1].index] == "m" and \
                         words[i + 1] == "of":
