@@ -89,7 +89,7 @@ def test_words_are_canonical(text, words):
     # glued labels: d20 is a depth, 1t is turns; an ordinal is no start ("on 1st")
     ("SW 500m d20 | circ 1t r20", "southwest <n0> m depth <n1> circle <n2> turns radius <n3>", [500, 20, 1, 20],
      ["m", "", "", ""]),
-    ("dpt20 on 1st", "depth <n0> on", [20], [""]),
+    ("dpt20 on 1st", "depth <n0> on first", [20], [""]),
     # "once at 20 m" counts; "once at the buoy" does not; "a long one" is no number
     ("once at 20 m, once at the buoy", "<n0> times at <n1> m once at the buoy", [1, 20], ["", "m"]),
     ("it's a long one.", "its a long thing", [], []),

@@ -213,6 +213,27 @@ def read(text: str) -> str:
     # "4 m between the vehicle and the seabed" is an altitude; "lines every 15 m" their spacing
     (f"{START} With 4 m between the vehicle and the seabed, steer south 220 m, then lay lines to the right every "
      f"15 m over 45 m. {END}", "[Mv: 180, 220, 1, a, 4] [Tr: right, 15, 45, n, n]"),
+    # selectors pick commands out of the run just said: ordinals, "the last", "the other", long and short
+    (f"{START} Go east 60 m, then three rings with radii of 12, 24 and 36 m, one turn each: the first clockwise, "
+     f"the second counterclockwise, the third clockwise again. {END}",
+     "[Mv: 90, 60, 1, n, n] [Cr: 1, 12, cw, n, n] [Cr: 1, 24, ccw, n, n] [Cr: 1, 36, cw, n, n]"),
+    (f"{START} Circle it at radii of 8, 16 and 24 m, one turn each, the first two clockwise and the last "
+     f"counter-clockwise. {END}", "[Cr: 1, 8, cw, n, n] [Cr: 1, 16, cw, n, n] [Cr: 1, 24, ccw, n, n]"),
+    (f"{START} Legs of 200 m on 045, 300 m on 135, 200 m on 225 and 300 m on 315, in that order; the first two at "
+     f"10 m depth and the last two at 14 m depth. {END}",
+     "[Mv: 45, 200, 1, d, 10] [Mv: 135, 300, 1, n, n] [Mv: 225, 200, 1, d, 14] [Mv: 315, 300, 1, n, n]"),
+    (f"{START} Head east for 180 m, then south-east for 120 m, then south for 200 m, the first two legs at 3 m "
+     f"depth and the last at 6 m. {END}",
+     "[Mv: 90, 180, 1, d, 3] [Mv: 135, 120, 1, n, n] [Mv: 180, 200, 1, d, 6]"),
+    (f"{START} East 120 m, north 40 m, west 120 m and south 40 m, both long legs at 1.5 m/s and the short ones at "
+     f"0.8 m/s. {END}",
+     "[Mv: 90, 120, 1.5, n, n] [Mv: 0, 40, 0.8, n, n] [Mv: 270, 120, 1.5, n, n] [Mv: 180, 40, 0.8, n, n]"),
+    (f"{START} Run south 240 m, then west 90 m, then north 240 m, and east 90 m to close it. The two long sides at "
+     f"1.5 m/s, the two short ones at 0.7 m/s, and the whole rectangle at 30 m depth. {END}",
+     "[Mv: 180, 240, 1.5, d, 30] [Mv: 270, 90, 0.7, n, n] [Mv: 0, 240, 1.5, n, n] [Mv: 90, 90, 0.7, n, n]"),
+    # … but ordinals that give a list its values are the list's
+    (f"{START} Do two rings around it, counter-clockwise, three laps each, the first on a 15 m radius and the "
+     f"second on a 30 m radius. {END}", "[Cr: 3, 15, ccw, n, n] [Cr: 3, 30, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -285,6 +285,7 @@ def _shorthand(t: str) -> str:
     return t
 
 
+_ORDINAL_WORDS = {1: "first", 2: "sec", 3: "third", 4: "fourth", 5: "fifth", 6: "sixth"}  # "second" is "sec" already
 _TENS = "twenty|thirty|forty|fifty|sixty|seventy|eighty|ninety"
 _UNITS_WORDS = "one|two|three|four|five|six|seven|eight|nine"
 _TEENS = "ten|eleven|twelve|thirteen|fourteen|fifteen|sixteen|seventeen|eighteen|nineteen"
@@ -375,6 +376,7 @@ def _prepare(text: str) -> str:
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     # "repeat the ring twice as wide": a radius doubled, not two turns
     t = re.sub(r"\btwice (?:as (?:wide|large|big|broad)|the (?:radius|size|diameter|width))\b", " doubled ", t)
+    t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
     t = re.sub(r"\ba (lap|turn|loop|orbit|revolution|circuit) (each|apiece)\b", r"1 \1 \2", t)
@@ -396,7 +398,8 @@ def _prepare(text: str) -> str:
     # "at point five meters per second": a decimal with its zero left out
     t = re.sub(r"\b(at|of|to|is|by|and|for|about|only) point (\d+)\b(?![.\d])", r"\1 0.\2", t)
     t = re.sub(r"\b(?:minus|negative)\s+(?=\d)", "-", t)
-    t = re.sub(r"\b\d+(?:st|nd|rd|th)\b", " ", t)  # ordinals ("first", "2nd leg") are not values
+    # ordinals ("first", "2nd leg") are not values, but words that pick commands out of a list
+    t = re.sub(r"\b(\d+)(?:st|nd|rd|th)\b", lambda m: f" {_ORDINAL_WORDS.get(int(m.group(1)), '')} ", t)
     t = re.sub(r"\b(\d+) and a half\b", r"\1.5", t)
     # "a knot and a half", "a quarter of a nautical mile", "three quarters of a mile"
     t = re.sub(r"\ba (knot|meter|metre|kilometer|kilometre|nautical mile|foot|yard) and a half\b", r"1.5 \1s", t)

@@ -133,6 +133,8 @@ class Segment:
     sentence: int = 0  # which sentence of the text it is in
     kind_guess: str = ""  # why its kind was guessed, where no word said it
     repeat_pos: int = -1  # where its repeat word is
+    start: int = 0  # the words it was read from: norm.words[start:stop]
+    stop: int = 0
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -261,7 +263,7 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
     if kind in ("Cr", "Sp", "Tr") and _reference(words, breaks, i):
         kind = None
-    if w in ("legs", "sides") and cur.head is None and not cur.compass and not cur.verb and (
+    if w in ("legs", "sides") and cur.head is None and not cur.compass and not cur.verb and not _selecting(cur) and (
             set(words[max(0, i - 4):i]) & (DISTRIBUTIVE - {"them"}) or any(_is(x, "<n") for x in words[max(0, i - 3):i])
     ) and _legs_follow(words, breaks, i, norm):
         kind = "Poly"  # "all four sides at 1.5 m/s and 8 m above the bottom: …", "three 300 m legs at 1.5 m/s"
@@ -286,6 +288,9 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # a count of the command already under way
     if w == "loop" and cur.head in ("Cr", "Sp"):
         kind = None
+    if w in DESCENDING and i > 0 and not breaks[i] and words[i - 1] in (
+            "seabed", "bottom", "seafloor", "floor", "slope", "shelf", "ground", "terrain", "reef", "wall"):
+        kind = None  # "because the seabed drops off": the ground, not the vehicle
     if w == "lawn" and words[i - 2:i] == ["mow", "the"]:
         kind = None  # "mow the lawn" is one lawnmower
     return kind
@@ -302,9 +307,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         nonlocal cur
         cur.strong_after = next_strong
         cur.before_start = not positions
+        cur.stop = i
         if not cur.empty():
             segs.append(cur)
-        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [], sentence=sentence)
+        cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [], sentence=sentence,
+                      start=cur.start if cur.empty() else i)
 
     i = 0
     while i < len(words):
@@ -328,6 +335,19 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             cur.strong_after = False
         if w in STRONG_BREAKS:
             i += 1
+            continue
+        if w in ("the", "both", "all") and i + 1 < len(words) and words[i + 1] in SELECTORS and (
+                cur.values or cur.dirs) and (brk or words[i - 1] == "and") and not _selecting(cur) and not any(
+                a == "the" and b in SELECTORS for a, b in zip(cur.words, cur.words[1:])) and (
+                cur.head not in ("Cr", "Sp") or any(norm.units[v.index] == "m" and words[v.end + 1:v.end + 2] != []
+                                                    and words[v.end + 1] not in CUES["depth"] | CUES["alt"]
+                                                    for v in cur.values)):
+            # … but "two rings around it, three laps each, the first on a 15 m radius and the second on
+            # 30 m" says the rings' radii: still the rings
+            close(False)  # "radii of 8, 16 and 24 m, the first two clockwise and the last …": what picks some out
+        if w == "again" and cur.dirs and not cur.values and cur.words[:1] == ["the"] and i > 0 and _is(
+                words[i - 1], "<w"):
+            i += 1  # "… the third clockwise again": as the first was, no repeat
             continue
         if w in ("while", "whilst") and cur.head == "Az" and cur.values and not cur.compass:
             cur.leads = True  # "dive to 10 m while heading west 200 m"
@@ -420,7 +440,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             elif slot in ("left", "right"):
                 cur.sides.append(slot)
             else:
-                if (cur.dirs and (cur.values or cur.head)) or (cur.head in (None, "Mv") and _is_leg(cur, norm)):
+                if ((cur.dirs and (cur.values or cur.head)) or (cur.head in (None, "Mv") and _is_leg(cur, norm))) and (
+                        not _selecting(cur)):
                     close(False)  # "… go north 150 m and finish with a ccw spiral": the spiral's direction
                 cur.dirs.append(slot)
             i += 1
@@ -435,7 +456,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                     and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS
                             and not (cur.head and words[x.end + 1] == cur.head_word) for x in cur.values)):
                 close(False)  # "once with 45 m and once more with 60 m": a second count of turns
-            elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words)
+            elif (not norm.units[k] and norm.numbers[k] in (1, 2, 3, 4, 5) and end + 2 < len(words) and not _selecting(cur)
                   and words[end + 1] in ("at", "with") and _is(words[end + 2], "<n")
                   and norm.units[int(words[end + 2][2:-1])] == "m" and any(
                       _counts_turns(words, x.end) or (
@@ -892,6 +913,8 @@ def _read(norm: Normalized) -> Reading:
             _merge(prev, seg, norm)  # "circle it twice. The circle should be 40 m in diameter": what it lacked
             used.update(v.index for v in seg.values)
             continue
+        if _select(seg, cmds, norm, used):
+            continue
         if seg.head == "Poly":
             if seg.compass or any(v.role == "bear" for v in seg.values):
                 seg.head = "Mv"  # "a hexagon of 100 m sides on headings 0, 60, …": the legs themselves
@@ -1230,6 +1253,114 @@ def _z(values: dict[str, float]) -> dict:
     if "alt" in values:
         return {"z_mode": "a", "z_m": values["alt"]}
     return {}
+
+
+# words that pick commands out of the run just said: "the first two …, the last …", "the other two",
+# "both long legs …, the short ones …", "the inner ring …"
+ORDINALS = {"first": 0, "sec": 1, "second": 1, "third": 2, "fourth": 3, "fifth": 4, "sixth": 5}
+SELECTORS = set(ORDINALS) | {"last", "other", "others", "rest", "remaining", "long", "longer", "short", "shorter",
+                             "inner", "outer", "whole"}
+EVERY_ONE = ("all", "whole", "each", "every")
+
+
+def _selecting(seg: Segment) -> bool:
+    """Whether a segment begins with a selector ("the first two …", "both long legs …")."""
+    return bool(seg.words) and (seg.words[0] in SELECTORS or (
+        len(seg.words) > 1 and seg.words[0] in ("the", "both", "all") and seg.words[1] in SELECTORS))
+
+
+def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> bool:
+    """Give an attribute-only segment made of selectors ("the first two clockwise and the last
+    counter-clockwise", "both long legs at 1.5 m/s and the short ones at 0.8 m/s", "the first two at
+    10 m depth and the last two at 14 m") to the commands of the run before it that each selector
+    picks. False, and nothing changed, where the segment is not of that shape."""
+    if (seg.head not in (None, "Poly") or (seg.head and not _selecting(seg)) or seg.verb or seg.compass or seg.repeat
+            or not (seg.values or seg.dirs) or not cmds):
+        return False
+    words = norm.words
+    groups: list[tuple[str, int, list[Value], list[str]]] = []  # selector, count, values, turn directions
+    values = {v.pos: v for v in seg.values}
+    j = seg.start
+    while j < seg.stop:
+        w = words[j]
+        if w in SELECTORS or (w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS) or (
+                w in EVERY_ONE and groups):
+            if w in ("both", "all") and words[j + 1] in SELECTORS:
+                j += 1
+                w = words[j]
+            count = 0
+            for at in (j + 1, j - 1):  # "the first two …", "the two long sides …"
+                if at in values and not norm.units[values[at].index] and not count and (
+                        at == j + 1 or at == seg.start or words[at - 1] == "the"):
+                    count = int(norm.numbers[values[at].index])
+                    used.add(values.pop(at).index)
+                    j = max(j, at)
+            groups.append(("whole" if w in EVERY_ONE else w, count, [], []))
+        elif j in values and not (j + 1 < seg.stop and words[j + 1] in SELECTORS):
+            if not groups:
+                return False  # a value before any selector: not this shape
+            groups[-1][2].append(values.pop(j))
+        elif _is(w, "<w") and norm.slots[int(w[2:-1])] in ("cw", "ccw"):
+            if not groups:
+                return False
+            groups[-1][3].append(norm.slots[int(w[2:-1])])
+        j += 1
+    if not groups or (len(groups) < 2 and groups[0][0] in ("other", "others", "rest", "remaining")):
+        return False
+    kind = cmds[-1].kind
+    run: list[Cmd] = []
+    for c in reversed(cmds):
+        if c.kind != kind and not {c.kind, kind} <= {"Cr", "Sp"}:
+            break
+        run.insert(0, c)
+    if len(run) < 2:
+        return False
+    _cue_roles(norm, seg.values)
+    taken: set[int] = set()
+    plan: list[tuple[list[int], list[Value], list[str]]] = []
+    for word, count, vals, dirs in groups:
+        n = count or 1
+        if word in ORDINALS:
+            picked = list(range(ORDINALS[word], min(len(run), ORDINALS[word] + n)))
+        elif word == "last":
+            picked = list(range(max(0, len(run) - n), len(run)))
+        elif word in ("other", "others", "rest", "remaining"):
+            picked = [k for k in range(len(run)) if k not in taken]
+        elif word == "whole":
+            picked, count = list(range(len(run))), 0
+        else:
+            role = "dist" if kind == "Mv" else "radius"
+            sizes = [c.values.get(role) for c in run]
+            if None in sizes or len(set(sizes)) < 2:
+                return False
+            pick = max if word in ("long", "longer", "outer") else min
+            picked = [k for k, size in enumerate(sizes) if size == pick(sizes)]  # type: ignore[type-var]
+        if not picked or (count and len(picked) != count):
+            return False
+        for v in vals:
+            if not v.role and norm.units[v.index] == "mps":
+                v.role = "speed"
+            elif not v.role and norm.units[v.index] == "m" and plan:
+                # "the first two at 3 m depth and the last at 6 m": as the selector before said it
+                v.role = next((x.role for x in reversed(plan[-1][1]) if x.role in ("depth", "alt")), "")
+            if v.role not in ROLES_OF[run[picked[0]].kind]:
+                return False
+        taken.update(picked)
+        plan.append((picked, vals, dirs))
+    for picked, vals, dirs in plan:
+        for k in picked:
+            c = run[k]
+            for v in vals:
+                role = v.role
+                if role in ("depth", "alt") and k - 1 in picked:
+                    continue  # "the first two at 10 m depth": the second holds the depth the first went to
+                if role in ("depth", "alt"):
+                    c.values.pop("alt" if role == "depth" else "depth", None)
+                c.values[role] = norm.numbers[v.index]
+                used.add(v.index)  # not "said": what a selector gave one command is not for the run to share
+            if dirs and c.kind in ("Cr", "Sp"):
+                c.direction = dirs[-1]
+    return True
 
 
 def _counts_commands(v: Value, norm: Normalized) -> bool:
