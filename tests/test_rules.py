@@ -234,6 +234,16 @@ def read(text: str) -> str:
     # … but ordinals that give a list its values are the list's
     (f"{START} Do two rings around it, counter-clockwise, three laps each, the first on a 15 m radius and the "
      f"second on a 30 m radius. {END}", "[Cr: 3, 15, ccw, n, n] [Cr: 3, 30, ccw, n, n]"),
+    # "all five legs" after the legs takes what is said before it too; a compass leg keeps its direction
+    (f"{START} Go north 200 m, then on 072 for 200 m, then on 144 for 200 m. 1.2 m/s on all three legs, 10 m depth "
+     f"throughout. {END}", "[Mv: 0, 200, 1.2, d, 10] [Mv: 72, 200, 1.2, n, n] [Mv: 144, 200, 1.2, n, n]"),
+    (f"{START} Run on bearing 030 for 400 m, then on 150 for 400 m. Each leg at 0.8 m/s. {END}",
+     "[Mv: 30, 400, 0.8, n, n] [Mv: 150, 400, 0.8, n, n]"),
+    # a shape whose legs follow with their bearings; "on each of three bearings"
+    (f"{START} Rectangle around the scour: on 045 for 400 m, on 135 for 150 m. All at 1.8 m/s. {END}",
+     "[Mv: 45, 400, 1.8, n, n] [Mv: 135, 150, 1.8, n, n]"),
+    (f"{START} Go 100 m on each of three bearings: 0, 72 and 144, in that order. {END}",
+     "[Mv: 0, 100, 1, n, n] [Mv: 72, 100, 1, n, n] [Mv: 144, 100, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

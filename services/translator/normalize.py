@@ -183,7 +183,7 @@ _SHORTHAND = {
     "spirl": "spiral", "hex": "hexagon", "pent": "pentagon", "oct": "octagon", "tri": "triangle", "lnch": "launch at",
     "rcvr": "recover at", "clk": "clockwise", "cclk": "counterclockwise", "anticlk": "counterclockwise",
     "aclk": "counterclockwise", "acw": "counterclockwise", "lch": "launch at", "som": "start at", "eom": "end at",
-    "splash": "start at", "wet": "start at", "pu": "end at", "pickup": "end at", "rec": "recover at",
+    "pu": "end at", "pickup": "end at", "rec": "recover at",
     "dp": "depth", "hd": "heading", "hdgs": "headings", "brgs": "bearings", "ls": "spacing", "xfer": "transit",
     "spl": "spiral", "mab": "m altitude", "boustro": "boustrophedon", "cir": "circle", "cirs": "circles",
     "orbt": "orbit", "desc": "descend to", "dsc": "descend to", "asc": "ascend to",
@@ -238,7 +238,7 @@ _UNIT_AFTER = r"(?!\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?|km|nm|nmi|kn|k
 
 
 def _names_and_times(t: str) -> str:
-    t = re.sub(r"(?<![\w.:])(?:[01]?\d|2[0-3])[:h][0-5]\d(?::[0-5]\d)?(?:\s*(?:hrs|h|utc|z|local|lt)\b)?(?![\w.:])",
+    t = re.sub(r"(?<![\w.:])(?:[01]?\d|2[0-3])[:h][0-5]\d(?::[0-5]\d)?(?:\s*(?:hrs|h|utc|z|local|lt)\b)?(?![\w:]|\.\d)",
                " time ", t)
     t = re.sub(r"(?<![\w.])(?:[01]\d|2[0-3])[0-5]\d\s*(?:hrs|h|utc|local|lt)\b", " time ", t)
     t = re.sub(r"(?<![\w.])([A-Za-z]{2,5})-?(\d{1,4})([A-Za-z]?)(?![\w.])",
@@ -273,6 +273,7 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
+    t = re.sub(r"\b(?:wet|splash)\b(?=\s*[:@]?\s*[-+]?\d)", " start at ", t)  # "wet 44.61N …", not "once it's wet"
     # "@1.5": a bare number after "@" is a speed, in the language's unit
     t = re.sub(r"@\s*(\d+(?:\.\d+)?)(?![\d.])(?!\s*(?:[°'\"]|(?:m|ms|mps|ft|feet|foot|kn|kns|kt|kts|knots?|km|kph|kmh|nmi|nm"
                r"|yd|yds|yards?|meters?|metres?|cm|mph|[nsew])\b))", r" at \1 m/s ", t)

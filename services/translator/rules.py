@@ -100,6 +100,7 @@ UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
 COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides",
+               "bearings", "headings", "courses",
                "run", "leg", "pass", "transit"}  # "one straight 500 m run west"
 # verbs that make a depth or altitude said before a leg its own command: "hold an altitude of 3 m, steer …"
 HOLD_VERBS = {"hold", "keep", "maintain", "stay", "remain"}
@@ -397,6 +398,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         if w in MOVE_VERBS and i > 0 and words[i - 1] in ("without", "no", "any", "not", "never"):
             w = ""  # "without any transit": no leg
+        if w == "leg" and i > 0 and words[i - 1] in DISTRIBUTIVE - {"them"}:
+            w = ""  # "each leg at 0.8 m/s": the legs said, no new one
         if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
                                     and cur.head is not None and not (cur.head == "Az" and cur.values)):
             # … but "dive to 10 m, run south-east 500 m": the depth change is complete, a leg begins
@@ -708,13 +711,14 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             choices = ["speed"]
         elif unit == "deg":
             choices = ["bear"]
-        if own_post and choices and choices[0] in own_post[1]:
-            claimed.add(own_post[0])
         number = norm.numbers[v.index]
-        if not unit and not own_post and number == int(number) and 1 < number <= 20 and not (
+        if not unit and (not own_post or words[own_post[0]] in ("bearings", "headings", "courses")) and (
+                number == int(number) and 1 < number <= 20) and not (
                 v.end + 1 < len(breaks) and breaks[v.end + 1]) and _skip_adjectives(
                 words, v.end + 1) in COUNT_NOUNS - {"leg", "run", "pass", "transit"}:
-            choices = []  # "ripple out with four concentric orbits": a count, whatever is before it
+            choices = []  # "ripple out with four concentric orbits", "on each of five bearings": a count
+        if own_post and choices and choices[0] in own_post[1]:
+            claimed.add(own_post[0])
         if choices:
             v.role, v.cue = choices[0], cue_word
         elif not unit and _count_noun(words, v.end + 1):
@@ -916,7 +920,7 @@ def _read(norm: Normalized) -> Reading:
         if _select(seg, cmds, norm, used):
             continue
         if seg.head == "Poly":
-            if seg.compass or any(v.role == "bear" for v in seg.values):
+            if seg.compass or any(v.role == "bear" for v in seg.values) or _on_bearing(seg, norm):
                 seg.head = "Mv"  # "a hexagon of 100 m sides on headings 0, 60, …": the legs themselves
             else:
                 shape = {}
@@ -1234,6 +1238,8 @@ def _distribute(cmds: list[Cmd]) -> None:
                 # "both legs": the two said with it, the giver and the one before (or, said with the first, after)
                 sharing = [g for g in givers if g.distributive and not (
                     g.distributive == "both" and n - run.index(g) not in ((0, 1) if run.index(g) == 0 else (0, -1)))]
+                if role == "bear" and c.compass:
+                    continue  # a leg said by its compass point has its direction
                 if role in REQUIRED.get(c.kind, ()) or (shared and sharing) or (
                         shared and role not in ("depth", "alt", "speed")):
                     later = [g for g in run[n + 1:] if role in g.said and role in g.values]
@@ -1263,6 +1269,16 @@ SELECTORS = set(ORDINALS) | {"last", "other", "others", "rest", "remaining", "lo
 EVERY_ONE = ("all", "whole", "each", "every")
 
 
+def _names_the_run(words: list[str], j: int, stop: int) -> bool:
+    """Whether the words after "all"/"each" name the commands just said: "all five legs", "each leg",
+    "all of them", "all the legs"."""
+    k = j
+    while k < stop and (words[k] in ("of", "the", "them", "these", "those") or _is(words[k], "<n")):
+        k += 1
+    return (k < stop and words[k] in COUNT_NOUNS | {"leg", "side", "ring", "circle", "lines"}) or (
+        k > j and words[k - 1] == "them")
+
+
 def _selecting(seg: Segment) -> bool:
     """Whether a segment begins with a selector ("the first two …", "both long legs …")."""
     return bool(seg.words) and (seg.words[0] in SELECTORS or (
@@ -1280,11 +1296,12 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     words = norm.words
     groups: list[tuple[str, int, list[Value], list[str]]] = []  # selector, count, values, turn directions
     values = {v.pos: v for v in seg.values}
+    before: list[Value] = []
     j = seg.start
     while j < seg.stop:
         w = words[j]
         if w in SELECTORS or (w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS) or (
-                w in EVERY_ONE and groups):
+                w in EVERY_ONE and (groups or _names_the_run(words, j + 1, seg.stop))):
             if w in ("both", "all") and words[j + 1] in SELECTORS:
                 j += 1
                 w = words[j]
@@ -1298,15 +1315,18 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
             groups.append(("whole" if w in EVERY_ONE else w, count, [], []))
         elif j in values and not (j + 1 < seg.stop and words[j + 1] in SELECTORS):
             if not groups:
-                return False  # a value before any selector: not this shape
-            groups[-1][2].append(values.pop(j))
+                before.append(values.pop(j))  # "1.2 m/s on all five legs": only "all" may take these
+            else:
+                groups[-1][2].append(values.pop(j))
         elif _is(w, "<w") and norm.slots[int(w[2:-1])] in ("cw", "ccw"):
             if not groups:
                 return False
             groups[-1][3].append(norm.slots[int(w[2:-1])])
         j += 1
-    if not groups or (len(groups) < 2 and groups[0][0] in ("other", "others", "rest", "remaining")):
+    if not groups or (len(groups) < 2 and groups[0][0] in ("other", "others", "rest", "remaining")) or (
+            before and groups[0][0] != "whole"):
         return False
+    groups[0][2][:0] = before
     kind = cmds[-1].kind
     run: list[Cmd] = []
     for c in reversed(cmds):
