@@ -31,6 +31,7 @@ def resolved(n) -> str:
     ("N38.7969 W75.1538", (38.7969, -75.1538)),
     ("38 47.814 N 75 09.228 W", (38.7969, -75.1538)),
     ("N38 47.814 W075 09.228", (38.7969, -75.1538)),
+    ("starts at latitude and longitude 38.7969, -75.1538", (38.7969, -75.1538)),
     ("latitude 38.7969 N, longitude 75.1538 W", (38.7969, -75.1538)),
     ("thirty eight point seven nine six nine north seventy five point one five three eight west", (38.7969, -75.1538)),
     ("latitude thirty eight point seven nine six nine longitude minus seventy five point one five three eight",

@@ -244,6 +244,15 @@ def read(text: str) -> str:
      "[Mv: 45, 400, 1.8, n, n] [Mv: 135, 150, 1.8, n, n]"),
     (f"{START} Go 100 m on each of three bearings: 0, 72 and 144, in that order. {END}",
      "[Mv: 0, 100, 1, n, n] [Mv: 72, 100, 1, n, n] [Mv: 144, 100, 1, n, n]"),
+    # a list's header line ("legs @1.5kt: …"); "turn east and run 180 m"; "all three" counts the list
+    ("st 38.7969N 75.1538W | legs @1.5kt: E 250m, N 250m, W 250m | fin 38.7968N 75.1535W",
+     "[Mv: 90, 250, 0.771666, n, n] [Mv: 0, 250, 0.771666, n, n] [Mv: 270, 250, 0.771666, n, n]"),
+    (f"{START} Circle it once clockwise, radius 12 m. Then turn east and run 180 m. {END}",
+     "[Cr: 1, 12, cw, n, n] [Mv: 90, 180, 1, n, n]"),
+    (f"{START} Then orbit the mound with radii of 10, 20 and 30 m, once each, all three counter-clockwise. {END}",
+     "[Cr: 1, 10, ccw, n, n] [Cr: 1, 20, ccw, n, n] [Cr: 1, 30, ccw, n, n]"),
+    # "spaced 35 m across a 175 m block": each number its own cue
+    (f"{START} Run lines to the right spaced 35 m across a 175 m block. {END}", "[Tr: right, 35, 175, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -118,7 +118,7 @@ _PAIR_KEYWORD = re.compile(
 # list of values goes on ("radii of 27.8, 55.6 and 83.4 m").
 _PAIR_BARE = re.compile(
     r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark"
-    r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec)"
+    r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec|longitude|lon|lng)"
     r"\s*[:,]?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
     r"(?!\.?\d)(?!\s*(?:m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )

@@ -266,7 +266,7 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None
     if w in ("legs", "sides") and cur.head is None and not cur.compass and not cur.verb and not _selecting(cur) and (
             set(words[max(0, i - 4):i]) & (DISTRIBUTIVE - {"them"}) or any(_is(x, "<n") for x in words[max(0, i - 3):i])
-    ) and _legs_follow(words, breaks, i, norm):
+            or (cur.empty() and not cur.words)) and _legs_follow(words, breaks, i, norm):
         kind = "Poly"  # "all four sides at 1.5 m/s and 8 m above the bottom: …", "three 300 m legs at 1.5 m/s"
     if w in ("lines", "line") and i + 1 < len(words) and words[i + 1] == "up":
         kind = None  # "so that it lines up along the cable"
@@ -696,7 +696,12 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             # "at 10 m depth, 250 m on bearing 210": a break between the cue and the next number ends it
             closer_to_this = gap_after_this < gap_before_next or any(
                 breaks[k] for k in range(own_post[0] + 1, min(nxt.pos + 1, len(breaks))))
-            if fits_next and not closer_to_this and (
+            # … and "spaced 35 m across a 175 m block": a number with a cue of its own before it (not
+            # the last number's, as in "10 m radius 1 times") leaves a different cue after it to the next
+            own_cue = own_pre and not (own_pre[0] > 0 and (
+                words[own_pre[0] - 1] in ("m", "mps", "deg") or _is(words[own_pre[0] - 1], "<n")))
+            if fits_next and (not closer_to_this or (own_cue and own_pre and _fits_unit(own_pre[1], unit)
+                                                     and not set(own_pre[1]) & set(own_post[1]))) and (
                     not nxt_has_other or (own_pre and _fits_unit(own_pre[1], unit)) or not _fits_unit(own_post[1], unit)):
                 own_post = None
         choices: list[str] = []
@@ -723,6 +728,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             v.role, v.cue = choices[0], cue_word
         elif not unit and _count_noun(words, v.end + 1):
             v.role, v.cue = "count", _count_noun(words, v.end + 1)  # "6 legs", "3 clockwise circles"
+        elif not unit and v.pos > 0 and words[v.pos - 1] in ("all", "both") and number == int(number) and number < 20:
+            v.role, v.cue = "count", "all"  # "…, once each, all three counter-clockwise"
     # a list shares its cue: "bearings 000, 060 and 120", "radii 10, 20 and 30 m"
     for a, b in zip(values, values[1:]):
         joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
@@ -896,6 +903,11 @@ def _read(norm: Normalized) -> Reading:
         if (seg.compass and not (seg.head or seg.verb or seg.values or seg.dirs or seg.sides) and nxt is not None
                 and not nxt.compass and _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
             continue  # "the swell is from the north-west, so … head 315 for 400 m": why, not where
+        if (seg.compass and not (seg.head or seg.values or seg.dirs or seg.sides) and not seg.strong_after
+                and nxt is not None and nxt.verb and not nxt.head and not nxt.compass and not _has_bearing(nxt, norm)
+                and _has_distance(nxt, norm)):
+            nxt.compass = seg.compass  # "turn east and run 180 m": one leg
+            continue
         if seg.head == "Az" and not seg.values and nxt is None and "up" in seg.words and not _participle(seg):
             continue  # "… and bring her up at <end>": the recovery, not a depth change
         if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
