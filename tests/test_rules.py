@@ -253,6 +253,18 @@ def read(text: str) -> str:
      "[Cr: 1, 10, ccw, n, n] [Cr: 1, 20, ccw, n, n] [Cr: 1, 30, ccw, n, n]"),
     # "spaced 35 m across a 175 m block": each number its own cue
     (f"{START} Run lines to the right spaced 35 m across a 175 m block. {END}", "[Tr: right, 35, 175, n, n]"),
+    # "repeat the last leg — south again 500 m"; "fly the same three rings as on T-112: …" says all of them
+    (f"{START} Go south 500 m, then orbit the joint once clockwise at 25 m radius. After the orbit, repeat the "
+     f"last leg, south again 500 m, and then finish. {END}",
+     "[Mv: 180, 500, 1, n, n] [Cr: 1, 25, cw, n, n] [Mv: 180, 500, 1, n, n]"),
+    (f"{START} Steer 310 for 200 m, and fly the same three rings as on T-112: clockwise, once each, 12, 24 and 36 m "
+     f"radius. {END}", "[Mv: 310, 200, 1, n, n] [Cr: 1, 12, cw, n, n] [Cr: 1, 24, cw, n, n] [Cr: 1, 36, cw, n, n]"),
+    # one length said twice ("half a nautical mile — 0.5 nmi —"); "once at a radius of 15 m, then once at 30"
+    (f"{START} Transit east half a nautical mile — 0.5 nmi — at 2 knots. {END}", "[Mv: 90, 926, 1.028888, n, n]"),
+    ("start at thirty eight point seven nine six nine north seventy five point one five three eight west and then "
+     "loiter counter clockwise once at a radius of fifteen meters then once at thirty and once at forty five and "
+     "then finish at thirty eight point seven nine six eight north seventy five point one five three five west",
+     "[Cr: 1, 15, ccw, n, n] [Cr: 1, 30, ccw, n, n] [Cr: 1, 45, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -367,7 +367,8 @@ def _prepare(text: str) -> str:
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
-               rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b))|back|clear|past|down|up|deployed|"
+               rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b|radius\b|diameter\b))|back|clear|past|"
+               rf"down|up|deployed|"
                rf"submerged|launched)\b)", " 1 times ", t)
     # "one" as a pronoun ("it's a long one", "the next one") is no number
     t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"

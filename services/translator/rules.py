@@ -418,7 +418,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 norm.units[v.index] == "mps" for v in cur.values)):
             w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
-            if w != "another" and (cur.compass or cur.values):
+            if w != "another" and (cur.compass or cur.values) and not (cur.repeat and w == "again"):
+                # (but "repeat the last leg, south again 500 m" is one repeat)
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
             cur.repeat = w != "another"
             cur.repeat_pos = i
@@ -455,6 +456,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if _is(w, "<n"):
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
+            if cur.values and cur.values[-1].end == i - 1 and norm.numbers[cur.values[-1].index] == norm.numbers[k] and (
+                    norm.units[k] == norm.units[cur.values[-1].index] == "m"):
+                cur.ignored.append(k)  # "half a nautical mile — 0.5 nmi —": one length said twice
+                i = end + 1
+                continue
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
                     and any(x.end + 1 < len(words) and words[x.end + 1] in TURN_WORDS
                             and not (cur.head and words[x.end + 1] == cur.head_word) for x in cur.values)):
@@ -921,6 +927,9 @@ def _read(norm: Normalized) -> Reading:
             # "then the same again: another 150 m on 060 …" says what it repeats; "… the same 1200 m,
             # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
             seg.repeat = False
+        if seg.repeat and seg.head in ("Cr", "Sp") and seg.dirs and any(v.role == "radius" for v in seg.values) and any(
+                v.role == "turns" for v in seg.values):
+            seg.repeat = False  # "fly the same three rings as on T-112: clockwise, once each, 12, 24 and 36 m": all said
         if seg.repeat and prev is not None:
             cmds += _repeat(seg, cmds, norm, used)
             continue
@@ -1413,8 +1422,9 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
         legs = [c for c in run if c.kind == "Mv"]
         if legs:
             return legs
-    if seg.head in ("Cr", "Sp", "Tr", "Mv", "Az"):
-        of_kind = [c for c in cmds if c.kind == seg.head]
+    head = seg.head or ("Mv" if set(seg.words) & {"leg", "legs", "transit"} else None)  # "repeat the last leg"
+    if head in ("Cr", "Sp", "Tr", "Mv", "Az"):
+        of_kind = [c for c in cmds if c.kind == head]
         n = int(counts[0]) if counts and counts[0] == int(counts[0]) else 1
         if of_kind and n > 1 and len(of_kind) >= n:
             return of_kind[-n:]
