@@ -111,6 +111,13 @@ def test_words_are_canonical(text, words):
     ("she went down in 1791; the 1960s plans", "she went down in the plans", [], []),
     ("Sector 2\ndesc 60ft", "descend to <n0> m", [18.288], ["m"]),
     ("brg 090 -> 162 -> 234", "bearing <n0> <n1> <n2>", [90, 162, 234], ["", "", ""]),
+    # spoken: a bearing said digit by digit, then a distance; "once she's wet"; "every one"
+    ("go two seven zero one fifty meters", "go <n0> <n1> m", [270, 150], ["", "m"]),
+    ("head zero nine zero three hundred meters", "head <n0> <n1> m", [90, 300], ["", "m"]),
+    ("once she's wet", "once shes wet", [], []),
+    ("every one counter-clockwise", "every thing ccw", [], []),
+    ("diameters of 30, 60 and 90 m, 6 m deep", "radii <n0> m <n1> m and <n2> m <n3> m deep", [15, 30, 45, 6],
+     ["m", "m", "m", "m"]),
 ])
 def test_shorthand_and_narrative_forms(text, words, numbers, units):
     n = normalize(text)

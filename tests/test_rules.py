@@ -265,6 +265,28 @@ def read(text: str) -> str:
      "loiter counter clockwise once at a radius of fifteen meters then once at thirty and once at forty five and "
      "then finish at thirty eight point seven nine six eight north seventy five point one five three five west",
      "[Cr: 1, 15, ccw, n, n] [Cr: 1, 30, ccw, n, n] [Cr: 1, 45, ccw, n, n]"),
+    # a depth said as a change from the one held
+    (f"{START} Go east 600 m at 7 m depth, then north 400 m 3 m shallower than that. {END}",
+     "[Mv: 90, 600, 1, d, 7] [Mv: 0, 400, 1, d, 4]"),
+    (f"{START} Dive to 45 m. Go south 700 m. Then 10 m shallower, orbit once cw at 20 m. {END}",
+     "[Az: d, 45] [Mv: 180, 700, 1, n, n] [Cr: 1, 20, cw, d, 35]"),
+    # a depth said last for a run of commands is the run's, from its first
+    (f"{START} Circle cw at 12 m, then ccw at 24 m, then cw at 36 m, one turn each, 7 m deep. {END}",
+     "[Cr: 1, 12, cw, d, 7] [Cr: 1, 24, ccw, n, n] [Cr: 1, 36, cw, n, n]"),
+    (f"{START} Run 250 m on bearing 045, 250 m on bearing 135, 250 m on bearing 225, at 10 m depth. {END}",
+     "[Mv: 45, 250, 1, d, 10] [Mv: 135, 250, 1, n, n] [Mv: 225, 250, 1, n, n]"),
+    # "do one lap each on radii of …" is circles; "keep 2 m above the bottom, and spiral …" the spiral's
+    (f"{START} Head out east 150 m, and at 10 m depth do one lap each on radii of 20, 40 and 60 meters, all of "
+     f"them clockwise. {END}",
+     "[Mv: 90, 150, 1, n, n] [Cr: 1, 20, cw, d, 10] [Cr: 1, 40, cw, d, 10] [Cr: 1, 60, cw, d, 10]"),
+    (f"{START} Go east 80 m, keep 2 m above the bottom, and spiral out clockwise five turns to 50 m. {END}",
+     "[Mv: 90, 80, 1, n, n] [Sp: 5, 50, cw, a, 2]"),
+    # "then do it again at 30 m radius and once more at 45 m": two repeats
+    (f"{START} Circle counterclockwise three times at 15 m radius, then do it again at 30 m radius and once more "
+     f"at 45 m. {END}", "[Cr: 3, 15, ccw, n, n] [Cr: 3, 30, ccw, n, n] [Cr: 3, 45, ccw, n, n]"),
+    # a list's lines said by their radius alone under a title that names rings
+    ("Rings (all cw, one lap each)\n1. Start at 38.7969 N, 75.1538 W\n2. Radius 15 m\n3. Radius 30 m\n"
+     "4. End at 38.7968 N, 75.1535 W", "[Cr: 1, 15, cw, n, n] [Cr: 1, 30, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -74,6 +74,10 @@ def _join_digit_runs(t: str) -> str:
             j += 1
         run = words[i:j]
         after = words[j] if j < len(words) else ""
+        if len(run) >= 4 and (after in ("hundred", "thousand") or after in _TENS.split("|") + _TEENS.split("|")):
+            # "two seven zero one fifty meters", "zero nine zero three hundred": a bearing, then a distance
+            run, j = run[:-1], j - 1
+            after = words[j]
         before = out[-1] if out else ""
         # "one zero three point eight" is 103.8 (a longitude read digit by digit); "two point five" stays
         joinable = (len(run) >= 3 or (len(run) == 2 and (run[0] in ("zero", "oh") or after == "point"))) and \
@@ -316,7 +320,9 @@ def _diameters(t: str) -> str:
         return f"{x:g}" if x == round(x, 6) else f"{x:.6f}".rstrip("0")
 
     # "diameters 20 m, 40 m and 60 m": every number of the list
-    t = re.sub(r"\bdiameters\b\s*(?:of\s*)?((?:\d+(?:\.\d+)?(?:\s*[a-z]{1,6})?\s*(?:,|and|or)?\s*)+)",
+    _units = r"(?:m|ft|feet|foot|yd|yds|yards?|meters?|metres?|km)\b"
+    t = re.sub(r"\bdiameters\b\s*(?:of\s*)?((?:\d+(?:\.\d+)?(?:\s*" + _units + r")?(?!\s*(?:[a-z]+\s+)?(?:deep|depth|down|"
+               r"above|off|below|altitude|high)\b)\s*(?:,|and|or)?\s*)+)",
                lambda m: "radii " + re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)", lambda x: half(x.group(1)), m.group(1)), t)
     t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(\s*(?:m|meters?|metres?|ft|feet|foot|yd|yards?|km)?\s*)(?:-\s*|in\s+|across\s+(?:the\s+)?)?diameter\b",
                lambda m: f"{half(m.group(1))}{m.group(2)} radius", t)
@@ -351,7 +357,8 @@ def _prepare(text: str) -> str:
                r"|opposite)\b)", "", t)
     # references and time words that carry no number: "does that spiral once more", "one after the
     # other", "to finish, at 20 m depth, a spiral" (a last step, not the end position)
-    t = re.sub(r"\bonce (?:more|again)\b(?= *(?:[.,;:!?]|$|and\b|then\b|before\b|after\b|end\b))", " again ", t)
+    t = re.sub(r"\bonce (?:more|again)\b(?= *(?:[.,;:!?]|$|and\b|then\b|before\b|after\b|end\b|at (?:a |an )?\d))",
+               " again ", t)  # "… then do it again at 30 m radius and once more at 45 m"
     t = re.sub(r"\bone (?:after (?:the other|another)|by one|at a time)\b", " ", t)
     t = re.sub(r"\bto (?:finish|end|close|wrap up|come home|finish off|round off)(?: the (?:mission|dive|day|run))? ,",
                " finally , ", t)
@@ -367,6 +374,7 @@ def _prepare(text: str) -> str:
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
+               rf"she|shes|he|hes|were|youre|theyre|"
                rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b|radius\b|diameter\b))|back|clear|past|"
                rf"down|up|deployed|"
                rf"submerged|launched)\b)", " 1 times ", t)
@@ -379,6 +387,7 @@ def _prepare(text: str) -> str:
     # "repeat the ring twice as wide": a radius doubled, not two turns
     t = re.sub(r"\btwice (?:as (?:wide|large|big|broad)|the (?:radius|size|diameter|width))\b", " doubled ", t)
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
+    t = re.sub(r"\b(every|each) one\b(?! (?:turn|lap|loop|time|orbit|revolution)s?\b)", r"\1 thing", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
     t = re.sub(r"\ba (lap|turn|loop|orbit|revolution|circuit) (each|apiece)\b", r"1 \1 \2", t)

@@ -100,7 +100,7 @@ UNIT_ROLES = {"deg": {"bear"}, "mps": {"speed"}, "m": {"dist", "depth", "alt", "
 TURN_WORDS = {"times", "turns", "turn", "laps", "lap", "loops", "revolutions", "revolution", "rounds", "orbits",
               "rotations"}
 COUNT_NOUNS = {"legs", "circles", "loops", "orbits", "spirals", "rings", "lines", "lanes", "passes", "sides",
-               "bearings", "headings", "courses",
+               "bearings", "headings", "courses", "radii",
                "run", "leg", "pass", "transit"}  # "one straight 500 m run west"
 # verbs that make a depth or altitude said before a leg its own command: "hold an altitude of 3 m, steer …"
 HOLD_VERBS = {"hold", "keep", "maintain", "stay", "remain"}
@@ -172,6 +172,7 @@ class Cmd:
     said: set[str] = field(default_factory=set)
     unitless: list[str] = field(default_factory=list)  # lengths said without their unit
     sentence: int = 0  # the sentence it was said in
+    sources: dict[str, int] = field(default_factory=dict)  # which number of the text each value is
 
 
 def _is(tok: str, prefix: str) -> bool:
@@ -233,10 +234,14 @@ def _legs_follow(words: list[str], breaks: list[str], i: int, norm: Normalized |
     bearing word before the next position ("three 300 m legs at 1.5 m/s, headings 060, …"; not
     "six legs of 80 m on bearings …", whose bearings are its own)."""
     broken = False
+    before_start = not any(_is(x, "<p") for x in words[:i])
     for j in range(i + 1, len(words)):
         w = words[j]
         broken = broken or bool(breaks[j])
         if _is(w, "<p"):
+            if before_start:
+                before_start = False  # a list's title: "Reef outline (all legs at 1.2 m/s) | 1. Start … | 2. N 140 m"
+                continue
             return False
         if broken and (w in ("heading", "bearing", "course", "headings", "bearings", "courses") or (
                 norm is not None and _is(w, "<w") and norm.slots[int(w[2:-1])] in COMPASS_DEG)):
@@ -264,6 +269,9 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
     if kind in ("Cr", "Sp", "Tr") and _reference(words, breaks, i):
         kind = None
+    if w in ("do", "fly", "make", "perform", "complete") and i + 2 < len(words) and _is(words[i + 1], "<n") and (
+            words[i + 2] in TURN_WORDS - {"times"}) and not {"spiral", "spirals", "spiralling"} & set(words[i + 3:i + 8]):
+        kind = "Cr"  # "… and at 10 m depth do one lap each on radii of 20, 40 and 60 m"
     if w in ("legs", "sides") and cur.head is None and not cur.compass and not cur.verb and not _selecting(cur) and (
             set(words[max(0, i - 4):i]) & (DISTRIBUTIVE - {"them"}) or any(_is(x, "<n") for x in words[max(0, i - 3):i])
             or (cur.empty() and not cur.words)) and _legs_follow(words, breaks, i, norm):
@@ -328,7 +336,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             close(True)
         elif brk == "," and cur.head == "Poly" and cur.values and not (_is(w, "<n") and _is(words[i - 1], "<n")) \
                 and w not in DISTRIBUTIVE and not (_is(w, "<n") and set(words[i + 1:i + 4]) & (
-                    Z_CUES | {"off", "mps"})):
+                    Z_CUES | {"off", "mps"})) and not all(
+                    not norm.units[v.index] and _count_noun(words, v.end + 1) for v in cur.values):
             # "a box at 2 m altitude, all legs at 1.2 m/s: …", "all legs 60 m at 0.8 m/s, 2 m off the
             # bottom: …" are still the shape
             close(False)  # "a 200 m square at 1 m/s: north …": the shape's words end at the break
@@ -418,7 +427,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 norm.units[v.index] == "mps" for v in cur.values)):
             w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
-            if w != "another" and (cur.compass or cur.values) and not (cur.repeat and w == "again"):
+            if w != "another" and (cur.compass or cur.values) and not (cur.repeat and w == "again" and not cur.values):
                 # (but "repeat the last leg, south again 500 m" is one repeat)
                 close(False)  # "… then do the same spiral again": a head alone becomes the repeat
             cur.repeat = w != "another"
@@ -602,7 +611,7 @@ def _z_for_next(seg: Segment, norm: Normalized, head_pos: int) -> list[Value]:
     if last.role not in ("depth", "alt") or norm.units[last.index] != "m":
         return []
     between = words[seg.values[-2].end + 1:last.pos]
-    if "and" not in between or seg.values[-2].role in ("depth", "alt", "speed") or norm.units[
+    if not ({"and"} | HOLD_VERBS) & set(between) or seg.values[-2].role in ("depth", "alt", "speed") or norm.units[
             seg.values[-2].index] == "mps":
         return []  # "at 1.2 m/s and 25 m depth circle …": the leg's attributes, said together
     after = set(words[last.end + 1:head_pos])
@@ -723,7 +732,7 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         elif unit == "deg":
             choices = ["bear"]
         number = norm.numbers[v.index]
-        if not unit and (not own_post or words[own_post[0]] in ("bearings", "headings", "courses")) and (
+        if not unit and (not own_post or words[own_post[0]] in ("bearings", "headings", "courses", "radii")) and (
                 number == int(number) and 1 < number <= 20) and not (
                 v.end + 1 < len(breaks) and breaks[v.end + 1]) and _skip_adjectives(
                 words, v.end + 1) in COUNT_NOUNS - {"leg", "run", "pass", "transit"}:
@@ -772,6 +781,10 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
         vals[0].role = "bear"  # "/ 072 60m alt5 /", "060 for 120 m": a leg, bearing then distance
         return "Mv"
     roles = {v.role for v in seg.values if v.role}
+    if not seg.verb and "radius" in roles and roles <= {"radius", "turns", "depth", "alt"} and not (
+            prev is not None and prev.kind in ("Cr", "Sp")):  # (after a circle: that circle again, as the caller reads it)
+        seg.kind_guess = "no command word: a circle assumed from its radius"
+        return "Cr"  # "3. Radius 15 m" under "rings (all cw, one lap each)"
     if seg.verb and not roles - {"depth", "alt"} and roles:
         return "Az"
     if seg.verb:
@@ -856,6 +869,8 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
             k = ks[n] if len(ks) == count else ks[0] if len(ks) == 1 else ks[n] if n < len(ks) else None
             if k is not None and role in LENGTH_ROLES and not norm.units[k]:
                 c.unitless.append(f"{norm.numbers[k]:g} has no unit; read as the {role}")
+            if k is not None:
+                c.sources[role] = k
             if len(ks) == count:
                 c.values[role] = norm.numbers[ks[n]]
             elif len(ks) == 1 and role in ("depth", "alt") and n > 0:
@@ -927,8 +942,9 @@ def _read(norm: Normalized) -> Reading:
             # "then the same again: another 150 m on 060 …" says what it repeats; "… the same 1200 m,
             # again at 2 m/s but at 5 m depth" is the leg's own speed and depth
             seg.repeat = False
-        if seg.repeat and seg.head in ("Cr", "Sp") and seg.dirs and any(v.role == "radius" for v in seg.values) and any(
-                v.role == "turns" for v in seg.values):
+        if seg.repeat and seg.head in ("Cr", "Sp") and seg.dirs and any(
+                v.role == "radius" or (norm.units[v.index] == "m" and v.role not in ("depth", "alt"))
+                for v in seg.values) and any(v.role == "turns" for v in seg.values):
             seg.repeat = False  # "fly the same three rings as on T-112: clockwise, once each, 12, 24 and 36 m": all said
         if seg.repeat and prev is not None:
             cmds += _repeat(seg, cmds, norm, used)
@@ -939,6 +955,8 @@ def _read(norm: Normalized) -> Reading:
             used.update(v.index for v in seg.values)
             continue
         if _select(seg, cmds, norm, used):
+            continue
+        if prev is not None and _z_for_run(seg, cmds, norm, used) and not seg.values:
             continue
         if seg.head == "Poly":
             if seg.compass or any(v.role == "bear" for v in seg.values) or _on_bearing(seg, norm):
@@ -999,7 +1017,8 @@ def _read(norm: Normalized) -> Reading:
                 # 2 m off the bottom and run south 400 m" joins the two into one command
                 kind = "Az"
             elif attrs_only:
-                if seg.strong_before and nxt is not None and not seg.strong_after and (
+                if (seg.strong_before or (set(seg.words) & HOLD_VERBS and seg.words[-1:] == ["and"])) and (
+                        nxt is not None and not seg.strong_after) and (
                         nxt.head or nxt.verb or nxt.compass):
                     pending.append(seg)
                     for v in seg.values:
@@ -1049,6 +1068,8 @@ def _read(norm: Normalized) -> Reading:
         used |= placed
         for c in new:
             c.sentence = seg.sentence
+        if len(new) == 1 and prev is not None and prev.kind == kind:
+            _z_to_run_start(new[0], seg, cmds, norm)
         for c in new if seg.kind_guess else ():
             c.doubts.append(seg.kind_guess)
         fast = next((c for c in reversed(cmds) if "speed" in c.values), None)
@@ -1086,6 +1107,7 @@ def _read(norm: Normalized) -> Reading:
     for p in pending:  # attributes said last with nothing after them: the last command's
         if cmds and _fits(cmds[-1], p, norm):
             _merge(cmds[-1], p, norm)
+    _relative_depths(cmds, norm)
     _distribute(cmds)
     said_before: dict[str, list[float]] = {}
     for seg in context:
@@ -1168,7 +1190,9 @@ def _told_before(context: list[Segment], segs: list[Segment], norm: Normalized) 
     for seg in segs if shape_at is not None else ():
         _cue_roles(norm, seg.values)
     legs = [seg for seg in segs if seg.compass or any(v.role == "bear" for v in seg.values)]
-    if shape_at is not None and legs and not any(_has_distance(seg, norm) for seg in segs if seg.head != "Poly"):
+    if shape_at is not None and legs and (not any(_has_distance(seg, norm) for seg in segs if seg.head != "Poly") or not any(
+            norm.units[v.index] == "m" and v.role not in ("depth", "alt") for v in context[shape_at].values)):
+        # ("Reef outline (all legs at 1.2 m/s) | 1. Start … | 2. N 140 m …": what the legs share)
         parts = described(shape_at)
         for part in parts:
             part.before_start = False
@@ -1220,10 +1244,34 @@ def _describes_last(seg: Segment, prev: Cmd, norm: Normalized) -> bool:
     return all(r and r in ROLES_OF[prev.kind] and r not in prev.values for r in roles)
 
 
+# words after a depth or altitude that make it relative to the one held: "3 m shallower than that"
+DEEPER, SHALLOWER = {"deeper", "lower"}, {"shallower", "higher"}
+RELATIVE_NOTE = "a depth said as a change from the one held before"  # a note (nothing guessed), as REPEAT_NOTE
+
+
+def _relative_depths(cmds: list[Cmd], norm: Normalized) -> None:
+    """A depth said as a change ("go east 400 m, 2 m deeper", "then 10 m shallower, orbit …", "north
+    400 m 3 m shallower than that") is the depth held before the command, changed by it."""
+    for i, c in enumerate(cmds):
+        for role in ("depth", "alt"):
+            k = c.sources.get(role)
+            if k is None or role not in c.values:
+                continue
+            at = next((j for j, w in enumerate(norm.words) if w == f"<n{k}>"), -1)
+            after = norm.words[at + 2] if at >= 0 and at + 2 < len(norm.words) and norm.words[at + 1] == "m" else ""
+            if after not in DEEPER | SHALLOWER:
+                continue
+            mode, held = _z_in_force(cmds[:i])
+            change = c.values.pop(role) * (1 if after in DEEPER else -1)
+            c.values[mode] = held + change if mode == "depth" else held - change
+            c.doubts.append(RELATIVE_NOTE)
+
+
 def _merge(cmd: Cmd, seg: Segment, norm: Normalized) -> None:
     for v in seg.values:
         role = v.role or "turns"
         cmd.values[role] = norm.numbers[v.index]
+        cmd.sources[role] = v.index
         cmd.said.add(role)
     if seg.dirs:
         cmd.direction = seg.dirs[-1]
@@ -1288,6 +1336,60 @@ ORDINALS = {"first": 0, "sec": 1, "second": 1, "third": 2, "fourth": 3, "fifth":
 SELECTORS = set(ORDINALS) | {"last", "other", "others", "rest", "remaining", "long", "longer", "short", "shorter",
                              "inner", "outer", "whole"}
 EVERY_ONE = ("all", "whole", "each", "every")
+
+
+def _z_for_run(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> bool:
+    """A depth said after a run of commands it belongs to, as the run's: "circle cw at 12 m, then ccw
+    at 24 m, then cw at 36 m, one turn each, 7 m deep", "run 250 m on 045, 250 m on 135, 250 m on
+    225, at 10 m depth" — from the first of them on. Taken out of ``seg``; whether it was."""
+    if seg.head or seg.verb or seg.compass or seg.strong_before or seg.repeat:
+        return False
+    z = [v for v in seg.values if v.role in ("depth", "alt") and norm.units[v.index] == "m"]
+    if len(z) != 1:
+        return False
+    kind = cmds[-1].kind
+    run: list[Cmd] = []
+    for c in reversed(cmds):
+        if c.kind != kind or c.values.keys() & {"depth", "alt"}:
+            break
+        run.insert(0, c)
+    spread = bool(set(seg.words) & (DISTRIBUTIVE - {"them"}))
+    same_sentence = [c for c in run if c.sentence == seg.sentence]
+    if len(run) < 2 or not (spread or (len(z) == len(seg.values) and len(same_sentence) >= 3)):
+        return False
+    first = run[0] if spread else same_sentence[0]
+    v = z[0]
+    first.values[v.role] = norm.numbers[v.index]
+    first.sources[v.role] = v.index
+    used.add(v.index)
+    seg.values.remove(v)
+    return True
+
+
+def _z_to_run_start(cmd: Cmd, seg: Segment, cmds: list[Cmd], norm: Normalized) -> None:
+    """The depth said last, after a comma, in the last of a run of commands of one sentence is the
+    run's, from its first ("circle cw at 12 m, then ccw at 24 m, then cw at 36 m, one turn each, 7 m
+    deep"; "run 250 m on 045, 250 m on 135, 250 m on 225, 250 m on 315, at 10 m depth")."""
+    role = next((r for r in ("depth", "alt") if r in cmd.values and r in cmd.sources), None)
+    if role is None:
+        return
+    k = cmd.sources[role]
+    v = next((x for x in seg.values if x.index == k), None)
+    if v is None or max(x.pos for x in seg.values) != v.pos:
+        return
+    others = [x for x in seg.values if x is not v]
+    breaks = norm.breaks or [""] * len(norm.words)
+    after_comma = bool(others) and any(breaks[j] for j in range(max(x.end for x in others) + 1, v.pos + 1))
+    spread = bool({"each", "all"} & set(seg.words))
+    run: list[Cmd] = []
+    for c in reversed(cmds):
+        if c.kind != cmd.kind or c.values.keys() & {"depth", "alt"} or c.sentence != seg.sentence:
+            break
+        run.insert(0, c)
+    if not after_comma or len(run) < (1 if spread else 2):
+        return
+    run[0].values[role] = cmd.values.pop(role)
+    run[0].sources[role] = cmd.sources.pop(role)
 
 
 def _names_the_run(words: list[str], j: int, stop: int) -> bool:
@@ -1528,7 +1630,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             cmd = cls(turns=v.get("turns", 1.0), radius_m=v["radius"], direction=c.direction or "cw", **z)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
-            if set(c.doubts) == {REPEAT_NOTE}:
+            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE}:
                 notes.add(len(out))
         if c.unitless:
             unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
