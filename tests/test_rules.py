@@ -287,6 +287,18 @@ def read(text: str) -> str:
     # a list's lines said by their radius alone under a title that names rings
     ("Rings (all cw, one lap each)\n1. Start at 38.7969 N, 75.1538 W\n2. Radius 15 m\n3. Radius 30 m\n"
      "4. End at 38.7968 N, 75.1535 W", "[Cr: 1, 15, cw, n, n] [Cr: 1, 30, cw, n, n]"),
+    # values said by pointing at ones said before
+    (f"{START} Transit east 1000 m at 4 knots, then swing around north 600 ft at half that speed. {END}",
+     "[Mv: 90, 1000, 2.057776, n, n] [Mv: 0, 182.88, 1.028888, n, n]"),
+    (f"{START} Go east 600 m at 7 m depth, then north 400 m at 4 m depth, then west 600 m at the same depth as the "
+     f"first leg. {END}", "[Mv: 90, 600, 1, d, 7] [Mv: 0, 400, 1, d, 4] [Mv: 270, 600, 1, d, 7]"),
+    (f"We'll give it 1.5 knots to save battery. {START} Steer south-west for 1200 m at that speed. {END}",
+     "[Mv: 225, 1200, 0.771666, n, n]"),
+    # "spiral out in four clockwise turns": its turns, whatever is before them
+    (f"{START} Spiral out in four clockwise turns to 30 m. {END}", "[Sp: 4, 30, cw, n, n]"),
+    # "both of the first two legs at 0.8 m/s: …" is for those two only
+    (f"{START} Both of the first two legs at 0.8 m/s: east 120 m, then north 120 m. After that, west 120 m. {END}",
+     "[Mv: 90, 120, 0.8, n, n] [Mv: 0, 120, 0.8, n, n] [Mv: 270, 120, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

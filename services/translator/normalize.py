@@ -387,6 +387,10 @@ def _prepare(text: str) -> str:
     # "repeat the ring twice as wide": a radius doubled, not two turns
     t = re.sub(r"\btwice (?:as (?:wide|large|big|broad)|the (?:radius|size|diameter|width))\b", " doubled ", t)
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
+    # a value said by pointing at one said before: "at that speed", "at half that speed"
+    t = re.sub(r"\b(half|twice|double) (?:of )?(?:that|the|this|its|the same) (speed|pace)\b",
+               lambda m: f"the same {m.group(2)} {'halved' if m.group(1) == 'half' else 'doubled'}", t)
+    t = re.sub(r"\b(?:that|this|that same|this same) (speed|pace|depth|altitude|radius)\b", r"the same \1", t)
     t = re.sub(r"\b(every|each) one\b(?! (?:turn|lap|loop|time|orbit|revolution)s?\b)", r"\1 thing", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)

@@ -737,6 +737,10 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
                 v.end + 1 < len(breaks) and breaks[v.end + 1]) and _skip_adjectives(
                 words, v.end + 1) in COUNT_NOUNS - {"leg", "run", "pass", "transit"}:
             choices = []  # "ripple out with four concentric orbits", "on each of five bearings": a count
+        if not unit and not own_post and number == int(number) and 0 < number <= 50 and not (
+                v.end + 1 < len(breaks) and breaks[v.end + 1]) and _skip_adjectives(words, v.end + 1) in (
+                TURN_WORDS - COUNT_NOUNS - {"circles", "orbits", "loops", "spirals"}):
+            choices = ["turns"]  # "spiral out in four clockwise turns": its turns, whatever is before it
         if own_post and choices and choices[0] in own_post[1]:
             claimed.add(own_post[0])
         if choices:
@@ -915,7 +919,7 @@ def _read(norm: Normalized) -> Reading:
     used: set[int] = {k for seg in context + segs for k in seg.ignored}
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
     shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
-    shape_legs = 0
+    shape_legs = shape_n = 0
     last_new: list[Cmd] = []  # the commands the last segment made
     for s_i, seg in enumerate(segs):
         _cue_roles(norm, seg.values)
@@ -963,6 +967,9 @@ def _read(norm: Normalized) -> Reading:
                 seg.head = "Mv"  # "a hexagon of 100 m sides on headings 0, 60, …": the legs themselves
             else:
                 shape = {}
+                # "both of the first two legs at 0.8 m/s: …": the shape's values for that many legs only
+                shape_n = next((int(norm.numbers[v.index]) for v in seg.values if v.role == "count"
+                                and "first" in seg.words), 0)
                 for v in seg.values:
                     role = v.role or ("dist" if norm.units[v.index] in ("m", "") else "")
                     if role in ("extent", "radius"):
@@ -1072,10 +1079,7 @@ def _read(norm: Normalized) -> Reading:
             _z_to_run_start(new[0], seg, cmds, norm)
         for c in new if seg.kind_guess else ():
             c.doubts.append(seg.kind_guess)
-        fast = next((c for c in reversed(cmds) if "speed" in c.values), None)
-        if SAME_VALUE in seg.words and "speed" in seg.words and fast is not None:
-            for c in new:
-                c.values.setdefault("speed", fast.values["speed"])  # "at the same speed"
+        _same_values(seg, new, cmds, context, norm)
         for c in new if like is not None else ():
             c.direction = c.direction or like.direction
             c.side = c.side or like.side
@@ -1093,7 +1097,7 @@ def _read(norm: Normalized) -> Reading:
                     c.said.add(role)
         if kind != "Mv":
             shape, shape_legs = {}, 0
-        for c in new if kind == "Mv" else ():
+        for c in new if kind == "Mv" and not (shape_n and shape_legs >= shape_n) else ():
             for role, value in shape.items():
                 if role in ("depth", "alt"):
                     if shape_legs == 0 and "depth" not in c.values and "alt" not in c.values:
@@ -1247,6 +1251,30 @@ def _describes_last(seg: Segment, prev: Cmd, norm: Normalized) -> bool:
 # words after a depth or altitude that make it relative to the one held: "3 m shallower than that"
 DEEPER, SHALLOWER = {"deeper", "lower"}, {"shallower", "higher"}
 RELATIVE_NOTE = "a depth said as a change from the one held before"  # a note (nothing guessed), as REPEAT_NOTE
+
+
+def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Segment], norm: Normalized) -> None:
+    """Values said by reference to ones said before: "at the same speed" (or "at that speed", the last
+    speed said, in the story before the start too), "at half that speed", "at the same depth as the
+    first leg"."""
+    if SAME_VALUE not in seg.words:
+        return
+    if "speed" in seg.words:
+        fast = next((c.values["speed"] for c in reversed(cmds) if "speed" in c.values), None)
+        if fast is None:
+            said = [norm.numbers[v.index] for part in context for v in part.values if norm.units[v.index] == "mps"]
+            fast = said[-1] if said else None
+        if fast is not None:
+            factor = 0.5 if "halved" in seg.words else 2.0 if "doubled" in seg.words else 1.0
+            for c in new:
+                if "speed" not in c.said:
+                    c.values["speed"] = round(fast * factor, 6)
+    if ("depth" in seg.words or "altitude" in seg.words) and "first" in seg.words:
+        first = next((c for c in cmds if c.values.keys() & {"depth", "alt"}), None)
+        for c in new if first is not None else ():
+            role = "depth" if "depth" in first.values else "alt"
+            if not c.values.keys() & {"depth", "alt"}:
+                c.values[role] = first.values[role]  # "… at the same depth as the first leg"
 
 
 def _relative_depths(cmds: list[Cmd], norm: Normalized) -> None:
