@@ -299,6 +299,18 @@ def read(text: str) -> str:
     # "both of the first two legs at 0.8 m/s: …" is for those two only
     (f"{START} Both of the first two legs at 0.8 m/s: east 120 m, then north 120 m. After that, west 120 m. {END}",
      "[Mv: 90, 120, 0.8, n, n] [Mv: 0, 120, 0.8, n, n] [Mv: 270, 120, 1, n, n]"),
+    # what every leg of the plan shares, said before the start, holds across other commands
+    (f"All three straight legs in this plan run at 1.5 m/s. {START} Go south-east 500 m, then lawnmower to the left "
+     f"with 25 m spacing and 100 m extent. Then go south-west 400 m and south-east 500 m. {END}",
+     "[Mv: 135, 500, 1.5, n, n] [Tr: left, 25, 100, n, n] [Mv: 225, 400, 1.5, n, n] [Mv: 135, 500, 1.5, n, n]"),
+    # "each leg at 1.2 m/s, and the first leg at 8 m depth, the rest holding that depth"
+    (f"{START} Go north 250 m, then east 400 m, then south 500 m. Each leg at 1.2 m/s, and the first leg at 8 m "
+     f"depth, the rest holding that depth. {END}",
+     "[Mv: 0, 250, 1.2, d, 8] [Mv: 90, 400, 1.2, n, n] [Mv: 180, 500, 1.2, n, n]"),
+    # a count said with the verb before the head word is the head's
+    (f"{START} Then come up to 5 m above the seabed and put two circles on the contact, the first of 10 m radius and "
+     f"the second of 20 m, both counter-clockwise, one turn each. {END}",
+     "[Az: a, 5] [Cr: 1, 10, ccw, n, n] [Cr: 1, 20, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -400,15 +400,22 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             elif cur.head is None and cur.verb and kind in ("Az", "Poly") and not cur.compass:
                 cur.head = kind  # "go down to 5 m", "run a 200 m square": the verb's values are the shape's
             else:
+                last = cur.values[-1] if cur.values else None
+                count = [last] if last is not None and not norm.units[last.index] and norm.numbers[last.index] in range(
+                    2, 21) and words[last.pos - 1] not in CUE_ROLES and all(
+                    _is(x, "<w") or x in COUNT_ADJECTIVES for x in words[last.end + 1:i]) else []
+                if count:
+                    cur.values.pop()  # "come up to 5 m above the seabed and put two circles …": the circles' count
                 close(False)
                 cur.head = kind
+                cur.values = count
             cur.words.append(w)
             i += 1
             continue
         if w in MOVE_VERBS and i > 0 and words[i - 1] in ("without", "no", "any", "not", "never"):
             w = ""  # "without any transit": no leg
-        if w == "leg" and i > 0 and words[i - 1] in DISTRIBUTIVE - {"them"}:
-            w = ""  # "each leg at 0.8 m/s": the legs said, no new one
+        if w == "leg" and i > 0 and words[i - 1] in DISTRIBUTIVE - {"them"} | SELECTORS:
+            w = ""  # "each leg at 0.8 m/s", "the first leg at 8 m depth": the legs said, no new one
         if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
                                     and cur.head is not None and not (cur.head == "Az" and cur.values)):
             # … but "dive to 10 m, run south-east 500 m": the depth change is complete, a leg begins
@@ -919,7 +926,7 @@ def _read(norm: Normalized) -> Reading:
     used: set[int] = {k for seg in context + segs for k in seg.ignored}
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
     shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
-    shape_legs = shape_n = 0
+    shape_legs = shape_n = shape_all = 0
     last_new: list[Cmd] = []  # the commands the last segment made
     for s_i, seg in enumerate(segs):
         _cue_roles(norm, seg.values)
@@ -970,6 +977,9 @@ def _read(norm: Normalized) -> Reading:
                 # "both of the first two legs at 0.8 m/s: …": the shape's values for that many legs only
                 shape_n = next((int(norm.numbers[v.index]) for v in seg.values if v.role == "count"
                                 and "first" in seg.words), 0)
+                # "all three straight legs in this plan run at 1.5 m/s": every leg, whatever comes between
+                shape_all = next((int(norm.numbers[v.index]) for v in seg.values if v.role == "count"
+                                  and set(seg.words) & {"all", "every", "each"}), 0)
                 for v in seg.values:
                     role = v.role or ("dist" if norm.units[v.index] in ("m", "") else "")
                     if role in ("extent", "radius"):
@@ -1095,7 +1105,7 @@ def _read(norm: Normalized) -> Reading:
                 for role, value in prev.values.items():
                     c.values.setdefault(role, value)
                     c.said.add(role)
-        if kind != "Mv":
+        if kind != "Mv" and not (shape_all and shape_legs < shape_all):
             shape, shape_legs = {}, 0
         for c in new if kind == "Mv" and not (shape_n and shape_legs >= shape_n) else ():
             for role, value in shape.items():
