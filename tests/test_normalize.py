@@ -113,6 +113,8 @@ def test_words_are_canonical(text, words):
     ("brg 090 -> 162 -> 234", "bearing <n0> <n1> <n2>", [90, 162, 234], ["", "", ""]),
     # spoken: a bearing said digit by digit, then a distance; "once she's wet"; "every one"
     ("go two seven zero one fifty meters", "go <n0> <n1> m", [270, 150], ["", "m"]),
+    # a sign glued to a shorthand label stays a sign (a negative radius is then refused, not made positive)
+    ("orb x2 r-15 cw", "orbit <n0> times radius <n1> cw", [2, -15], ["", ""]),
     ("head zero nine zero three hundred meters", "head <n0> <n1> m", [90, 300], ["", "m"]),
     ("once she's wet", "once shes wet", [], []),
     ("every one counter-clockwise", "every thing ccw", [], []),

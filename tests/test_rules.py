@@ -356,6 +356,9 @@ def test_defaults_it_assumed_are_doubts():
     (f"{START} go north 100 m", "no end position"),
     (f"{START} go north. {END}", "without its distance"),
     (f"{START} go north 100 m and 7 ducks. {END}", "says 7"),
+    # the only position is where it ends: no start was said
+    ("Launched from the boat once it is on station. Go east 200 m and recover at 38.7968 N, 75.1535 W.",
+     "only position given is where the mission ends"),
 ])
 def test_refusals_name_the_problem(text, why):
     with pytest.raises(TranslationError, match=why):

@@ -913,10 +913,25 @@ def read(norm: Normalized) -> Reading:
         raise TranslationError(f"no valid command: {exc.errors()[0]['msg']}") from None
 
 
+END_WORDS = {"end", "ends", "ending", "finish", "finishes", "finishing", "recover", "recovers", "recovery",
+             "terminate", "terminates", "pickup", "pick"}
+
+
+def _ends_at(norm: Normalized, position: int) -> bool:
+    """Whether the words just before position ``position`` say the mission ends there."""
+    at = norm.words.index(f"<p{position}>")
+    before = [w for w in norm.words[max(0, at - 3):at] if w not in ("at", "to", "the", "up", "on", "position", "point")]
+    return bool(before) and before[-1] in END_WORDS
+
+
 def _read(norm: Normalized) -> Reading:
     segs, positions = _segments(norm)
     if not positions:
         raise TranslationError("no start position")
+    if len(positions) == 1 and _ends_at(norm, positions[0]):
+        # "launched from the survey launch once it reaches the estuary … recover at <p>": where it
+        # ends is said, where it starts is not
+        raise TranslationError("no start position: the only position given is where the mission ends")
     # what is said before the start position is the story around the mission ("we need two
     # identical spiral searches for the lost mooring"): read as context, and said to be so
     context = [seg for seg in segs if seg.before_start]
@@ -1557,9 +1572,9 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
     sentence said."""
     prev = cmds[-1]
     counts = [norm.numbers[v.index] for v in seg.values if _counts_commands(v, norm)]
-    if seg.head == "Poly":
-        run = [c for c in cmds if c.sentence == next(c.sentence for c in reversed(cmds) if c.kind == "Mv")]
-        legs = [c for c in run if c.kind == "Mv"]
+    last_leg = next((c for c in reversed(cmds) if c.kind == "Mv"), None)
+    if seg.head == "Poly" and last_leg is not None:
+        legs = [c for c in cmds if c.sentence == last_leg.sentence and c.kind == "Mv"]
         if legs:
             return legs
     head = seg.head or ("Mv" if set(seg.words) & {"leg", "legs", "transit"} else None)  # "repeat the last leg"
