@@ -368,7 +368,11 @@ def test_refusals_name_the_problem(text, why):
 WORDS = ["start", "at", "end", "circle", "spiral", "track", "left", "right", "north", "east", "sw", "then", "m",
          "ft", "radius", "depth", "altitude", "twice", "once", "each", "all", "again", "repeat", "heading", "knots",
          "x3", "/", ",", ".", "\n", "1)", "step", "38.7969 N, 75.1538 W", "-12.5", "0", "1e300", "nan", "300",
-         "diameter", "square", "lawnmower", "spacing", "extent", "off the bottom", "same", "clockwise", "dive"]
+         "diameter", "square", "lawnmower", "spacing", "extent", "off the bottom", "same", "clockwise", "dive",
+         # the words of selectors, references and relative values
+         "the first", "the last", "two", "legs", "both", "long", "short", "the other", "rings", "keep", "and",
+         "deeper", "shallower", "that speed", "half that speed", "box", "the same box", "ones", "recover at",
+         "T-112", "23:30", "in 1791", "r-15", "one lap each on radii of", "the whole"]
 
 
 @settings(max_examples=400, deadline=None)

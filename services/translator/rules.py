@@ -1478,7 +1478,7 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
         w = words[j]
         if w in SELECTORS or (w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS) or (
                 w in EVERY_ONE and (groups or _names_the_run(words, j + 1, seg.stop))):
-            if w in ("both", "all") and words[j + 1] in SELECTORS:
+            if w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS:
                 j += 1
                 w = words[j]
             count = 0
