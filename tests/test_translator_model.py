@@ -45,14 +45,14 @@ def run(translator, cases):
 
 
 # Written independently of the generator, by helpers who saw only the language contract and the
-# case format (README: "The translator's figures"). A to E, in that order, guided the normaliser
-# and the rule reader (each was first measured fresh, then its failures were studied); F and G
-# were written the same way and are only measured. Frozen: never edited to fit.
-INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefg"}
+# case format (README: "The translator's figures"). A to I, in that order, guided the normaliser
+# and the rule reader (each was first measured fresh, then its failures were studied); the last
+# sets were written the same way and are only measured. Frozen: never edited to fit.
+INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefghi"}
 
 
-@pytest.mark.parametrize("name, floor", [("a", 0.95), ("b", 0.95), ("c", 0.95), ("d", 0.96), ("e", 0.93),
-                                         ("f", 0.84), ("g", 0.89)])
+@pytest.mark.parametrize("name, floor", [("a", 0.95), ("b", 0.95), ("c", 0.95), ("d", 0.96), ("e", 0.94),
+                                         ("f", 0.95), ("g", 0.96), ("h", 0.96), ("i", 0.97)])
 def test_independent_sets(fast, name, floor):
     """Floors a little under what is measured today (see the README), so a regression fails; every
     reject refused; a wrong mission with no command marked uncertain at most 2 in 100."""
