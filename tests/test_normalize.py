@@ -115,6 +115,10 @@ def test_words_are_canonical(text, words):
     ("go two seven zero one fifty meters", "go <n0> <n1> m", [270, 150], ["", "m"]),
     # a sign glued to a shorthand label stays a sign (a negative radius is then refused, not made positive)
     ("orb x2 r-15 cw", "orbit <n0> times radius <n1> cw", [2, -15], ["", ""]),
+    ("circles r=15, 30 m", "circles radius <n0> <n1> m", [15, 30], ["", "m"]),
+    # labels and pronouns: "the circle from step two", "isn't one of our sites", "one more time"
+    ("the circle from step two, one more time; not one of our sites", "the circle from step tag again not thing of our "
+     "sites", [], []),
     ("head zero nine zero three hundred meters", "head <n0> <n1> m", [90, 300], ["", "m"]),
     ("once she's wet", "once shes wet", [], []),
     ("every one counter-clockwise", "every thing ccw", [], []),

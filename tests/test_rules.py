@@ -311,6 +311,28 @@ def read(text: str) -> str:
     (f"{START} Then come up to 5 m above the seabed and put two circles on the contact, the first of 10 m radius and "
      f"the second of 20 m, both counter-clockwise, one turn each. {END}",
      "[Az: a, 5] [Cr: 1, 10, ccw, n, n] [Cr: 1, 20, ccw, n, n]"),
+    # classes of set L: "no depth change", "to set the line direction", "after that, climb to 3 m and run …"
+    (f"{START} Run north 300 m first to set the line direction, then mow the lawn to the right with 30 m between "
+     f"lines over a 150 m extent — no depth change for any of it. {END}",
+     "[Mv: 0, 300, 1, n, n] [Tr: right, 30, 150, n, n]"),
+    (f"{START} Loiter once clockwise, 40 m radius. After that, climb to 3 m and run back south 400 m. {END}",
+     "[Cr: 1, 40, cw, n, n] [Az: d, 3] [Mv: 180, 400, 1, n, n]"),
+    # "… and west 150 m — long sides at 1.5 m/s, short sides at 1 m/s"
+    (f"{START} Run north 400 m, east 150 m, south 400 m and west 150 m — long sides at 1.5 m/s, short sides at "
+     f"1 m/s. {END}",
+     "[Mv: 0, 400, 1.5, n, n] [Mv: 90, 150, 1, n, n] [Mv: 180, 400, 1.5, n, n] [Mv: 270, 150, 1, n, n]"),
+    # a list's sub-items said by their radius alone; "orbit once more at 24 m, same direction"
+    ("Sweeps\n1. Start at 38.7969 N, 75.1538 W\n2. Circles, all clockwise, one turn each:\n   a. 10 m\n   b. 20 m\n"
+     "3. Orbit once more at 30 m, same direction\n4. End at 38.7968 N, 75.1535 W",
+     "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n] [Cr: 1, 30, cw, n, n]"),
+    # a spreadsheet's cells: "dep 30ft, hdg 315 …" and tabs
+    ("st 38.7969N 75.1538W, dep 30ft, hdg 315 0.5nm @1.8kt, fin 38.7968N 75.1535W",
+     "[Az: d, 9.144] [Mv: 315, 926, 0.925999, n, n]"),
+    ("strt 38.7969,-75.1538\tdpt 15\tcrs 180 600m\tend 38.7968,-75.1535", "[Az: d, 15] [Mv: 180, 600, 1, n, n]"),
+    # "surface at <end>" is the end, not a change of depth; a note without numbers is no command
+    (f"{START} Go down to 12 m; go east 300 m; surface at 38.7968 N, 75.1535 W.", "[Az: d, 12] [Mv: 90, 300, 1, n, n]"),
+    (f"Plan\n1. {START}\n2. Orbit twice clockwise, radius 20 m\nNote: the hull lies on her starboard side, keep "
+     f"clear of the masts.\n3. {END}", "[Cr: 2, 20, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

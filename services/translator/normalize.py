@@ -172,8 +172,10 @@ class Normalized:
 
 # A step marker at the start of a line ("Step 4:", "3)", "2.", "- ", "* ", "•"): its number is
 # not a value. "2. Move" is a step; "2.5 m" is not (a digit follows the point).
-_STEP_MARK = re.compile(r"^\s*(?:(?:step|item|leg|phase|wp|serial|task|stage|no\.?|nr\.?)\s*#?\d+\s*[:.)/\-]?|#\s*\d+\s*[:.)/\-]?"
-                        r"|\(?\d+\s*(?:[:.)/](?!\d)|-(?=\s))|[a-z][.)](?=\s+[a-z])|[-*•·>]+)\s*", re.IGNORECASE)
+_STEP_MARK = re.compile(r"^\s*(?:(?:step|item|leg|phase|wp|serial|task|stage|section|part|sector|no\.?|nr\.?)\s*#?\d+\s*[:.)/\-]?"
+                        r"|#\s*\d+\s*[:.)/\-]?"
+                        r"|\(?\d+\s*(?:[:.)/](?!\d)|-(?=\s))|[a-z][.)](?=\s+[a-z])|[a-dfgh][.)](?=\s+\d)|[-*•·>]+)\s*",
+                        re.IGNORECASE)
 # Control-room shorthand, as a watch officer writes it, to the words the readers know. Applied to
 # whole words after lower-casing; "sp" and "r" depend on what follows, so they are handled apart.
 _SHORTHAND = {
@@ -196,13 +198,16 @@ _SHORTHAND = {
 # a line that only names a part of the plan: "Sector 2", "Site 3:", "Dive 1 -"
 _HEADING_LINE = re.compile(r"^\s*(?:sector|area|zone|site|part|section|block|phase|target|dive|mission|job|task|day|"
                            r"box|transect|station)\s*#?\s*\d+\s*[:.\-]?\s*$", re.IGNORECASE)
+_NOTE_LINE = re.compile(r"^\s*\(?\s*(?:note|nb|n\.b\.|remark|comment|caution|warning|reminder)\b", re.IGNORECASE)
 _SHORTHAND_RE = re.compile(r"\b(" + "|".join(sorted(map(re.escape, _SHORTHAND), key=len, reverse=True)) + r")\b\.?")
 
 
 def _structure(text: str) -> str:
     """One command per line, numbered or bulleted: the markers go, the line ends stay as breaks."""
-    lines = [_STEP_MARK.sub("", line) for line in re.split(r"[\r\n|]+", text)]
-    lines = [line for line in lines if not _HEADING_LINE.match(line)]
+    lines = [_STEP_MARK.sub("", line) for line in re.split(r"[\r\n|\t]+", text)]  # a tab: a spreadsheet's cell
+    # a heading ("Sector 2") and a note with no number in it ("Note: keep clear of the masts") say no command
+    lines = [line for line in lines if not _HEADING_LINE.match(line) and not (
+        _NOTE_LINE.match(line) and not re.search(r"\d", line))]
     return " ; ".join(line.strip() for line in lines if line.strip())
 
 
@@ -270,10 +275,10 @@ def _shorthand(t: str) -> str:
                    int(m.group(1)) - 1], t)  # "dpt20 on 1st": an ordinal, not a start
     t = re.sub(r"(?<=\d)(?=[a-z°])", " ", t)  # units glued to numbers: 900ft, 2.5kts, 20m
     t = re.sub(r"\b(ext|rad|dpt|dpth|dep|dp|alt|hdg|hd|brg|crs|spd|spc|ls|dia|diam|depth|radius|heading|bearing|course"
-               r"|x)(?=-?\d)",
+               r"|x)\s*=?\s*(?=-?\d)",
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
     t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
-    t = re.sub(r"\b(sp|r)\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15" too
+    t = re.sub(r"\b(sp|r)\s*=?\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15", "r=15"
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
@@ -284,8 +289,9 @@ def _shorthand(t: str) -> str:
     t = t.replace("@", " at ")
     t = re.sub(r"(?<=\d)/(?=\d)", " , ", t)  # r10/20/30: a list, not two commands ("alt4 / 135 250m" is)
     t = re.sub(r"\b(\d+)\s*x\b(?!\s*\d)", r" \1 times ", t)  # 3x (but not "100 x 200 m")
-    # S and E as command letters right before a position that carries its own hemispheres
-    t = re.sub(r"(?<![\w.])([se])\s*[:=]?\s*(?=-?\d+(?:\.\d+)?\s*°?\s*[ns]\b)",
+    # S and E as command letters right before a position that carries its own hemispheres, or a
+    # pair of signed decimals ("S -33.8568,151.2153")
+    t = re.sub(r"(?<![\w.])([se])\s*[:=]?\s*(?=-?\d+(?:\.\d+)?\s*°?\s*[ns]\b|-?\d{1,2}\.\d{2,}\s*,\s*-?\d{1,3}\.\d{2,}(?![\d.]))",
                lambda m: " start at " if m.group(1) == "s" else " end at ", t)
     return t
 
@@ -340,6 +346,7 @@ def _prepare(text: str) -> str:
     t = t.lower()
     t = re.sub(r"(?<=\d)\s*(?:->|=>|→)\s*(?=\d)", " , ", t)  # "brg 090 -> 162 -> 234": a list of bearings
     t = re.sub(r"->|=>|→|\|", " ; ", t)
+    t = re.sub(r"(?<=[\w.)])\s+-+\s+(?=[a-z(])", " , ", t)  # "… west 150 m - long sides at …": a dash between clauses
     t = re.sub(r"\bm\s*/\s*s(?:ec)?\b", " mps ", t)
     t = re.sub(r"\bkm\s*/\s*h(?:r)?\b", " kph ", t)
     t = _shorthand(t)
@@ -387,6 +394,11 @@ def _prepare(text: str) -> str:
     # "repeat the ring twice as wide": a radius doubled, not two turns
     t = re.sub(r"\btwice (?:as (?:wide|large|big|broad)|the (?:radius|size|diameter|width))\b", " doubled ", t)
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
+    t = re.sub(r"\bone more time\b", " again ", t)
+    t = re.sub(r"\bone of (?=(?:our|the|its|these|those|them|us|my|his|her|their|your)\b)", " thing of ", t)
+    # "the circle from step two", "as in trial three": a label
+    t = re.sub(r"\b(step|trial|test|phase|stage|serial) (?:one|two|three|four|five|six|seven|eight|nine|ten|\d{1,2})\b"
+               r"(?! *(?:m|ft|feet|meters?|metres?|times|turns?|point|hundred|thousand|and)\b)", r"\1 tag", t)
     # a value said by pointing at one said before: "at that speed", "at half that speed"
     t = re.sub(r"\b(half|twice|double) (?:of )?(?:that|the|this|its|the same) (speed|pace)\b",
                lambda m: f"the same {m.group(2)} {'halved' if m.group(1) == 'half' else 'doubled'}", t)

@@ -281,12 +281,14 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     if w == "track" and ({"her", "his", "its", "their", "own", "on"} & set(words[max(0, i - 3):i])
                          or (i > 0 and _is(words[i - 1], "<w"))):
         kind = None  # "follows her track", "came off on a north-westerly track": a path, not survey lines
-    if kind == "Az" and w != "surface" and i > 0 and words[i - 1] in DETERMINERS and not (
+    if kind == "Az" and {"no", "without", "not", "never"} & set(words[max(0, i - 3):i]):
+        return None  # "… — no depth change for any of it"
+    if kind == "Az" and w != "surface" and i > 0 and words[i - 1] in DETERMINERS and not breaks[i] and not (
             i > 1 and (words[i - 2] in LIGHT_VERBS or words[i - 2] in REPEAT_WORDS)):
         kind = None  # "finish the dive with a spiral": the whole mission, not a depth change
-    if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and words[i + 1] in (
-            "depth", "altitude", "the", "to"):
-        kind = "Az"  # "change altitude to 3 m", "set depth 10"
+    if w in ("change", "set", "alter", "modify", "switch") and i + 1 < len(words) and (words[i + 1] in (
+            "depth", "altitude", "to") or (words[i + 1] == "the" and words[i + 2:i + 3] in (["depth"], ["altitude"]))):
+        kind = "Az"  # "change altitude to 3 m", "set depth 10", "set the depth to 5 m" (not "to set the line direction")
     if w in ("down", "up") and i > 0 and (words[i - 1] in MOVE_VERBS | {"get", "gets", "getting"} or (
             words[i - 1] in ("it", "her", "vehicle", "auv") and i > 1 and words[i - 2] in (
                 "take", "bring", "get", "send", "put"))):
@@ -346,7 +348,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w in STRONG_BREAKS:
             i += 1
             continue
-        if w in ("the", "both", "all") and i + 1 < len(words) and words[i + 1] in SELECTORS and (
+        if (w in ("the", "both", "all") and i + 1 < len(words) and words[i + 1] in SELECTORS or (
+                w in ("long", "short", "longer", "shorter", "inner", "outer") and brk and i + 1 < len(words)
+                and words[i + 1] in COUNT_NOUNS | {"things", "ones"})) and (
                 cur.values or cur.dirs) and (brk or words[i - 1] == "and") and not _selecting(cur) and not any(
                 a == "the" and b in SELECTORS for a, b in zip(cur.words, cur.words[1:])) and (
                 cur.head not in ("Cr", "Sp") or any(norm.units[v.index] == "m" and words[v.end + 1:v.end + 2] != []
@@ -369,7 +373,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 start_sentence = sentence
             nxt_brk = breaks[i + 1] if i + 1 < len(breaks) else ";"
             if not (cur.head and not cur.values and not cur.repeat and not positions and nxt_brk != ";"
-                    and "from" in cur.words):
+                    and "from" in cur.words[-4:]):
                 close(True)  # … but "it spirals out from the start point, <p>, three turns …" goes on
             positions.append(int(w[2:-1]))
             i += 1
@@ -467,8 +471,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             i += 1
             continue
         if w in ("heading", "bearing", "course", "azimuth", "headings", "bearings") and i + 1 < len(words) and _is(
-                words[i + 1], "<n") and (_is_leg(cur, norm) or cur.head not in (None, "Az", "Poly")):
-            close(False)  # "… 3 times, heading 090 300 m": a bearing starts the next leg
+                words[i + 1], "<n") and (_is_leg(cur, norm) or cur.head not in (None, "Az", "Poly") or (
+                    brk and cur.words[:1] in (["depth"], ["altitude"]) and len(cur.values) == 1)):
+            close(True)  # "… 3 times, heading 090 300 m": a bearing starts the next leg; "dep 30ft, hdg 315 …": a cell
         if _is(w, "<n"):
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
@@ -955,8 +960,9 @@ def _read(norm: Normalized) -> Reading:
                 and _has_distance(nxt, norm)):
             nxt.compass = seg.compass  # "turn east and run 180 m": one leg
             continue
-        if seg.head == "Az" and not seg.values and nxt is None and "up" in seg.words and not _participle(seg):
-            continue  # "… and bring her up at <end>": the recovery, not a depth change
+        if seg.head == "Az" and not seg.values and nxt is None and not _participle(seg) and (
+                "up" in seg.words or (seg.head_word == "surface" and seg.words[-2:] == ["surface", "at"])):
+            continue  # "… and bring her up at <end>", "surface at <end>": the recovery, not a depth change
         if seg.repeat and seg.head is None and seg.values and not seg.strong_after and nxt is not None and (
                 nxt.verb or nxt.compass) and nxt.head is None:
             seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
@@ -1037,6 +1043,15 @@ def _read(norm: Normalized) -> Reading:
                 c.values[role] = norm.numbers[v.index]
                 c.said.add(role)
                 used.add(v.index)
+            continue
+        if (kind is None and prev is not None and prev.kind in ("Cr", "Sp") and "radius" not in prev.values
+                and len(seg.values) == 1 and norm.units[seg.values[0].index] == "m"
+                and seg.values[0].role in ("", "radius") and not (seg.head or seg.verb or seg.compass)):
+            # "Circles, all clockwise, one turn each: | a. 10 m | b. 20 m": the first line is the circle's radius
+            prev.values["radius"] = norm.numbers[seg.values[0].index]
+            prev.sources["radius"] = seg.values[0].index
+            prev.said.add("radius")
+            used.add(seg.values[0].index)
             continue
         if kind is None:
             roles = {v.role for v in seg.values}
@@ -1630,6 +1645,8 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                     copy.values["radius"] = original.values["radius"] + delta
                 elif v.role and v.role in ROLES_OF.get(copy.kind, ()):
                     copy.values[v.role] = delta
+                elif not v.role and norm.units[v.index] == "m" and copy.kind in ("Cr", "Sp"):
+                    copy.values["radius"] = delta  # "orbit once more at 24 m, same direction"
     z_mode, z_m = _z_in_force(cmds)
     for copy, original in zip(copies, originals):
         # a copy flown right after its original, at the depth already held, says none: "circle at
