@@ -116,6 +116,8 @@ def test_words_are_canonical(text, words):
     # a sign glued to a shorthand label stays a sign (a negative radius is then refused, not made positive)
     ("orb x2 r-15 cw", "orbit <n0> times radius <n1> cw", [2, -15], ["", ""]),
     ("circles r=15, 30 m", "circles radius <n0> <n1> m", [15, 30], ["", "m"]),
+    # a comparison whose value is said beside it is no count of turns
+    ("twice as far as the morning leg, so 500 m", "scaled as the morning leg so <n0> m", [500], ["m"]),
     # labels and pronouns: "the circle from step two", "isn't one of our sites", "one more time"
     ("the circle from step two, one more time; not one of our sites", "the circle from step tag again not thing of our "
      "sites", [], []),

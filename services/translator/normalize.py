@@ -393,6 +393,10 @@ def _prepare(text: str) -> str:
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     # "repeat the ring twice as wide": a radius doubled, not two turns
     t = re.sub(r"\btwice (?:as (?:wide|large|big|broad)|the (?:radius|size|diameter|width))\b", " doubled ", t)
+    # "twice as far as the morning leg, so 500 m", "one three times as wide (45 m)": a comparison, its value said
+    t = re.sub(r"\b(?:twice|(?:three|four|five|\d+) times) as (?:far|long|fast|deep|high|much|many|wide|large|big)\b",
+               " scaled ", t)
+    t = re.sub(r"\bone (?=(?:scaled|doubled)\b)", "thing ", t)  # "then one twice as wide": a pronoun
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
     t = re.sub(r"\bone more time\b", " again ", t)
     t = re.sub(r"\bone of (?=(?:our|the|its|these|those|them|us|my|his|her|their|your)\b)", " thing of ", t)
