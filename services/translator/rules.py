@@ -449,7 +449,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if _is(w, "<w"):
             slot = norm.slots[int(w[2:-1])]
             if slot in COMPASS_DEG and i + 1 < len(words) and (words[i + 1] in PLACE_NOUNS or (
-                    words[i + 1] == "end" and words[i - 1] == "the" and not breaks[i + 1])):  # "at the north end"
+                    words[i + 1] == "end" and i > 0 and words[i - 1] == "the" and not breaks[i + 1])):  # "at the north end"
                 cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
                 if cur.values and cur.values[-1].end == i - 1 and norm.units[cur.values[-1].index] == "m" and \
                         words[i + 1] == "of":
@@ -1407,9 +1407,10 @@ EVERY_ONE = ("all", "whole", "each", "every")
 
 
 def _z_for_run(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> bool:
-    """A depth said after a run of commands it belongs to, as the run's: "circle cw at 12 m, then ccw
-    at 24 m, then cw at 36 m, one turn each, 7 m deep", "run 250 m on 045, 250 m on 135, 250 m on
-    225, at 10 m depth" — from the first of them on. Taken out of ``seg``; whether it was."""
+    """A depth said in a clause of its own after the run of commands it belongs to, as the run's,
+    from the first of them on: "… then ccw at 24 m, then cw at 36 m; each of them 7 m deep", or
+    three legs or more of one sentence followed by ", at 10 m depth". Taken out of ``seg``; whether
+    it was. (Said inside the last command's own words, it is ``_z_to_run_start``'s.)"""
     if seg.head or seg.verb or seg.compass or seg.strong_before or seg.repeat:
         return False
     z = [v for v in seg.values if v.role in ("depth", "alt") and norm.units[v.index] == "m"]
