@@ -116,6 +116,7 @@ def test_words_are_canonical(text, words):
     # a sign glued to a shorthand label stays a sign (a negative radius is then refused, not made positive)
     ("orb x2 r-15 cw", "orbit <n0> times radius <n1> cw", [2, -15], ["", ""]),
     ("circles r=15, 30 m", "circles radius <n0> <n1> m", [15, 30], ["", "m"]),
+    ("NE100 / SW50m", "northeast <n0> southwest <n1> m", [100, 50], ["", "m"]),
     # a comparison whose value is said beside it is no count of turns
     ("twice as far as the morning leg, so 500 m", "scaled as the morning leg so <n0> m", [500], ["m"]),
     # labels and pronouns: "the circle from step two", "isn't one of our sites", "one more time"

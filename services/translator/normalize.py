@@ -242,7 +242,9 @@ def _capital_letters(t: str) -> str:
 # B04", "the J4 submarine", "at 16:10", "0300 hrs", "went down in 1791", "the 1960s plans"
 _LABEL_LETTERS_KEPT = {"sp", "ext", "rad", "dia", "alt", "dpt", "dep", "dp", "hdg", "hd", "brg", "crs", "spd", "spc",
                        "ls", "km", "nm", "nmi", "ft", "kt", "kts", "kn", "mps", "lm", "trk", "orb", "cir", "circ",
-                       "spir", "sprl", "mab", "yd", "yds", "st", "fin", "end", "az", "deg", "mtr", "mtrs"}
+                       "spir", "sprl", "mab", "yd", "yds", "st", "fin", "end", "az", "deg", "mtr", "mtrs",
+                       # compass points glued to a distance: "NE100"
+                       "ne", "nw", "se", "sw", "nne", "ene", "ese", "sse", "ssw", "wsw", "wnw", "nnw", "cw", "ccw"}
 _UNIT_AFTER = r"(?!\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?|km|nm|nmi|kn|kts?|knots?|mps|m/s|°|deg|degrees)\b)"
 
 
@@ -278,6 +280,7 @@ def _shorthand(t: str) -> str:
                r"|x)\s*=?\s*(?=-?\d)",
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
     t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
+    t = re.sub(r"(?<![\w.])(ne|nw|se|sw|nne|ene|ese|sse|ssw|wsw|wnw|nnw)(?=\d)", r"\1 ", t)  # "NE100", "SW50m"
     t = re.sub(r"\b(sp|r)\s*=?\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15", "r=15"
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
