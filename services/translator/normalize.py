@@ -192,7 +192,8 @@ _SHORTHAND = {
     "pu": "end at", "pickup": "end at", "rec": "recover at",
     "dp": "depth", "hd": "heading", "hdgs": "headings", "brgs": "bearings", "ls": "spacing", "xfer": "transit",
     "spl": "spiral", "mab": "m altitude", "boustro": "boustrophedon", "cir": "circle", "cirs": "circles",
-    "orbt": "orbit", "desc": "descend to", "dsc": "descend to", "asc": "ascend to",
+    "orbt": "orbit", "desc": "descend to", "dsc": "descend to", "asc": "ascend to", "lft": "left",
+    "lawnmwr": "lawnmower", "lwnmwr": "lawnmower", "mwr": "lawnmower",
     "mtr": "m", "mtrs": "m", "kt": "kn", "kts": "kn", "knt": "kn", "knts": "kn",
 }
 # a line that only names a part of the plan: "Sector 2", "Site 3:", "Dive 1 -"
@@ -234,6 +235,7 @@ def _capital_letters(t: str) -> str:
     t = re.sub(r"(?<![\w.])O(?=\s+(?:[rx]\s*\d|\d))", "orbit", t)  # "O r12 x3 cw": an orbit
     t = re.sub(r"(?<![\w.])A(\d+(?:\.\d+)?)\b", r"altitude \1", t)
     t = re.sub(r"(?<![\w.])D(\d+(?:\.\d+)?)\b", r"depth \1", t)
+    t = re.sub(r"(?<![\w.])(\d{3})\s?T\b", r"bearing \1", t)  # "185T 190m": a true bearing, three digits
     t = re.sub(r"(?<![\w.])(\d+)\s?T\b", r"\1 turns", t)
     return re.sub(r"(?<![\w.])\d{4}\s?Z\b", " ", t)
 
@@ -269,6 +271,15 @@ _LABEL_AFTER = {"sp": "spacing", "spc": "spacing", "ls": "spacing", "ext": "exte
 
 def _shorthand(t: str) -> str:
     t = re.sub(r"\banti[\s-]?clk\b", "counterclockwise", t)
+    t = re.sub(r"(?<=\d)\s*ms\b", " mps", t)  # "@1.5ms": metres a second
+    t = re.sub(r"\bv\s*=\s*(?=\d)", "speed ", t)  # "v=1.2m/s"
+    t = re.sub(r"(?<![\w.])b(?=\d{2,3}\b)", "bearing ", t)  # "b160 230m"
+    # a label after its number and a space: "mow R 15m spc 60m ext"; "w80m" after a spacing: a width
+    # (never a number that has its label before it: "sp 10m ext 80m")
+    for _ in range(2):
+        t = re.sub(r"(?<![\w.])(?<!sp )(?<!spc )(?<!ext )(?<!ls )(\d+(?:\.\d+)?)\s*m\s+(spc|sp|ext|ls)\b",
+                   lambda m: f"{_LABEL_AFTER[m.group(2)]} {m.group(1)} m", t)
+    t = re.sub(r"(\b(?:sp|spc|spacing)\s*\d+(?:\.\d+)?\s*m?\s+)w(?=\d)", r"\1extent ", t)
     t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(" + "|".join(_LABEL_AFTER) + r")\b",
                lambda m: f"{_LABEL_AFTER[m.group(2)]} {m.group(1)}", t)
     t = re.sub(r"(?<![\w.])(\d+)t\b", r"\1 turns", t)  # "circ 1t r20": turns
@@ -372,6 +383,9 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bone (?:after (?:the other|another)|by one|at a time)\b", " ", t)
     t = re.sub(r"\bto (?:finish|end|close|wrap up|come home|finish off|round off)(?: the (?:mission|dive|day|run))? ,",
                " finally , ", t)
+    # "surface and recover at …", "surface for pick-up at …", "surface at <end>": the end itself
+    t = re.sub(r"(?<!\bthe )\bsurface (?:and |to )?(?=(?:recover|be recovered|for (?:pick ?up|recovery|collection)|at)\b)",
+               " ", t)
     # surfacing is a depth change to 0 m: "bring it up to the surface", "surface it"; "on the
     # surface" is a depth of 0 m for what is said with it
     t = re.sub(r"\b(?:(?:comes?|coming|brings?|bringing|gets?|take|takes|goes|go|rises?|rising|returns?|heads?|climbs?"
