@@ -117,6 +117,12 @@ def test_words_are_canonical(text, words):
     ("orb x2 r-15 cw", "orbit <n0> times radius <n1> cw", [2, -15], ["", ""]),
     ("circles r=15, 30 m", "circles radius <n0> <n1> m", [15, 30], ["", "m"]),
     ("NE100 / SW50m", "northeast <n0> southwest <n1> m", [100, 50], ["", "m"]),
+    # shorthand of set M
+    ("hdg340 230m @2.2ms / b160 / 185T 190m / v=1.2m/s", "heading <n0> <n1> m at <n2> mps bearing <n3> bearing <n4> "
+     "<n5> m speed <n6> mps", [340, 230, 2.2, 160, 185, 190, 1.2], ["", "m", "mps", "", "", "m", "mps"]),
+    ("mow R 15m spc 60m ext | trk R sp40m w80m", "mow right spacing <n0> m extent <n1> m track right spacing <n2> m "
+     "extent <n3> m", [15, 60, 40, 80], ["m", "m", "m", "m"]),
+    ("Surface and recover at 38.7968 N, 75.1535 W", "recover at <p0>", [], []),
     # a comparison whose value is said beside it is no count of turns
     ("twice as far as the morning leg, so 500 m", "scaled as the morning leg so <n0> m", [500], ["m"]),
     # labels and pronouns: "the circle from step two", "isn't one of our sites", "one more time"

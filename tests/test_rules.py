@@ -333,6 +333,33 @@ def read(text: str) -> str:
     (f"{START} Go down to 12 m; go east 300 m; surface at 38.7968 N, 75.1535 W.", "[Az: d, 12] [Mv: 90, 300, 1, n, n]"),
     (f"Plan\n1. {START}\n2. Orbit twice clockwise, radius 20 m\nNote: the hull lies on her starboard side, keep "
      f"clear of the masts.\n3. {END}", "[Cr: 2, 20, cw, n, n]"),
+    # classes of set M: a speed said after a list is every leg's; repeats of the first pass, of a
+    # leg and an orbit, of a sentence 2 m deeper; words after the end position that say no value
+    (f"{START} Run a pentagon: 80 m on bearings 0, 72 and 144, in that order, at 1.3 m/s. {END}",
+     "[Mv: 0, 80, 1.3, n, n] [Mv: 72, 80, 1.3, n, n] [Mv: 144, 80, 1.3, n, n]"),
+    (f"{START} Firstly travel north 250 m at 3 m depth; thereafter run south 250 m at 9 m depth; thereafter repeat "
+     f"the first pass at 15 m depth, north 250 m. {END}",
+     "[Mv: 0, 250, 1, d, 3] [Mv: 180, 250, 1, d, 9] [Mv: 0, 250, 1, d, 15]"),
+    (f"{START} Firstly run south 300 m at 14 m depth. Thereafter repeat the previous pass 8 m shallower, heading "
+     f"north 300 m. {END}", "[Mv: 180, 300, 1, d, 14] [Mv: 0, 300, 1, d, 6]"),
+    (f"{START} Go 100 m on bearing 300 at 5 m depth and orbit twice clockwise at 8 m radius, then repeat that leg and "
+     f"that same orbit. {END}",
+     "[Mv: 300, 100, 1, d, 5] [Cr: 2, 8, cw, n, n] [Mv: 300, 100, 1, d, 5] [Cr: 2, 8, cw, n, n]"),
+    (f"{START} Firstly, at 3 m depth, go 60 m on bearing 010 and orbit the dolphin once clockwise at 7 m radius; "
+     f"thereafter do the same again 2 m deeper. {END}",
+     "[Mv: 10, 60, 1, d, 3] [Cr: 1, 7, cw, n, n] [Mv: 10, 60, 1, d, 5] [Cr: 1, 7, cw, n, n]"),
+    (f"{START} Head south 130 m. {END} Please don't go any further south, there's a cable there.",
+     "[Mv: 180, 130, 1, n, n]"),
+    # "drop into a lawnmower"; "which is 0.5 m/s" said twice; "once on 24 m"
+    (f"{START} Head NNE 250 m, and once it gets there drop into a lawnmower to the left, 20 m spacing, 100 m extent. "
+     f"{END}", "[Mv: 22.5, 250, 1, n, n] [Tr: left, 20, 100, n, n]"),
+    (f"{START} Send it east 90 m at half a metre per second, which is 0.5 m/s. {END}", "[Mv: 90, 90, 0.5, n, n]"),
+    (f"{START} At 5 m depth orbit counter clockwise three times on radius 8 m, thereafter twice on 16 m and once on "
+     f"24 m. {END}", "[Cr: 3, 8, ccw, d, 5] [Cr: 2, 16, ccw, n, n] [Cr: 1, 24, ccw, n, n]"),
+    # "with the long sides at 1.5 m/s and the short sides at 1 m/s, everything at 7 m depth"
+    (f"{START} Go east 300 m, north 120 m, west 300 m and south 120 m, with the long sides at 1.5 m/s and the short "
+     f"sides at 1 m/s, everything at 7 m depth. {END}",
+     "[Mv: 90, 300, 1.5, d, 7] [Mv: 0, 120, 1, n, n] [Mv: 270, 300, 1.5, n, n] [Mv: 180, 120, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

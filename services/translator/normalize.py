@@ -397,9 +397,10 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
-    t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|on|in|its|"
+    t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|in|its|"
                rf"she|shes|he|hes|were|youre|theyre|"
                rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b|radius\b|diameter\b))|back|clear|past|"
+               rf"on(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b|radius\b))|"
                rf"down|up|deployed|"
                rf"submerged|launched)\b)", " 1 times ", t)
     # "one" as a pronoun ("it's a long one", "the next one") is no number

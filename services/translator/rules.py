@@ -136,6 +136,7 @@ class Segment:
     repeat_pos: int = -1  # where its repeat word is
     start: int = 0  # the words it was read from: norm.words[start:stop]
     stop: int = 0
+    positions_seen: int = 0  # how many positions came before it ended
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -218,6 +219,8 @@ REPEATED_NOUNS = {"there", "again", "here", "thing", "pattern", "survey", "routi
 def _repeat_same(words: list[str], breaks: list[str], i: int) -> bool:
     """Whether "same" at ``i`` says a command again ("the same spiral", "same two rings", "the same
     box again", "and the same there") rather than a value ("at the same depth")."""
+    if i > 1 and words[i - 2] in ("are", "is", "be", "were", "was", "look", "looks", "stay", "stays"):
+        return False  # "so all three sides are the same": a comparison
     j = i + 1
     if j < len(words) and _is(words[j], "<n"):
         j += 1  # "the same two rings"
@@ -283,6 +286,8 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # "follows her track", "came off on a north-westerly track": a path, not survey lines
     if kind == "Az" and {"no", "without", "not", "never"} & set(words[max(0, i - 3):i]):
         return None  # "… — no depth change for any of it"
+    if w in ("drop", "drops", "dropping") and i + 1 < len(words) and words[i + 1] in ("into", "in", "onto"):
+        return None  # "drop into a lawnmower": the pattern begins, no depth change
     if kind == "Az" and w != "surface" and i > 0 and words[i - 1] in DETERMINERS and not breaks[i] and not (
             i > 1 and (words[i - 2] in LIGHT_VERBS or words[i - 2] in REPEAT_WORDS)):
         kind = None  # "finish the dive with a spiral": the whole mission, not a depth change
@@ -319,6 +324,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.strong_after = next_strong
         cur.before_start = not positions
         cur.stop = i
+        cur.positions_seen = len(positions)
         if not cur.empty():
             segs.append(cur)
         cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [], sentence=sentence,
@@ -351,7 +357,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if (w in ("the", "both", "all") and i + 1 < len(words) and words[i + 1] in SELECTORS or (
                 w in ("long", "short", "longer", "shorter", "inner", "outer") and brk and i + 1 < len(words)
                 and words[i + 1] in COUNT_NOUNS | {"things", "ones"})) and (
-                cur.values or cur.dirs) and (brk or words[i - 1] == "and") and not _selecting(cur) and not any(
+                cur.values or cur.dirs) and (brk or words[i - 1] in ("and", "with")) and not _selecting(cur) and not any(
                 a == "the" and b in SELECTORS for a, b in zip(cur.words, cur.words[1:])) and (
                 cur.head not in ("Cr", "Sp") or any(norm.units[v.index] == "m" and words[v.end + 1:v.end + 2] != []
                                                     and words[v.end + 1] not in CUES["depth"] | CUES["alt"]
@@ -435,7 +441,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w == "identical" and nxt_word in KIND_OF_HEAD:
             w = "same"  # "one last identical orbit"
         if w == "again" and cur.values and (cur.compass or cur.head or cur.verb or all(
-                norm.units[v.index] == "mps" for v in cur.values)):
+                norm.units[v.index] == "mps" for v in cur.values) or set(cur.words) & {"bearing", "heading", "course"}):
             w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values) and not (cur.repeat and w == "again" and not cur.values):
@@ -477,9 +483,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if _is(w, "<n"):
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
-            if cur.values and cur.values[-1].end == i - 1 and norm.numbers[cur.values[-1].index] == norm.numbers[k] and (
-                    norm.units[k] == norm.units[cur.values[-1].index] == "m"):
-                cur.ignored.append(k)  # "half a nautical mile — 0.5 nmi —": one length said twice
+            if cur.values and norm.numbers[cur.values[-1].index] == norm.numbers[k] and norm.units[k] in ("m", "mps") and (
+                    norm.units[k] == norm.units[cur.values[-1].index]) and set(
+                    words[cur.values[-1].end + 1:i]) <= {"which", "is", "that", "ie", "i", "e", "or", "so"}:
+                # "half a nautical mile — 0.5 nmi —", "at half a metre per second, which is 0.5 m/s": said twice
+                cur.ignored.append(k)
                 i = end + 1
                 continue
             if (not norm.units[k] and end + 1 < len(words) and words[end + 1] in TURN_WORDS
@@ -504,6 +512,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         cur.words.append(w)
         i += 1
     close(True)
+    if len(positions) >= 2:
+        # words after the end position that say no value ("please don't go any further south, there's
+        # a cable there") are the story's, not the mission's
+        segs = [seg for seg in segs if seg.positions_seen < len(positions) or seg.values or seg.head]
     for seg in segs:
         if seg.before_start:
             for v in list(seg.values):
@@ -990,6 +1002,13 @@ def _read(norm: Normalized) -> Reading:
             continue
         if prev is not None and _z_for_run(seg, cmds, norm, used) and not seg.values:
             continue
+        if (len(last_new) > 1 and last_new[-1] is prev and not (seg.head or seg.verb or seg.compass or seg.strong_before)
+                and seg.values and all(norm.units[v.index] == "mps" for v in seg.values) and len(seg.values) == 1):
+            for c in last_new:  # "80 m on bearings 0, 72, 144, 216 and 288, in that order, at 1.3 m/s": every leg's
+                c.values["speed"] = norm.numbers[seg.values[0].index]
+                c.sources["speed"] = seg.values[0].index
+            used.add(seg.values[0].index)
+            continue
         if seg.head == "Poly":
             if seg.compass or any(v.role == "bear" for v in seg.values) or _on_bearing(seg, norm):
                 seg.head = "Mv"  # "a hexagon of 100 m sides on headings 0, 60, …": the legs themselves
@@ -1403,7 +1422,7 @@ def _z(values: dict[str, float]) -> dict:
 ORDINALS = {"first": 0, "sec": 1, "second": 1, "third": 2, "fourth": 3, "fifth": 4, "sixth": 5}
 SELECTORS = set(ORDINALS) | {"last", "other", "others", "rest", "remaining", "long", "longer", "short", "shorter",
                              "inner", "outer", "whole"}
-EVERY_ONE = ("all", "whole", "each", "every")
+EVERY_ONE = ("all", "whole", "each", "every", "everything")
 
 
 def _z_for_run(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> bool:
@@ -1593,18 +1612,29 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
         legs = [c for c in cmds if c.sentence == last_leg.sentence and c.kind == "Mv"]
         if legs:
             return legs
-    head = seg.head or ("Mv" if set(seg.words) & {"leg", "legs", "transit"} else None)  # "repeat the last leg"
+    named = [("Mv" if w in ("leg", "legs", "transit", "pass") else KIND_OF_HEAD[w]) for w in seg.words
+             if w in ("leg", "legs", "transit", "pass") or KIND_OF_HEAD.get(w) in ("Cr", "Sp", "Tr")]
+    if len(dict.fromkeys(named)) > 1:
+        # "then repeat that leg and that same orbit": the last of each, in the order said
+        picked = [next((c for c in reversed(cmds) if c.kind == k), None) for k in dict.fromkeys(named)]
+        if all(picked):
+            return [c for c in picked if c is not None]
+    head = seg.head or ("Mv" if set(seg.words) & {"leg", "legs", "transit", "pass"} else None)  # "repeat the last leg"
     if head in ("Cr", "Sp", "Tr", "Mv", "Az"):
         of_kind = [c for c in cmds if c.kind == head]
         n = int(counts[0]) if counts and counts[0] == int(counts[0]) else 1
         if of_kind and n > 1 and len(of_kind) >= n:
             return of_kind[-n:]
+        if of_kind and "first" in seg.words:
+            return of_kind[:1]  # "repeat the first pass at 15 m depth"
         return of_kind[-1:] or [prev]
     if prev.kind == "Mv" and (set(seg.words) & {"there", "here"} or (
             not seg.strong_before and set(seg.words) & REPEATED_NOUNS - {"again"} and prev.sentence == seg.sentence)):
         return [next((c for c in reversed(cmds) if c.kind != "Mv"), prev)]
     group = [c for c in cmds if c.sentence == seg.sentence] or [c for c in cmds if c.sentence == cmds[-1].sentence]
-    if (not seg.values and not seg.dirs and {"same", "again"} <= set(seg.words)
+    relative = all(norm.words[v.pos + 2:v.pos + 3] in (["deeper"], ["shallower"], ["higher"], ["lower"])
+                   for v in seg.values)  # "thereafter do the same again 2 m deeper": the changes the copies make
+    if (relative and not seg.dirs and {"same", "again"} <= set(seg.words)
             and not {"there", "here"} & set(seg.words) and len(group) >= 2):
         return group
     return [prev]
@@ -1619,6 +1649,9 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                   doubts=[REPEAT_NOTE], sentence=seg.sentence if len(originals) > 1 else 0) for c in originals]
     z_mode, z_m = _z_in_force(cmds)
     for copy, original in zip(copies, originals):
+        if seg.compass and copy.kind == "Mv" and len(copies) == 1:
+            copy.compass = seg.compass[-1]  # "repeat the previous pass 8 m shallower, heading north 300 m"
+            copy.values.pop("bear", None)
         if "speed" in seg.words and set(seg.words) & {"normal", "default", "standard", "usual", "nominal"}:
             copy.values.pop("speed", None)  # "the same approach leg again, at normal speed"
         if seg.dirs and copy.kind in ("Cr", "Sp"):
