@@ -408,6 +408,8 @@ def test_defaults_it_assumed_are_doubts():
     # the only position is where it ends: no start was said
     ("Launched from the boat once it is on station. Go east 200 m and recover at 38.7968 N, 75.1535 W.",
      "only position given is where the mission ends"),
+    ("The vehicle will go east 200 m from the pontoon and then come home to 38.7968 N, 75.1535 W.",
+     "only position given is where the mission ends"),
 ])
 def test_refusals_name_the_problem(text, why):
     with pytest.raises(TranslationError, match=why):

@@ -931,7 +931,7 @@ def read(norm: Normalized) -> Reading:
 
 
 END_WORDS = {"end", "ends", "ending", "finish", "finishes", "finishing", "recover", "recovers", "recovery",
-             "terminate", "terminates", "pickup", "pick"}
+             "terminate", "terminates", "pickup", "pick", "home", "return", "returns", "back"}
 
 
 def _ends_at(norm: Normalized, position: int) -> bool:
