@@ -32,6 +32,8 @@ def resolved(n) -> str:
     ("38 47.814 N 75 09.228 W", (38.7969, -75.1538)),
     ("N38 47.814 W075 09.228", (38.7969, -75.1538)),
     ("starts at latitude and longitude 38.7969, -75.1538", (38.7969, -75.1538)),
+    ("start at minus thirty eight point seven nine six nine latitude seventy five point one five three eight longitude",
+     (-38.7969, 75.1538)),
     ("latitude 38.7969 N, longitude 75.1538 W", (38.7969, -75.1538)),
     ("thirty eight point seven nine six nine north seventy five point one five three eight west", (38.7969, -75.1538)),
     ("latitude thirty eight point seven nine six nine longitude minus seventy five point one five three eight",
@@ -123,6 +125,8 @@ def test_words_are_canonical(text, words):
     ("mow R 15m spc 60m ext | trk R sp40m w80m", "mow right spacing <n0> m extent <n1> m track right spacing <n2> m "
      "extent <n3> m", [15, 60, 40, 80], ["m", "m", "m", "m"]),
     ("Surface and recover at 38.7968 N, 75.1535 W", "recover at <p0>", [], []),
+    ("a wreck in about 14 m of water; the Grade 11s; SP x8 r80", "a wreck in about water the grade spiral <n0> times "
+     "radius <n1>", [8, 80], ["", ""]),
     # a comparison whose value is said beside it is no count of turns
     ("twice as far as the morning leg, so 500 m", "scaled as the morning leg so <n0> m", [500], ["m"]),
     # labels and pronouns: "the circle from step two", "isn't one of our sites", "one more time"

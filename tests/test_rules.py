@@ -360,6 +360,21 @@ def read(text: str) -> str:
     (f"{START} Go east 300 m, north 120 m, west 300 m and south 120 m, with the long sides at 1.5 m/s and the short "
      f"sides at 1 m/s, everything at 7 m depth. {END}",
      "[Mv: 90, 300, 1.5, d, 7] [Mv: 0, 120, 1, n, n] [Mv: 270, 300, 1.5, n, n] [Mv: 180, 120, 1, n, n]"),
+    # classes of set K: the head named in the story, its values after the start; "out to 50 m" is a radius;
+    # "loop it three times: radii of …" counts circles; a spiral mentioned in the story is not one more
+    ("Please spiral out over the rock at 38.7969 N, 75.1538 W: start there, 2 m off the seabed, 4 turns ccw, 50 m "
+     "radius, then recover at 38.7968 N, 75.1535 W.", "[Sp: 4, 50, ccw, a, 2]"),
+    (f"{START} The students want a simple spiral so they can practise. Descend to 7 m first, then spiral outwards "
+     f"clockwise, five turns, out to 50 m. {END}", "[Az: d, 7] [Sp: 5, 50, cw, n, n]"),
+    (f"{START} Keeping 4 m above the bottom, loop it three times: with radii of 6, 12 and 18 m, all anticlockwise. {END}",
+     "[Cr: 1, 6, ccw, a, 4] [Cr: 1, 12, ccw, a, 4] [Cr: 1, 18, ccw, a, 4]"),
+    ("st 38.7969N 75.1538W -> 030/200 -> 150/200 -> fin 38.7968N 75.1535W", "[Mv: 30, 200, 1, n, n] [Mv: 150, 200, 1, n, n]"),
+    ("st 38.7969N 75.1538W | N 100 | E 100 | S 100 | fin 38.7968N 75.1535W",
+     "[Mv: 0, 100, 1, n, n] [Mv: 90, 100, 1, n, n] [Mv: 180, 100, 1, n, n]"),
+    ("Ripple\n- Start at 38.7969 N, 75.1538 W\n- Ring 1: 10 m radius, clockwise, 2 turns\n- Ring 2: 20 m radius, "
+     "anticlockwise, 2 turns\n- End at 38.7968 N, 75.1535 W", "[Cr: 2, 10, cw, n, n] [Cr: 2, 20, ccw, n, n]"),
+    (f"{START} Then transects, both at 0.7 m/s: bearing 045 for 250 m and bearing 225 for 250 m. {END}",
+     "[Mv: 45, 250, 0.7, n, n] [Mv: 225, 250, 0.7, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

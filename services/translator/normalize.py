@@ -174,6 +174,7 @@ class Normalized:
 # not a value. "2. Move" is a step; "2.5 m" is not (a digit follows the point).
 _STEP_MARK = re.compile(r"^\s*(?:(?:step|item|leg|phase|wp|serial|task|stage|section|part|sector|no\.?|nr\.?)\s*#?\d+\s*[:.)/\-]?"
                         r"|#\s*\d+\s*[:.)/\-]?"
+                        r"|(?:ring|loop|line|lane|transect|site|station|target|box)\s*#?\d+\s*(?:[:)\-]|\.(?!\d))"
                         r"|\(?\d+\s*(?:[:.)/](?!\d)|-(?=\s))|[a-z][.)](?=\s+[a-z])|[a-dfgh][.)](?=\s+\d)|[-*•·>]+)\s*",
                         re.IGNORECASE)
 # Control-room shorthand, as a watch officer writes it, to the words the readers know. Applied to
@@ -205,7 +206,8 @@ _SHORTHAND_RE = re.compile(r"\b(" + "|".join(sorted(map(re.escape, _SHORTHAND), 
 
 def _structure(text: str) -> str:
     """One command per line, numbered or bulleted: the markers go, the line ends stay as breaks."""
-    lines = [_STEP_MARK.sub("", line) for line in re.split(r"[\r\n|\t]+", text)]  # a tab: a spreadsheet's cell
+    # (twice: "- Ring 1: 10 m radius" has a bullet and a label); a tab is a spreadsheet's cell
+    lines = [_STEP_MARK.sub("", _STEP_MARK.sub("", line)) for line in re.split(r"[\r\n|\t]+", text)]
     # a heading ("Sector 2") and a note with no number in it ("Note: keep clear of the masts") say no command
     lines = [line for line in lines if not _HEADING_LINE.match(line) and not (
         _NOTE_LINE.match(line) and not re.search(r"\d", line))]
@@ -261,6 +263,7 @@ def _names_and_times(t: str) -> str:
     t = re.sub(r"(?<![\w.])[BCFGHJKPQUVYZ]\d{1,3}(?![\w.])|(?<![\w.])[AD]0\d{1,2}(?![\w.])", " tag ", t)
     t = re.sub(rf"\b(in|since|from|until|of|year|circa|by|around|the|c\.)\s+(?:1[5-9]\d\d|20\d\d)\b{_UNIT_AFTER}", r"\1 ", t,
                flags=re.IGNORECASE)
+    t = re.sub(r"\b(grade|year|class|form|group|the)\s+\d{1,2}'?s\b", r"\1 ", t, flags=re.IGNORECASE)  # "the Grade 11s"
     return re.sub(r"(?<![\w.])(?:1[5-9]\d0|20\d0)'?s\b", " ", t)
 
 
@@ -292,6 +295,7 @@ def _shorthand(t: str) -> str:
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
     t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
     t = re.sub(r"(?<![\w.])(ne|nw|se|sw|nne|ene|ese|sse|ssw|wsw|wnw|nnw)(?=\d)", r"\1 ", t)  # "NE100", "SW50m"
+    t = re.sub(r"\bsp\s+(?=x\s*\d|\d+\s*x\b|cw\b|ccw\b)", "spiral ", t)  # "SP x8 r80 cw": a spiral, not a spacing
     t = re.sub(r"\b(sp|r)\s*=?\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15", "r=15"
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
@@ -301,6 +305,9 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"@\s*(\d+(?:\.\d+)?)(?![\d.])(?!\s*(?:[°'\"]|(?:m|ms|mps|ft|feet|foot|kn|kns|kt|kts|knots?|km|kph|kmh|nmi|nm"
                r"|yd|yds|yards?|meters?|metres?|cm|mph|[nsew])\b))", r" at \1 m/s ", t)
     t = t.replace("@", " at ")
+    # "030/200": a bearing and its distance, three digits then one number
+    t = re.sub(r"(?<![\w./])([0-3]\d\d)/(\d+(?:\.\d+)?)(?:\s*m\b)?(?![\d./])(?!\s*(?:ft|yd|km|nm|kn|kt))",
+               lambda m: f"bearing {m.group(1)} , {m.group(2)} m" if int(m.group(1)) < 360 else m.group(0), t)
     t = re.sub(r"(?<=\d)/(?=\d)", " , ", t)  # r10/20/30: a list, not two commands ("alt4 / 135 250m" is)
     t = re.sub(r"\b(\d+)\s*x\b(?!\s*\d)", r" \1 times ", t)  # 3x (but not "100 x 200 m")
     # S and E as command letters right before a position that carries its own hemispheres, or a
@@ -416,6 +423,10 @@ def _prepare(text: str) -> str:
                " scaled ", t)
     t = re.sub(r"\bone (?=(?:scaled|doubled)\b)", "thing ", t)  # "then one twice as wide": a pronoun
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
+    # "a wreck in about 14 m of water", "the maintained depth is advertised as 16 m": the place, not the plan
+    t = re.sub(r"\b\d+(?:\.\d+)?\s*(?:m|ft|feet|metres?|meters?)\s+of water\b", " water ", t)
+    t = re.sub(r"\b(maintained|advertised|charted|least)( depth)?((?: is)?(?: advertised)?(?: as| at| of)?) "
+               r"\d+(?:\.\d+)?\s*(?:m|ft|feet|metres?|meters?)\b", r"\1\2\3 ", t)
     t = re.sub(r"\bone more time\b", " again ", t)
     t = re.sub(r"\bone of (?=(?:our|the|its|these|those|them|us|my|his|her|their|your)\b)", " thing of ", t)
     # "the circle from step two", "as in trial three": a label
@@ -478,6 +489,8 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
     def hemispheric(m: re.Match) -> str:
         if not (_has_hemisphere(m, "a") and _has_hemisphere(m, "b")):
             return m.group(0)
+        if ";" in m.group(0) and not re.search(r"[.°']", m.group(0)):
+            return m.group(0)  # "N 100 | E 100": two legs on two lines, not a position
         return keyed(m)
 
     def bare(m: re.Match) -> str:
@@ -491,6 +504,9 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
         return m.group("cue") + pair(round(float(a), 7), round(float(b), 7))
 
     t = _PAIR_KEYWORD.sub(keyed, t)
+    # "minus seventy seven point eight five latitude one sixty six point six eight longitude"
+    t = re.sub(r"(?<![\w.])(-?\d+(?:\.\d+)?)\s*(?:latitude|lat)\b\s*,?\s*(-?\d+(?:\.\d+)?)\s*(?:longitude|lon|long|lng)\b",
+               lambda m: pair(float(m.group(1)), float(m.group(2))), t)
     t = _PAIR_HEM.sub(hemispheric, t)
     t = _PAIR_BARE.sub(bare, t)
 

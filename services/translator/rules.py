@@ -275,7 +275,7 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     if w in ("do", "fly", "make", "perform", "complete") and i + 2 < len(words) and _is(words[i + 1], "<n") and (
             words[i + 2] in TURN_WORDS - {"times"}) and not {"spiral", "spirals", "spiralling"} & set(words[i + 3:i + 8]):
         kind = "Cr"  # "… and at 10 m depth do one lap each on radii of 20, 40 and 60 m"
-    if w in ("legs", "sides") and cur.head is None and not cur.compass and not cur.verb and not _selecting(cur) and (
+    if w in ("legs", "sides", "transects", "transits", "runs") and cur.head is None and not cur.compass and not cur.verb and not _selecting(cur) and (
             set(words[max(0, i - 4):i]) & (DISTRIBUTIVE - {"them"}) or any(_is(x, "<n") for x in words[max(0, i - 3):i])
             or (cur.empty() and not cur.words)) and _legs_follow(words, breaks, i, norm):
         kind = "Poly"  # "all four sides at 1.5 m/s and 8 m above the bottom: …", "three 300 m legs at 1.5 m/s"
@@ -829,6 +829,8 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
     for v in seg.values:
         if v.role == "count":
             continue
+        if v.role == "dist" and kind in ("Cr", "Sp") and norm.units[v.index] == "m":
+            v.role = "radius"  # "spiral outwards clockwise, five turns, out to 50 m"
         if v.role and v.role in ROLES_OF[kind]:
             by_role.setdefault(v.role, []).append(v.index)
         elif v.role in ("depth", "alt") and kind in ROLES_OF:
@@ -880,7 +882,8 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
         ks.sort(key=lambda k: next(v.pos for v in seg.values if v.index == k))
     # "three circles of 10, 20 and 30 m": a count of commands, not of turns
     counted = [v for v in seg.values if v.index in by_role.get("turns", ())
-               and v.cue in ("", "circles", "loops", "orbits", "spirals", "rings")]
+               and (v.cue in ("", "circles", "loops", "orbits", "spirals", "rings") or (
+                   v.cue == "times" and len(by_role.get("turns", ())) == 1))]  # "loop it four times, radii of 6, 12, 18, 24 m"
     if kind in ("Cr", "Sp") and counted and len(by_role.get("radius", [])) == norm.numbers[counted[0].index] > 1:
         by_role["turns"].remove(counted[0].index)
         if not by_role["turns"]:
@@ -954,6 +957,13 @@ def _read(norm: Normalized) -> Reading:
     context = [seg for seg in segs if seg.before_start]
     segs = [seg for seg in segs if not seg.before_start]
     told = _told_before(context, segs, norm)
+    named = [seg.head for seg in context if seg.head in ("Cr", "Sp", "Tr") and not seg.values]
+    first = segs[0] if segs else None
+    if len(named) == 1 and first is not None and not (first.head or first.verb or first.compass) and first.values:
+        _cue_roles(norm, first.values)
+        roles = {v.role for v in first.values}
+        if roles <= set(ROLES_OF[named[0]]) and roles & {"turns", "radius", "spacing", "extent"}:
+            first.head = named[0]  # "Please spiral out over the rock at <p>: start there, 2 m off the seabed, 4 turns …"
     cmds: list[Cmd] = []
     used: set[int] = {k for seg in context + segs for k in seg.ignored}
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
@@ -998,6 +1008,9 @@ def _read(norm: Normalized) -> Reading:
             _merge(prev, seg, norm)  # "circle it twice. The circle should be 40 m in diameter": what it lacked
             used.update(v.index for v in seg.values)
             continue
+        if (seg.head in ("Cr", "Sp", "Tr") and not (seg.values or seg.dirs or seg.sides) and set(seg.words) & STORY_WORDS
+                and any(later.head == seg.head for later in segs[s_i + 1:])):
+            continue  # "the students want a simple spiral so they can practise …": what the spiral said later is for
         if _select(seg, cmds, norm, used):
             continue
         if prev is not None and _z_for_run(seg, cmds, norm, used) and not seg.values:
