@@ -163,3 +163,10 @@ def test_a_length_without_its_unit_is_doubted_in_a_transcript_however_sure_both_
     # typed with digits, the same reading is a shorthand's normal "radius 54": not doubted
     typed = combined((GOOD, -0.001), text=TEXT.replace("at 10 m", "radius 54"))
     assert "[Cr: 2, 54, cw, n, n]" in typed.tokens and typed.uncertain == []
+
+
+def test_a_text_that_says_only_where_it_ends_is_refused_however_sure_the_model_is():
+    # the model would read the one position as the start too; the rule reader knows it is the end
+    text = "Go east 200 m from the pontoon and then come home to 38.7968 N, 75.1535 W."
+    with pytest.raises(TranslationError, match="only position given is where the mission ends"):
+        combined(("S <p0> Mv <n0> dist <w0> E <p0>", -0.01), text=text)

@@ -45,14 +45,15 @@ def run(translator, cases):
 
 
 # Written independently of the generator, by helpers who saw only the language contract and the
-# case format (README: "The translator's figures"). A to I, in that order, guided the normaliser
-# and the rule reader (each was first measured fresh, then its failures were studied); the last
-# sets were written the same way and are only measured. Frozen: never edited to fit.
-INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefghi"}
+# case format (README: "The translator's figures"). Each set was first measured fresh, then its
+# failures were studied and their classes fixed (J and K were the fresh pair of the last round:
+# measured, then studied once their figures were taken). Frozen: never edited to fit.
+INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefghijklm"}
 
 
 @pytest.mark.parametrize("name, floor", [("a", 0.95), ("b", 0.95), ("c", 0.95), ("d", 0.96), ("e", 0.94),
-                                         ("f", 0.95), ("g", 0.96), ("h", 0.96), ("i", 0.97)])
+                                         ("f", 0.95), ("g", 0.96), ("h", 0.96), ("i", 0.97), ("j", 0.94),
+                                         ("k", 0.92), ("l", 0.97), ("m", 0.93)])
 def test_independent_sets(fast, name, floor):
     """Floors a little under what is measured today (see the README), so a regression fails; every
     reject refused; a wrong mission with no command marked uncertain at most 2 in 100."""

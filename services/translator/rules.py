@@ -21,7 +21,7 @@ from pydantic import ValidationError
 
 from shared.language import Adjust, Circle, End, Mission, Move, Spiral, Start, Track
 
-from .errors import TranslationError
+from .errors import NoStartError, TranslationError
 from .normalize import COMPASS_DEG, Normalized
 
 # words that head a command of one kind
@@ -951,7 +951,7 @@ def _read(norm: Normalized) -> Reading:
     if len(positions) == 1 and _ends_at(norm, positions[0]):
         # "launched from the survey launch once it reaches the estuary … recover at <p>": where it
         # ends is said, where it starts is not
-        raise TranslationError("no start position: the only position given is where the mission ends")
+        raise NoStartError("no start position: the only position given is where the mission ends")
     # what is said before the start position is the story around the mission ("we need two
     # identical spiral searches for the lost mooring"): read as context, and said to be so
     context = [seg for seg in segs if seg.before_start]

@@ -18,7 +18,7 @@ from shared.language import Mission, print_command, print_mission, validate_miss
 
 from .backends import Backend, load_backend
 from .compact import SYMBOLS, CompactError, decode, target_vocabulary
-from .errors import TranslationError
+from .errors import NoStartError, TranslationError
 from . import rules
 from .evaluate import commands_equal, comparable_commands, missions_match
 from .normalize import CoordinateError, Normalized, normalize
@@ -167,6 +167,8 @@ class Translator:
             return model
         try:
             reading = rules.read(norm)
+        except NoStartError:
+            raise  # where it ends is said and where it starts is not: no reading may invent the start
         except TranslationError as exc:
             reading, rules_error = None, str(exc)
         if reading is not None:
