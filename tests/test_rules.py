@@ -375,6 +375,16 @@ def read(text: str) -> str:
      "anticlockwise, 2 turns\n- End at 38.7968 N, 75.1535 W", "[Cr: 2, 10, cw, n, n] [Cr: 2, 20, ccw, n, n]"),
     (f"{START} Then transects, both at 0.7 m/s: bearing 045 for 250 m and bearing 225 for 250 m. {END}",
      "[Mv: 45, 250, 0.7, n, n] [Mv: 225, 250, 0.7, n, n]"),
+    # "…, all legs being run at a depth of 5 m" / "every side being run at 1.5 m/s": the run's, passive
+    (f"{START} Around a square, 200 m north, then 200 m east and finally 200 m west, all legs being run at a depth of "
+     f"5 m. {END}", "[Mv: 0, 200, 1, d, 5] [Mv: 90, 200, 1, n, n] [Mv: 270, 200, 1, n, n]"),
+    (f"{START} Running 500 m on bearing 90, then 500 m on bearing 210, every side being run at 1.5 m/s and 4 m off "
+     f"the bottom. {END}", "[Mv: 90, 500, 1.5, a, 4] [Mv: 210, 500, 1.5, n, n]"),
+    # "in turn" is no count of turns; "compare the two." is a pronoun
+    (f"{START} Run 300 m on each of the bearings 0, 72 and 144 in turn. {END}",
+     "[Mv: 0, 300, 1, n, n] [Mv: 72, 300, 1, n, n] [Mv: 144, 300, 1, n, n]"),
+    (f"{START} Spiral out clockwise twice to a 20 m radius. The learners want to compare the two. {END}",
+     "[Sp: 2, 20, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

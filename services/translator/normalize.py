@@ -423,6 +423,8 @@ def _prepare(text: str) -> str:
                " scaled ", t)
     t = re.sub(r"\bone (?=(?:scaled|doubled)\b)", "thing ", t)  # "then one twice as wide": a pronoun
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
+    t = re.sub(r"\bin turn\b", " in order ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
+    t = re.sub(r"\bthe (two|three|four|both)(?= *(?:[.,;:!?)]|$))", " them ", t)  # "… compare the two."
     # "a wreck in about 14 m of water", "the maintained depth is advertised as 16 m": the place, not the plan
     t = re.sub(r"\b\d+(?:\.\d+)?\s*(?:m|ft|feet|metres?|meters?)\s+of water\b", " water ", t)
     t = re.sub(r"\b(maintained|advertised|charted|least)( depth)?((?: is)?(?: advertised)?(?: as| at| of)?) "

@@ -426,6 +426,13 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             w = ""  # "without any transit": no leg
         if w == "leg" and i > 0 and words[i - 1] in DISTRIBUTIVE - {"them"} | SELECTORS:
             w = ""  # "each leg at 0.8 m/s", "the first leg at 8 m depth": the legs said, no new one
+        if w in MOVE_VERBS and i > 0 and words[i - 1] in ("being", "be", "is", "are", "were", "was"):
+            cur.words.append(w)  # "all legs being run at a depth of 5 m": said of the legs, no new one
+            i += 1
+            continue
+        if w in ("all", "every", "each") and brk and _names_the_run(words, i + 1, len(words)) and (
+                cur.values and _is_leg(cur, norm)):
+            close(False)  # "…, and finally 200 m west, all legs being run at 5 m depth": the run's, not the last leg's
         if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
                                     and cur.head is not None and not (cur.head == "Az" and cur.values)):
             # … but "dive to 10 m, run south-east 500 m": the depth change is complete, a leg begins
@@ -1514,8 +1521,9 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     counter-clockwise", "both long legs at 1.5 m/s and the short ones at 0.8 m/s", "the first two at
     10 m depth and the last two at 14 m") to the commands of the run before it that each selector
     picks. False, and nothing changed, where the segment is not of that shape."""
-    if (seg.head not in (None, "Poly") or (seg.head and not _selecting(seg)) or seg.verb or seg.compass or seg.repeat
-            or not (seg.values or seg.dirs) or not cmds):
+    leads = bool(seg.words) and seg.words[0] in SELECTORS | set(EVERY_ONE)  # "all legs being run at …": no leg
+    if (seg.head not in (None, "Poly") or (seg.head and not _selecting(seg)) or (seg.verb and not leads) or seg.compass
+            or seg.repeat or not (seg.values or seg.dirs) or not cmds):
         return False
     words = norm.words
     groups: list[tuple[str, int, list[Value], list[str]]] = []  # selector, count, values, turn directions
