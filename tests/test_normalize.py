@@ -34,6 +34,7 @@ def resolved(n) -> str:
     ("starts at latitude and longitude 38.7969, -75.1538", (38.7969, -75.1538)),
     ("start at minus thirty eight point seven nine six nine latitude seventy five point one five three eight longitude",
      (-38.7969, 75.1538)),
+    ("okay last one before coffee start minus thirty eight point seven nine minus seventy five point one", (-38.79, -75.1)),
     ("latitude 38.7969 N, longitude 75.1538 W", (38.7969, -75.1538)),
     ("thirty eight point seven nine six nine north seventy five point one five three eight west", (38.7969, -75.1538)),
     ("latitude thirty eight point seven nine six nine longitude minus seventy five point one five three eight",

@@ -385,6 +385,13 @@ def read(text: str) -> str:
      "[Mv: 0, 300, 1, n, n] [Mv: 72, 300, 1, n, n] [Mv: 144, 300, 1, n, n]"),
     (f"{START} Spiral out clockwise twice to a 20 m radius. The learners want to compare the two. {END}",
      "[Sp: 2, 20, cw, n, n]"),
+    # "heading 060 for 150 then 180 for 150": each bare pair a leg; a pattern named before it is said
+    ("start at thirty eight point seven nine six nine north seventy five point one five three eight west go heading "
+     "zero six zero for one fifty then one eight zero for one fifty then end at thirty eight point seven nine six "
+     "eight north seventy five point one five three five west", "[Mv: 60, 150, 1, n, n] [Mv: 180, 150, 1, n, n]"),
+    (f"{START} The students voted for a proper lawnmower, so first have it dive to 6 m, then run east 150 m. Once it "
+     f"gets there, mow to the left with lines 25 m apart over 100 m. {END}",
+     "[Az: d, 6] [Mv: 90, 150, 1, n, n] [Tr: left, 25, 100, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -423,6 +423,8 @@ def _prepare(text: str) -> str:
                " scaled ", t)
     t = re.sub(r"\bone (?=(?:scaled|doubled)\b)", "thing ", t)  # "then one twice as wide": a pronoun
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
+    t = re.sub(r"\b(last|next|previous|other|same) one\b(?! (?:turn|lap|loop|time|orbit|hundred|thousand|point)s?\b)",
+               r"\1 thing", t)  # "okay, last one before coffee"
     t = re.sub(r"\bin turn\b", " in order ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
     t = re.sub(r"\bthe (two|three|four|both)(?= *(?:[.,;:!?)]|$))", " them ", t)  # "… compare the two."
     # "a wreck in about 14 m of water", "the maintained depth is advertised as 16 m": the place, not the plan
@@ -499,7 +501,8 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
         a, b = m.group("ad"), m.group("bd")
         if "." not in a + b and "-" not in a + b:
             return m.group(0)  # "at 10, 20" is more likely two values than a position
-        if not m.group("comma") and not all(len(x.partition(".")[2]) >= 2 for x in (a, b)):
+        if not m.group("comma") and not all(len(x.partition(".")[2]) >= 2 for x in (a, b)) and not (
+                a.startswith("-") and b.startswith("-")):  # (two signs said: "minus 71.01 minus 10.4" is a position)
             return m.group(0)  # without a comma only precise decimals ("38.7969 -75.1538") make a position
         if _LIST_GOES_ON.match(m.string, m.end()) and not all(len(x.partition(".")[2]) >= 3 for x in (a, b)):
             return m.group(0)  # "radii of 27.8, 55.6 and 83.4 m"; but "from -0.7794, -89.5213, 4 m off …" is one

@@ -810,7 +810,8 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
                 and norm.words[v.pos - 1] == "on" and any(norm.units[x.index] == "m" for x in vals)):
             v.role = "bear"
             return "Mv"
-    if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and norm.units[vals[1].index] == "m"
+    if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and (
+            norm.units[vals[1].index] == "m" or norm.words[vals[0].end + 1:vals[1].pos] == ["for"])
             and 0 <= norm.numbers[vals[0].index] < 360 and not seg.dirs and not seg.sides
             and not {"at", "with"} & set(norm.words[vals[0].end + 1:vals[1].pos])):  # not "one at 20 m"
         vals[0].role = "bear"  # "/ 072 60m alt5 /", "060 for 120 m": a leg, bearing then distance
@@ -1015,9 +1016,9 @@ def _read(norm: Normalized) -> Reading:
             _merge(prev, seg, norm)  # "circle it twice. The circle should be 40 m in diameter": what it lacked
             used.update(v.index for v in seg.values)
             continue
-        if (seg.head in ("Cr", "Sp", "Tr") and not (seg.values or seg.dirs or seg.sides) and set(seg.words) & STORY_WORDS
+        if (seg.head in ("Cr", "Sp", "Tr") and not (seg.values or seg.dirs or seg.sides or seg.repeat)
                 and any(later.head == seg.head for later in segs[s_i + 1:])):
-            continue  # "the students want a simple spiral so they can practise …": what the spiral said later is for
+            continue  # "the students voted for a proper lawnmower, so …": the lawnmower is said, with its values, later
         if _select(seg, cmds, norm, used):
             continue
         if prev is not None and _z_for_run(seg, cmds, norm, used) and not seg.values:
