@@ -126,6 +126,9 @@ def test_words_are_canonical(text, words):
     ("mow R 15m spc 60m ext | trk R sp40m w80m", "mow right spacing <n0> m extent <n1> m track right spacing <n2> m "
      "extent <n3> m", [15, 60, 40, 80], ["m", "m", "m", "m"]),
     ("Surface and recover at 38.7968 N, 75.1535 W", "recover at <p0>", [], []),
+    # a compass word or "Port" inside a name is neither a leg nor a side; "Go North East" is a leg
+    ("the Osaka South Port transponder, the Durban North Pier; Go North East 100 m",
+     "the osaka harbour transponder the durban pier go northeast <n0> m", [100], ["m"]),
     ("a wreck in about 14 m of water; the Grade 11s; SP x8 r80", "a wreck in about water the grade spiral <n0> times "
      "radius <n1>", [8, 80], ["", ""]),
     # a comparison whose value is said beside it is no count of turns

@@ -234,6 +234,12 @@ def _capital_letters(t: str) -> str:
     """Before lower-casing: a capital A or D glued to a number is an altitude or a depth (A1.5, D10),
     a T after one is its turns (3T), and a four-digit Zulu time (1340Z) is no value."""
     t = _names_and_times(t)
+    # a compass word inside a name, between capitalised words: "the Osaka South Port transponder"
+    t = re.sub(r"\b(?!(?:Go|Head|Steer|Run|Move|Travel|Proceed|Turn|Then|And|Due|Bearing|Heading)\b)([A-Z][a-z]+) "
+               r"(?:North|South|East|West)(?:ern)? (?!(?:North|South|East|West|Then|And|For|At|To)\b)([A-Z][a-z]+)\b",
+               r"\1 \2", t)
+    t = re.sub(r"\b(?!(?:Go|Head|Steer|Run|Move|Travel|Proceed|Turn|Then|And|Track|Mow|Lines)\b)([A-Z][a-z]+) Port\b",
+               r"\1 harbour", t)  # "Osaka Port", "Port" of a name, not a side
     t = re.sub(r"(?<![\w.])O(?=\s+(?:[rx]\s*\d|\d))", "orbit", t)  # "O r12 x3 cw": an orbit
     t = re.sub(r"(?<![\w.])A(\d+(?:\.\d+)?)\b", r"altitude \1", t)
     t = re.sub(r"(?<![\w.])D(\d+(?:\.\d+)?)\b", r"depth \1", t)
