@@ -168,6 +168,8 @@ def read(text: str) -> str:
      "[Mv: 315, 400, 1, d, 25]"),
     # "her track" is a path, not survey lines; a participle after a leg is that leg's depth
     (f"{START} Steer on 135 for 700 m at 20 m depth, which follows her track. {END}", "[Mv: 135, 700, 1, d, 20]"),
+    (f"{START} Next go 1050 m north east track right 490 m spacing 120 m. {END}",
+     "[Mv: 45, 1050, 1, n, n] [Tr: right, 120, 490, n, n]"),
     (f"{START} Run her on a heading of 315 for 500 m at 1.2 m/s, descending to 40 m on that leg. Bring her up at "
      f"38.7968 N, 75.1535 W.", "[Mv: 315, 500, 1.2, d, 40]"),
     # a depth said after "and", right before the next command, is that command's

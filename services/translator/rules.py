@@ -281,9 +281,10 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = "Poly"  # "all four sides at 1.5 m/s and 8 m above the bottom: …", "three 300 m legs at 1.5 m/s"
     if w in ("lines", "line") and i + 1 < len(words) and words[i + 1] == "up":
         kind = None  # "so that it lines up along the cable"
-    if w == "track" and ({"her", "his", "its", "their", "own", "on"} & set(words[max(0, i - 3):i])
-                         or (i > 0 and _is(words[i - 1], "<w"))):
-        kind = None  # "follows her track", "came off on a north-westerly track": a path, not survey lines
+    side_next = i + 1 < len(words) and (_is(words[i + 1], "<w") or _is(words[i + 1], "<n"))
+    if w == "track" and not side_next and ({"her", "his", "its", "their", "own", "on"} & set(words[max(0, i - 3):i])
+                                           or (i > 0 and _is(words[i - 1], "<w"))):
+        kind = None  # "follows her track", "came off on a north-westerly track": a path; not "… north-east, track right"
     if kind == "Az" and {"no", "without", "not", "never"} & set(words[max(0, i - 3):i]):
         return None  # "… — no depth change for any of it"
     if w in ("drop", "drops", "dropping") and i + 1 < len(words) and words[i + 1] in ("into", "in", "onto"):
