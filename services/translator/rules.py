@@ -15,6 +15,7 @@ also carries its own doubts: a default it had to assume, or a number whose role 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from pydantic import ValidationError
@@ -1447,6 +1448,16 @@ SELECTORS = set(ORDINALS) | {"last", "other", "others", "rest", "remaining", "lo
 EVERY_ONE = ("all", "whole", "each", "every", "everything")
 
 
+def _trailing_run(cmds: list[Cmd], belongs: Callable[[Cmd], bool]) -> list[Cmd]:
+    """The commands at the end of ``cmds`` that all belong to the run, in order."""
+    run: list[Cmd] = []
+    for c in reversed(cmds):
+        if not belongs(c):
+            break
+        run.insert(0, c)
+    return run
+
+
 def _z_for_run(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> bool:
     """A depth said in a clause of its own after the run of commands it belongs to, as the run's,
     from the first of them on: "… then ccw at 24 m, then cw at 36 m; each of them 7 m deep", or
@@ -1458,11 +1469,7 @@ def _z_for_run(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) 
     if len(z) != 1:
         return False
     kind = cmds[-1].kind
-    run: list[Cmd] = []
-    for c in reversed(cmds):
-        if c.kind != kind or c.values.keys() & {"depth", "alt"}:
-            break
-        run.insert(0, c)
+    run = _trailing_run(cmds, lambda c: c.kind == kind and not c.values.keys() & {"depth", "alt"})
     spread = bool(set(seg.words) & (DISTRIBUTIVE - {"them"}))
     same_sentence = [c for c in run if c.sentence == seg.sentence]
     if len(run) < 2 or not (spread or (len(z) == len(seg.values) and len(same_sentence) >= 3)):
@@ -1491,11 +1498,8 @@ def _z_to_run_start(cmd: Cmd, seg: Segment, cmds: list[Cmd], norm: Normalized) -
     breaks = norm.breaks or [""] * len(norm.words)
     after_comma = bool(others) and any(breaks[j] for j in range(max(x.end for x in others) + 1, v.pos + 1))
     spread = bool({"each", "all"} & set(seg.words))
-    run: list[Cmd] = []
-    for c in reversed(cmds):
-        if c.kind != cmd.kind or c.values.keys() & {"depth", "alt"} or c.sentence != seg.sentence:
-            break
-        run.insert(0, c)
+    run = _trailing_run(cmds, lambda c: c.kind == cmd.kind and not c.values.keys() & {"depth", "alt"}
+                        and c.sentence == seg.sentence)
     if not after_comma or len(run) < (1 if spread else 2):
         return
     run[0].values[role] = cmd.values.pop(role)
@@ -1562,11 +1566,7 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
         return False
     groups[0][2][:0] = before
     kind = cmds[-1].kind
-    run: list[Cmd] = []
-    for c in reversed(cmds):
-        if c.kind != kind and not {c.kind, kind} <= {"Cr", "Sp"}:
-            break
-        run.insert(0, c)
+    run = _trailing_run(cmds, lambda c: c.kind == kind or {c.kind, kind} <= {"Cr", "Sp"})
     if len(run) < 2:
         return False
     _cue_roles(norm, seg.values)
