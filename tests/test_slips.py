@@ -32,6 +32,31 @@ from services.translator.slips import repair
     ("ripple at three meters altitude for circles counterclockwise to turn each",
      "ripple at three meters altitude four circles counterclockwise two turns each"),
     ("spacing, and a hundred meter, extend", "spacing, and a hundred meter, extent"),
+    ("circle clockwise to turn at twenty five meters radius", "circle clockwise two turns at twenty five meters radius"),
+    ("move north east for six to meter at one point five", "move north east for sixty meter at one point five"),
+    # "then" heard as "end": an "end" a command or a compass word follows, before the real end
+    ("start at ten point one north twenty point two west, dive to eight meters, end at west for ninety meters, "
+     "end at ten point two north twenty point two west",
+     "start at ten point one north twenty point two west, dive to eight meters, then west for ninety meters, "
+     "end at ten point two north twenty point two west"),
+    ("go south for forty meters, end, spiral out four turns end at ten point two north twenty point two west",
+     "go south for forty meters, then, spiral out four turns end at ten point two north twenty point two west"),
+    # … and "end at" heard as "then at" at the last position
+    ("go west one hundred meters, and then at seventeen point nine five two north sixty seven point zero four six west",
+     "go west one hundred meters, end at seventeen point nine five two north sixty seven point zero four six west"),
+    # "for" heard as "four" between a heading and its distance
+    ("bearing zero seven two four eighty meters", "bearing zero seven two for eighty meters"),
+    ("head three fifty four two hundred meters", "head three fifty for two hundred meters"),
+    ("proceed on heading at zero four five four one hundred and twenty meters",
+     "proceed on heading at zero four five for one hundred and twenty meters"),
+    # Whisper's pauses and near words
+    ("head east, south east for one hundred meters", "head east south east for one hundred meters"),
+    ("circle clockwise and encounter clockwise twice", "circle clockwise and then counterclockwise twice"),
+    ("folding four meters above the bottom", "holding four meters above the bottom"),
+    ("move along to the left with ten meters, pacing over eighty meters",
+     "mow the lawn to the left with ten meters spacing over eighty meters"),
+    ("start at forty two point nine five one six out one hundred and forty seven point three five two two east",
+     "start at forty two point nine five one six south one hundred and forty seven point three five two two east"),
 ])
 def test_slips_are_repaired(heard, meant):
     assert repair(heard) == meant
@@ -50,6 +75,15 @@ def test_slips_are_repaired(heard, meant):
     "st -33.8480,151.2650 | hdg 270 150m",  # a pair written without a space is not 1,000
     "1. Start 38.7969 N, 75.1538 W\n2. Move south  30 m",  # lines and spacing kept
     "turn to the left to extend the survey",  # "to" before no count noun; "extend" a verb, not after a length
+    # compass words in a list are not one compass word with a pause in it
+    "Three legs, each 300 m: north, north-east and east, in that order",
+    "keep turning right after each 100 m leg, through north-east, east, south-east, south, south-west",
+    # an "end" that is a place, and one that nothing ends at later
+    "run to the north end, turn east 50 m and end at 10.2 N 20.2 W",
+    "go to the end of the pier, then end at 10.2 N, 20.2 W",
+    "circle twice and end south of the buoy",
+    "heading 045 for 400 m",  # digits: no "four" to mistake
+    "heading zero four five, four hundred meters",  # a pause after the heading, and a "four" that is the distance
 ])
 def test_typed_text_is_left_as_it_was(typed):
     assert repair(typed) == typed
@@ -76,4 +110,19 @@ def test_the_repair_changes_no_reading_of_the_hand_written_sets():
              for ln in (data / f).read_text().splitlines() if ln.strip()]
     assert len(texts) > 700
     moved = [t for t in texts if normalize(repair(t)) != normalize(t)]
+    assert moved == []
+
+
+def test_typed_text_of_the_hand_written_sets_is_left_as_it_was():
+    """Every case of the studied sets not in the spoken style comes back from the repair as it was,
+    but for the thousands separators it is meant to take out ("1,200 yd")."""
+    import json
+    import re
+    from pathlib import Path
+
+    rows = [json.loads(ln) for f in sorted(Path(__file__).with_name("data").glob("independent_[a-m].jsonl"))
+            for ln in f.read_text().splitlines() if ln.strip()]
+    typed = [r["text"] for r in rows if r["style"] != "spoken"]
+    assert len(typed) > 3000
+    moved = [t for t in typed if repair(t) != t and re.sub(r"(\d),(\d{3})", r"\1\2", t) != repair(t)]
     assert moved == []
