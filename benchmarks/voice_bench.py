@@ -138,22 +138,24 @@ class Score:
     exact_repaired: int = 0
     wrong_repaired: int = 0
     silent_repaired: int = 0
+    marked_on_exact: int = 0  # commands marked for the speaker to confirm on the missions heard right
     audio_s: float = 0.0
     compute_s: float = 0.0
 
 
-def judge(translator, case: dict, text: str) -> tuple[bool, bool, bool]:
-    """(exact, wrong, silent wrong) for the mission translated from ``text``."""
+def judge(translator, case: dict, text: str) -> tuple[bool, bool, bool, int]:
+    """(exact, wrong, silent wrong, commands marked uncertain) for the mission translated from
+    ``text``, read as a transcript (the values recognisers mishear are marked)."""
     from services.translator.errors import TranslationError
     from services.translator.evaluate import missions_match
     from shared.language import parse_mission
 
     try:
-        t = translator.translate(text)
+        t = translator.translate(text, from_speech=True)
     except TranslationError:
-        return False, False, False
+        return False, False, False, 0
     ok = any(missions_match(t.mission, parse_mission(e)) for e in case["expect"])
-    return ok, not ok, not ok and not t.uncertain
+    return ok, not ok, not ok and not t.uncertain, len(t.uncertain)
 
 
 def final_text(engine, audio: np.ndarray) -> tuple[str, float]:
@@ -184,11 +186,12 @@ def accuracy(engines: dict, cases: list[dict], translator, folder: Path) -> dict
                         s.hyps.append(spelled(text))
                         s.audio_s += len(audio) / RATE_HZ
                         s.compute_s += spent
-                        ok, wrong, silent = judge(translator, case, text)
+                        ok, wrong, silent, _ = judge(translator, case, text)
                         s.exact += ok
                         s.wrong += wrong
                         s.silent += silent
-                        ok, wrong, silent = judge(translator, case, repair(text))
+                        ok, wrong, silent, marked = judge(translator, case, repair(text))
+                        s.marked_on_exact += marked if ok else 0
                         s.exact_repaired += ok
                         s.wrong_repaired += wrong
                         s.silent_repaired += silent
@@ -230,7 +233,7 @@ def latency(engines: dict, cases: list[dict], translator, folder: Path) -> dict:
             r = streamed(engine, audio, (LEAD_S, LEAD_S + len(x) / RATE_HZ))
             if r["final_s"] is not None:
                 t0 = time.perf_counter()
-                ok, _, _ = judge(translator, case, repair(r["text"]))
+                ok, _, _, _ = judge(translator, case, repair(r["text"]))
                 r["mission_s"] = r["final_s"] + time.perf_counter() - t0
                 r["exact"] = ok
             rows.append(r)
@@ -267,7 +270,7 @@ def main() -> int:
     print(f"\n{len(cases)} spoken cases of {args.cases.name} x {len(VOICES)} voices x {len(SPEEDS_WPM)} speeds "
           f"({', '.join(VOICES)}; {', '.join(map(str, SPEEDS_WPM))} words/min) per noise level; "
           f"{time.perf_counter() - t_start:.0f} s in all\n")
-    print("engine        noise    clips   WER  exact  wrong (silent)  exact+slips  wrong+slips (silent)   RTF")
+    print("engine        noise    clips   WER  exact  wrong (silent)  exact+slips  wrong+slips (silent)   RTF   marked/exact")
     figures = {"cases": [c["id"] for c in cases], "accuracy": [], "latency": {}}
     for (name, cond), s in scores.items():
         n = len(s.refs)
@@ -275,11 +278,12 @@ def main() -> int:
         rtf = s.compute_s / s.audio_s
         print(f"{name:<13} {cond:<8} {n:>5} {wer:5.3f} {100 * s.exact / n:5.1f}% {s.wrong:>6} ({s.silent:>3})"
               f"      {100 * s.exact_repaired / n:5.1f}%  {s.wrong_repaired:>6}      ({s.silent_repaired:>3})      "
-              f"{rtf:5.3f}")
+              f"{rtf:5.3f}   {s.marked_on_exact / max(1, s.exact_repaired):5.2f}")
         figures["accuracy"].append({"engine": name, "noise": cond, "clips": n, "wer": round(wer, 3),
                                     "exact": s.exact, "wrong": s.wrong, "silent_wrong": s.silent,
                                     "exact_with_slips": s.exact_repaired, "wrong_with_slips": s.wrong_repaired,
-                                    "silent_wrong_with_slips": s.silent_repaired, "rtf": round(rtf, 3)})
+                                    "silent_wrong_with_slips": s.silent_repaired, "rtf": round(rtf, 3),
+                                    "marked_commands_per_exact_mission": round(s.marked_on_exact / max(1, s.exact_repaired), 2)})
     print(f"\nstreamed in real time, clean {LATENCY_VOICE} at {LATENCY_WPM} words/min (simulated clock; the "
           f"final waits for {EndpointConfig().silence_s} s of silence):")
     print("engine        first partial p50   final p50 (max)    mission p50 (max)   exact")

@@ -112,7 +112,7 @@ def cmd_translate(args: argparse.Namespace) -> int:
     if args.jsonl:
         for case in _read_jsonl(args.jsonl):
             try:
-                t = translator.translate(case["text"])
+                t = translator.translate(case["text"], from_speech=args.from_speech)
                 out = {"id": case.get("id"), "tokens": t.tokens,
                        "uncertain": [{"index": d.index, "reason": d.reason} for d in t.uncertain]}
             except TranslationError as exc:
@@ -120,7 +120,7 @@ def cmd_translate(args: argparse.Namespace) -> int:
             print(json.dumps(out), flush=True)
         return 0
     text = args.text if args.text is not None else sys.stdin.read()
-    result = translator.translate(text)
+    result = translator.translate(text, from_speech=args.from_speech)
     print(result.tokens)
     for d in result.uncertain:
         print(f"uncertain: command {d.index} {print_command(result.mission.commands[d.index])}: {d.reason}",
@@ -578,6 +578,8 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     p.add_argument("text", nargs="?", help="the mission in words (standard input when absent)")
     p.add_argument("--jsonl", help="file of {id, text} objects; prints {id, tokens} or {id, error} per line")
     p.add_argument("--confidence", action="store_true", help="print per-command confidence on stderr")
+    p.add_argument("--from-speech", action="store_true", help="the text is a speech recogniser's transcript: mark "
+                   "the commands with values recognisers mishear (fifteen/fifty) as uncertain")
     model_flags(p)
     p.set_defaults(func=cmd_translate)
 

@@ -51,6 +51,8 @@ class TranslateRequest(Message):
     SCHEMA: ClassVar[str] = "w2w/translate/v1/TranslateRequest"
     text: str = Field(max_length=4000)
     request_id: str = ""
+    # a speech recogniser's transcript: values recognisers mishear are marked for the speaker to confirm
+    from_speech: bool = False
 
 
 class Doubt(BaseModel):

@@ -37,10 +37,12 @@ class ScriptedDecoder:
         self.cfg, self.hyps, self.words = cfg, list(hyps), words or []
         self.calls: list[tuple[int, str]] = []  # (window samples, context)
         self.prefixes: list[list[str]] = []  # the words each decode was forced to start with
+        self.beams: list[int] = []  # the beam each decode was asked for
 
-    def decode(self, x: np.ndarray, context: str = "", prefix: list[str] | None = None) -> str:
+    def decode(self, x: np.ndarray, context: str = "", prefix: list[str] | None = None, beam_size: int = 1) -> str:
         self.calls.append((len(x), context))
         self.prefixes.append(list(prefix or []))
+        self.beams.append(beam_size)
         return self.hyps.pop(0) if len(self.hyps) > 1 else self.hyps[0]
 
     def timed_words(self, x: np.ndarray, context: str = "") -> list[tuple[str, float]]:
@@ -59,7 +61,7 @@ def _feed(stream: _WhisperStream, x: np.ndarray) -> list[str]:
 
 
 def test_partials_keep_their_committed_words_and_the_final_reuses_a_decode_that_reached_the_silence():
-    cfg = WhisperConfig(partial_interval_s=1.0)
+    cfg = WhisperConfig(partial_interval_s=1.0, final_beam_size=5)
     dec = ScriptedDecoder(["start at", "start at forty", "start at forty four point",
                            "start at fourteen point six",  # disagrees with what two decodes committed
                            "start at forty four point six"], cfg)
@@ -74,6 +76,7 @@ def test_partials_keep_their_committed_words_and_the_final_reuses_a_decode_that_
     assert dec.prefixes == [[], [], "start at".split(), "start at forty".split()]
     texts += _feed(stream, np.zeros(int(0.5 * RATE_HZ), dtype=np.float32))
     assert len(dec.calls) == 5  # once at the start of the pause: it may be the end
+    assert dec.beams == [1, 1, 1, 1, 5]  # greedy partials; the decode that may be the final, with the final's beam
     assert texts[-1] == "start at forty four point six"
     assert stream.finish() == "start at forty four point six" and len(dec.calls) == 5  # reused: no decode
     assert stream.finish() == ""  # ready for the next utterance, with nothing of this one
@@ -169,7 +172,8 @@ def test_whisper_settings_are_validated():
 
     from services.asr.node import ASRSettings, whisper_config
 
-    cfg = whisper_config(ASRSettings(whisper_threads=1, whisper_beam_size=3, whisper_partial_interval_s=0.5))
-    assert (cfg.cpu_threads, cfg.beam_size, cfg.partial_interval_s) == (1, 3, 0.5)
+    cfg = whisper_config(ASRSettings(whisper_threads=1, whisper_beam_size=3, whisper_partial_interval_s=0.5,
+                                     whisper_final_beam_size=4))
+    assert (cfg.cpu_threads, cfg.beam_size, cfg.final_beam_size, cfg.partial_interval_s) == (1, 3, 4, 0.5)
     with pytest.raises(ValidationError, match="whisper_partial_interval_s"):
         ASRSettings(whisper_partial_interval_s=0.01)

@@ -60,6 +60,16 @@ def test_choose_translator_by_name(stack):
         assert code == 200 and body["translator"] == name and body["tokens"] == EXPECTED
 
 
+def test_a_transcript_comes_back_with_the_values_recognisers_mishear_marked(stack):
+    said = "start at 38.7969 N, 75.1538 W, move south forty meters, end at 38.7966 N, 75.1538 W"
+    code, typed = stack.call("POST", "/api/translate", {"text": said})
+    assert code == 200 and typed["uncertain"] == []
+    code, heard = stack.call("POST", "/api/translate", {"text": said, "from_speech": True})
+    assert code == 200 and heard["tokens"] == typed["tokens"] == "[S: 38.7969, -75.1538] [Mv: 180, 40, 1, n, n] " \
+        "[E: 38.7966, -75.1538]"
+    assert [d["index"] for d in heard["uncertain"]] == [1] and "'forty' and 'fourteen'" in heard["uncertain"][0]["reason"]
+
+
 def test_malformed_messages_are_dropped_and_nobody_dies(stack):
     bus = ZenohBus.open(stack.stack.vessel, [stack.stack.endpoint])
     try:

@@ -126,3 +126,36 @@ def test_typed_text_of_the_hand_written_sets_is_left_as_it_was():
     assert len(typed) > 3000
     moved = [t for t in typed if repair(t) != t and re.sub(r"(\d),(\d{3})", r"\1\2", t) != repair(t)]
     assert moved == []
+
+
+def test_values_recognisers_mishear_are_marked_in_a_transcript():
+    from services.translator.slips import heard_doubts
+    from shared.language import parse_mission
+
+    m = parse_mission("[S: 29.054, -89.421] [Mv: 270, 50, 1, n, n] [Cr: 2, 15, ccw, a, 3] [Mv: 0, 20, 1, n, n] "
+                      "[Mv: 90, 6, 1, n, n] [Tr: left, 10, 100, n, n] [E: 29.055, -89.421]")
+    said = ("start at twenty nine point zero five four north eighty nine point four two one west move west for "
+            "fifty meters circle twice counter clockwise with a fifteen meter radius at three meters altitude then "
+            "north for twenty meters then east six meters then a lawnmower to the left ten meter spacing one "
+            "hundred meter extent and end at twenty nine point zero five five north eighty nine point four two one west")
+    doubts = dict(heard_doubts(m, said))
+    assert sorted(doubts) == [1, 2, 4]  # fifty/fifteen, fifteen/fifty, six/sixty: not twenty, ten, a hundred
+    assert "'fifty' and 'fifteen' sound alike" in doubts[1] and "bearing" not in doubts[1]  # west said, not 270
+    assert "radius 15: 'fifteen' and 'fifty'" in doubts[2]
+    assert "distance 6: 'six' may be 'sixty'" in doubts[4]
+    # depths are not lengths a lost "-ty" makes implausible; the altitude 3 is not marked
+    assert all("altitude" not in d for d in doubts.values())
+    # Whisper writes some numbers as digits: "a 15 m radius" is as mishearable
+    assert [i for i, _ in heard_doubts(m, said.replace("fifteen meter", "15 meter"))] == [1, 2, 4]
+
+
+def test_the_translator_marks_them_only_for_a_transcript():
+    from services.translator.translate import Translator
+
+    said = ("start at twenty nine point zero five four north eighty nine point four two one west move north for "
+            "forty meters and end at twenty nine point zero five five north eighty nine point four two one west")
+    t = Translator()
+    assert t.translate(said).uncertain == []
+    heard = t.translate(said, from_speech=True)
+    assert heard.tokens == t.translate(said).tokens  # the same mission, only marked
+    assert [d.index for d in heard.uncertain] == [1] and "'forty' and 'fourteen'" in heard.uncertain[0].reason

@@ -39,7 +39,10 @@ class ASRSettings(ServiceSettings):
     whisper_model: Path | None = Field(default=None, description="a CTranslate2 Whisper model folder "
                                        "(default: Whisper base from the installed packages)")
     whisper_threads: int = Field(default=2, ge=1, le=64, description="CPU threads Whisper decodes with")
-    whisper_beam_size: int = Field(default=1, ge=1, le=10, description="Whisper's beam (1: greedy, fastest)")
+    whisper_beam_size: int = Field(default=1, ge=1, le=10, description="Whisper's beam for the partials (1: greedy, "
+                                   "fastest)")
+    whisper_final_beam_size: int = Field(default=1, ge=1, le=10, description="Whisper's beam for the decode that "
+                                         "gives the final transcript")
     whisper_partial_interval_s: float = Field(default=1.0, ge=0.2, le=10.0,
                                               description="new audio between two partial decodes, at least")
     vocabulary: bool = Field(default=True, description="bias recognition to the mission vocabulary")
@@ -48,6 +51,7 @@ class ASRSettings(ServiceSettings):
 
 def whisper_config(settings: ASRSettings) -> WhisperConfig:
     return WhisperConfig(cpu_threads=settings.whisper_threads, beam_size=settings.whisper_beam_size,
+                         final_beam_size=settings.whisper_final_beam_size,
                          partial_interval_s=settings.whisper_partial_interval_s)
 
 

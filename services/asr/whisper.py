@@ -47,7 +47,11 @@ class WhisperConfig(BaseModel):
     device: Literal["auto", "cpu", "cuda"] = "auto"
     compute_type: Literal["int8", "int8_float32", "float32", "float16", "int8_float16"] = "int8"
     cpu_threads: int = Field(default=2, ge=1, le=64)
-    beam_size: int = Field(default=1, ge=1, le=10)
+    beam_size: int = Field(default=1, ge=1, le=10, description="for the partials while the operator speaks")
+    # the decode that gives the final (at a pause, or at the end). Measured on 40 espeak missions
+    # (2 cores): beam 5 gave 23 exact against greedy's 21, but the final came 2.15 s after speech
+    # (p50) against 1.30 s — past the 1.5 s the operator waits at most — so greedy is the default
+    final_beam_size: int = Field(default=1, ge=1, le=10)
     partial_interval_s: float = Field(default=1.0, ge=0.2, le=10.0)
     max_window_s: float = Field(default=25.0, ge=5.0, le=28.0)
     pad_s: float = Field(default=1.0, ge=0.0, le=5.0)
@@ -120,7 +124,7 @@ class _Decoder:
         forced = self.tok.encode(" " + " ".join(prefix)) if prefix else []
         return [self.tok.sot_prev, *previous, *self.tok.sot_sequence, self.tok.no_timestamps, *forced], len(forced)
 
-    def decode(self, x: np.ndarray, context: str = "", prefix: list[str] | None = None) -> str:
+    def decode(self, x: np.ndarray, context: str = "", prefix: list[str] | None = None, beam_size: int = 1) -> str:
         """``x``: 16 kHz float samples in [-1, 1]; ``prefix``: words the text must start with
         (the committed ones): the decoder reads them in one pass instead of writing them token
         by token, which is most of a long window's decoding time (0.84 s of 1.54 s for 21 s)."""
@@ -134,7 +138,7 @@ class _Decoder:
         enc = self.model.model.encode(ctranslate2.StorageView.from_array(f), to_cpu=False)
         prompt, n_forced = self._prompt_tokens(context, prefix or [])
         # CTranslate2 counts the prompt in the decoding length, and gives back the forced prefix
-        res = self.model.model.generate(enc, [prompt], beam_size=self.cfg.beam_size,
+        res = self.model.model.generate(enc, [prompt], beam_size=beam_size,
                                         max_length=min(MAX_DECODER_TOKENS, len(prompt) + token_budget(len(x))),
                                         suppress_blank=True, suppress_tokens=[-1], return_no_speech_prob=True)[0]
         if res.no_speech_prob > self.cfg.no_speech_max and not prefix:
@@ -177,10 +181,12 @@ class _WhisperStream:
         end = self._speech_end()
         return len(self._buf) if end is None else min(len(self._buf), end + int(TAIL_S * RATE_HZ))
 
-    def _decode(self) -> None:
+    def _decode(self, final: bool = False) -> None:
+        """``final``: this decode may be the utterance's final text (at a pause or at the end)."""
         upto = self._window_end()
         t = self._clock()
-        words = cut_loop(self._dec.decode(self._buf[:upto], " ".join(self._prefix[-40:]), self._stable).split())
+        beam = self._cfg.final_beam_size if final else self._cfg.beam_size
+        words = cut_loop(self._dec.decode(self._buf[:upto], " ".join(self._prefix[-40:]), self._stable, beam).split())
         spent_s = self._clock() - t
         # LocalAgreement: what this decode and the last both say is committed; a decode that
         # contradicts a committed word is not shown (the final, a decode of it all, may differ)
@@ -224,17 +230,18 @@ class _WhisperStream:
             self._cut()
         end = self._speech_end()
         silent_since = len(self._buf) - end if end is not None else 0
-        # decode when enough new audio came, or once at the start of a pause (it may be the end)
-        if (self._window_end() - self._decoded_to >= self._due
-                or (silent_since >= TAIL_S * RATE_HZ and self._decoded_to < self._window_end())):
-            self._decode()
+        # decode when enough new audio came, or once at the start of a pause (it may be the end:
+        # then it is the final, decoded as the final is)
+        pause = silent_since >= TAIL_S * RATE_HZ and self._decoded_to < self._window_end()
+        if pause or self._window_end() - self._decoded_to >= self._due:
+            self._decode(final=pause)
         return self._text()
 
     def finish(self) -> str:
         # a decode that stopped short of the window's end by less than a syllable is the final
         # (the detector may find one more quiet frame of a word's decay after it)
         if self._heard and self._window_end() - self._decoded_to > MIN_UNHEARD_S * RATE_HZ:
-            self._decode()
+            self._decode(final=True)
         words = [*self._prefix, *self._hyp] if self._heard else []
         self._reset()
         return " ".join(words)

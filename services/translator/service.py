@@ -18,7 +18,7 @@ def handle_translate(translator: Translator, name: str, req: TranslateRequest) -
     start = time.perf_counter()
     base = {"request_id": req.request_id, "translator": name, "model": model_id(translator)}
     try:
-        t = translator.translate(req.text)
+        t = translator.translate(req.text, from_speech=req.from_speech)
     except TranslationError as exc:
         return TranslateResult(**base, error=str(exc), latency_ms=(time.perf_counter() - start) * 1000)
     return TranslateResult(**base, tokens=t.tokens, confidence=t.confidence,

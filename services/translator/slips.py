@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import re
 
+from shared.language import FIELDS, Mission, spec_of
+
 DIGIT_WORDS = frozenset("zero oh one two three four five six seven eight nine".split())
 HOMOPHONES = {"for": "four", "fore": "four", "to": "two", "too": "two", "won": "one", "ate": "eight"}
 UNITS = frozenset("m meter meters metre metres ft foot feet yard yards yd km kilometer kilometers kilometre "
@@ -261,3 +263,47 @@ def repair(text: str) -> str:
     text = _compass_and_small_words(text)
     text = "\n".join(_for_heard_as_four(_then_heard_as_end(_repair_line(line))) for line in text.split("\n"))
     return _and_at_is_end_at(text)
+
+
+# -- values a recogniser may have misheard --------------------------------------------------------
+
+_TEEN_TY = {13: ("thirteen", "thirty"), 14: ("fourteen", "forty"), 15: ("fifteen", "fifty"),
+            16: ("sixteen", "sixty"), 17: ("seventeen", "seventy"), 18: ("eighteen", "eighty"),
+            19: ("nineteen", "ninety")}
+_DIGIT_NAMES = ("zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
+# lengths a dropped "-ty" makes implausibly short ("forty meters" heard "four meters")
+_LENGTHS = ("distance_m", "radius_m", "spacing_m", "extent_m")
+_HEARD_FIELDS = ("bearing_deg", *_LENGTHS, "z_m", "turns")
+
+
+def _sounds_like(value: float | None, name: str, said: set[str]) -> str | None:
+    """Why ``value`` may have been heard wrong, or None: a number said with a "-teen" or a "-ty"
+    (fifteen/fifty, one hundred and forty/fourteen), or a one-digit length (its "-ty" lost).
+    ``said``: the transcript's words and digit strings — a bearing read from "west" is not 270
+    heard as "two seventy"."""
+    if value is None or value != int(value):
+        return None
+    last = int(value) % 100
+    for teen, (a, b) in _TEEN_TY.items():
+        if last == teen and (a in said or str(int(value)) in said):
+            return f"'{a}' and '{b}' sound alike"
+        if last == 10 * (teen - 10) and (b in said or str(int(value)) in said):
+            return f"'{b}' and '{a}' sound alike"
+    digit = _DIGIT_NAMES[int(value)] if value < 10 else ""
+    if name in _LENGTHS and 4 <= value <= 9 and (digit in said or str(int(value)) in said):
+        return f"'{digit}' may be '{_TEEN_TY[10 + int(value)][1]}' with its end not heard"
+    return None
+
+
+def heard_doubts(mission: Mission, text: str) -> list[tuple[int, str]]:
+    """(command index, reason) for each command of a mission read from a speech recogniser's
+    transcript with a value recognisers are known to mishear: the operator who spoke it confirms
+    it (measured on espeak speech, Whisper heard "fifteen" as "fifty" and "forty" as "four")."""
+    said = set(re.findall(r"[a-z]+|\d+", text.lower()))
+    out = []
+    for i, cmd in enumerate(mission.commands):
+        why = [f"{FIELDS[name].label} {getattr(cmd, name):g}: {reason}" for name in spec_of(cmd).args
+               if name in _HEARD_FIELDS and (reason := _sounds_like(getattr(cmd, name), name, said)) is not None]
+        if why:
+            out.append((i, "heard from speech — " + "; ".join(why) + " — check it"))
+    return out

@@ -22,6 +22,7 @@ from .errors import NoStartError, TranslationError
 from . import rules
 from .evaluate import commands_equal, comparable_commands, missions_match
 from .normalize import CoordinateError, Normalized, normalize
+from .slips import heard_doubts
 from .vocab import MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS
 
 DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
@@ -149,7 +150,15 @@ class Translator:
         allowed = set(target_vocabulary(len(norm.numbers), len(norm.coords), len(norm.slots)))
         return [t for t in self.backend.vocabulary if t in _TARGETS and t not in allowed]
 
-    def translate(self, text: object) -> Translation:
+    def translate(self, text: object, from_speech: bool = False) -> Translation:
+        """The mission in ``text``; ``from_speech``: the text is a speech recogniser's transcript, and
+        every command with a value recognisers mishear is marked for the speaker to confirm."""
+        t = self._read(text)
+        if from_speech:
+            t.uncertain = _merge_doubts(t.uncertain, [Doubt(i, why) for i, why in heard_doubts(t.mission, str(text))])
+        return t
+
+    def _read(self, text: object) -> Translation:
         """Both readings of the text, compared. Where they agree the mission is taken, with the rule
         reader's guesses marked unless the model is sure too; where they differ, the rule reading
         is taken (it wins on text unlike the generator's, measured on the independent sets) unless

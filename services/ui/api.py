@@ -38,6 +38,8 @@ class TranslateBody(_Body):
     translator: str | None = Field(default=None, description="a translator's name; any live one when absent")
     author: str = Field(default="operator", min_length=1, max_length=100)
     base_version: int | None = Field(default=None, ge=0, le=MAX_VERSION, description=BASE_VERSION_HELP)
+    from_speech: bool = Field(default=False, description="the text is what the speech recogniser heard: the "
+                                                         "commands with values recognisers mishear are marked")
 
 
 class PlanBody(_Body):

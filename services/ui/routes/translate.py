@@ -19,7 +19,7 @@ router = APIRouter(prefix="/api")
 def translate(body: TranslateBody, services: ServicesDep, auth: AuthDep,
               user: Operator) -> TranslateResponse | JSONResponse:
     name = services.pick_translator(body.translator)
-    result = services.ask(services.bus.keys.translate(name), TranslateRequest(text=body.text), TranslateResult,
+    result = services.ask(services.bus.keys.translate(name), TranslateRequest(text=body.text, from_speech=body.from_speech), TranslateResult,
                           services.settings.translate_timeout_s, f"translator {name!r}", service="translator")
     if result.error or not result.tokens:
         raise HTTPException(422, result.error or "the translator returned nothing")

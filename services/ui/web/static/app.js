@@ -29,6 +29,7 @@ const state = { draft: null, history: new Map(), more: false, services: [], laye
                 decor: null, operator: localStorage.getItem("w2w.operator") || "", ws: null, busy: false,
                 // the version (and its tokens) the operator started editing the token line from
                 editBase: null, editBaseTokens: null, conflict: null, speaking: new Map(), plannerUp: null,
+                heard: null,  // the last final transcript put in the text box, as heard
                 // the translator's doubts about the tokens it gave (command index -> reason), each to be
                 // confirmed by the operator before approval; they belong to those tokens only
                 doubts: { tokens: null, items: new Map() } };
@@ -503,8 +504,9 @@ async function translate() {
   $("translate").disabled = true; $("banner").hidden = true;
   const base = currentVersion(), baseTokens = state.draft ? state.draft.tokens : "";
   try {
+    // the recogniser's words as they were heard (not edited since): its doubts are asked for
     const r = await api("POST", "/api/translate", { text, author: author(), translator: $("translator").value || null,
-                                                     base_version: base });
+                                                     base_version: base, from_speech: text === state.heard });
     state.doubts = { tokens: r.draft.tokens,
                      items: new Map((r.uncertain || []).map((d) => [d.index, { reason: d.reason, confirmed: false }])) };
     applyDraft(r.draft, r.confidence);
@@ -756,7 +758,7 @@ function connect() {
     if (ev.type === "draft") applyDraft(ev.data);
     else if (ev.type === "services") renderServices(ev.data);
     else if (ev.type === "upload") showUpload(ev.data);
-    else if (ev.type === "transcript") { $("speech").textContent = ev.data.text; if (ev.data.final) $("text").value = ev.data.text; }
+    else if (ev.type === "transcript") { $("speech").textContent = ev.data.text; if (ev.data.final) { $("text").value = ev.data.text; state.heard = ev.data.text.trim(); } }
     else if (ev.type === "speaking") showSpeaking(ev.data);
     else if (w2wVehicle.onEvent(ev)) { /* the vehicle layer's (vehicle.js) */ }
     else if (ev.type === "error") showError(ev.detail);
