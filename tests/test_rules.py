@@ -428,6 +428,27 @@ def test_the_end_may_be_the_launch_point_when_the_text_says_so():
     assert print_mission(r.mission) == "[S: 38.7969, -75.1538] [Mv: 157.5, 80, 1, n, n] [E: 38.7969, -75.1538]"
 
 
+@pytest.mark.parametrize("said, middle", [
+    # "at <n> m" and nothing more, right after the start position or a leg's distance: its depth
+    ("Start at 38.7969 N, 75.1538 W at 5 m, go north 100 m, then east 100 m.",
+     "[Mv: 0, 100, 1, d, 5] [Mv: 90, 100, 1, n, n]"),
+    (f"{START} Proceed east for 150 m at 12 m, then spiral out 3 turns counterclockwise to a 25 m radius.",
+     "[Mv: 90, 150, 1, d, 12] [Sp: 3, 25, ccw, n, n]"),
+])
+def test_a_length_said_only_with_at_is_a_depth_and_a_guess(said, middle):
+    r = rules.read(normalize(f"{said} {END}"))
+    assert print_mission(r.mission) == f"{S} {middle} {E}"
+    assert rules.BARE_AT_GUESS in r.doubts[1] and r.guessed()
+
+
+@pytest.mark.parametrize("said, middle", [
+    (f"{START} Circle twice at 10 m. {END}", "[Cr: 2, 10, cw, n, n]"),  # a circle's length is its radius
+    (f"{START} Orbit clockwise once at 20 m, once at 40 m. {END}", "[Cr: 1, 20, cw, n, n] [Cr: 1, 40, cw, n, n]"),
+])
+def test_but_not_where_the_length_is_a_radius(said, middle):
+    assert rules.BARE_AT_GUESS not in str(rules.read(normalize(said)).doubts)
+
+
 def test_defaults_it_assumed_are_doubts():
     r = rules.read(normalize(f"{START} Loiter at 10 m radius. {END}"))
     assert print_mission(r.mission) == f"{S} [Cr: 1, 10, cw, n, n] {E}"

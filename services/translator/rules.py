@@ -782,6 +782,16 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             v.role, v.cue = "count", _count_noun(words, v.end + 1)  # "6 legs", "3 clockwise circles"
         elif not unit and v.pos > 0 and words[v.pos - 1] in ("all", "both") and number == int(number) and number < 20:
             v.role, v.cue = "count", "all"  # "…, once each, all three counter-clockwise"
+    for v in values:
+        # "start at <p> at 5 m, go north …", "east for 150 m at 12 m, then …": right after a position
+        # or a leg's distance, where the vehicle is, its depth ("circle twice at 10 m" keeps its
+        # radius, "once at 20 m, once at 40 m" are radii)
+        # (the words, not this segment's values: "at 12 m" may be a segment of its own)
+        after = v.pos >= 2 and _is(words[v.pos - 2], "<p") or (
+            v.pos >= 3 and words[v.pos - 2] == "m" and _is(words[v.pos - 3], "<n")
+            and any(_is(w, "<w") for w in words[max(0, v.pos - 6):v.pos - 3]))
+        if not v.role and after and _bare_at_length(norm, v.index):
+            v.role, v.cue = "depth", "at"
     # a list shares its cue: "bearings 000, 060 and 120", "radii 10, 20 and 30 m"
     for a, b in zip(values, values[1:]):
         joined = all(words[j] in ("and", "or", "then") for j in range(a.end + 1, b.pos))
@@ -789,6 +799,23 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             # the unit may be said with the first only: "at 15 m radius then 30 then 45"
             if a.role and not b.role and norm.units[b.index] in (norm.units[a.index], ""):
                 b.role, b.cue = a.role, a.cue
+
+
+BARE_AT_GUESS = "'at' a length with no depth or altitude word: a depth assumed"
+
+
+def _bare_at_length(norm: Normalized, k: int) -> bool:
+    """Number ``k`` is said "at <n> m" and nothing more before a comma or the sentence's end
+    ("… at 5 m, go north …", "for 150 m at 12 m, then …"): a depth, by the only reading that
+    a length said so has (a recogniser drops the "depth" after it; so do hurried operators)."""
+    words, breaks = norm.words, norm.breaks or [""] * len(norm.words)
+    try:
+        pos = words.index(f"<n{k}>")
+    except ValueError:
+        return False
+    end = pos + 1  # its unit
+    return (norm.units[k] == "m" and pos > 0 and words[pos - 1] == "at" and end < len(words) and words[end] == "m"
+            and (end + 1 >= len(words) or bool(breaks[end + 1])))
 
 
 def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
@@ -1755,6 +1782,8 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
                 c.doubts.append("no turn direction said: clockwise assumed")
             cls = Circle if c.kind == "Cr" else Spiral
             cmd = cls(turns=v.get("turns", 1.0), radius_m=v["radius"], direction=c.direction or "cw", **z)
+        if "depth" in c.sources and _bare_at_length(norm, c.sources["depth"]):
+            c.doubts.append(BARE_AT_GUESS)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
             if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE}:
