@@ -141,6 +141,19 @@ def test_words_are_canonical(text, words):
     ("every one counter-clockwise", "every thing ccw", [], []),
     ("diameters of 30, 60 and 90 m, 6 m deep", "radii <n0> m <n1> m and <n2> m <n3> m deep", [15, 30, 45, 6],
      ["m", "m", "m", "m"]),
+    # a config line's cells and a phone note's symbols (set P)
+    ("move=hdg:330,dist:250m,s:1.5kts", "move heading <n0> dist <n1> m speed <n2> mps", [330, 250, 0.771666],
+     ["", "m", "mps"]),
+    ("circle=cw,r=20m,n=2; N=400m; mv brg=180 d=40m", "circle cw radius <n0> m <n1> times north <n2> m move bearing "
+     "<n3> distance <n4> m", [20, 2, 400, 180, 40], ["m", "", "m", "", "m"]),
+    ("↓30ft → spiral ccw ×4 r40m ≈3m over bottom", "descend to <n0> m spiral ccw <n1> times radius <n2> m about <n3> m "
+     "over bottom", [9.144, 4, 40, 3], ["m", "", "m", "m"]),
+    ("orbit ccw Ø40m ×1", "orbit ccw radius <n0> m <n1> times", [20, 1], ["m", ""]),
+    ("250° 0,5nm @1,5m/s", "<n0> deg <n1> m at <n2> mps", [250, 926, 1.5], ["deg", "m", "mps"]),
+    ("legs=[045:300m, 165:300m]", "legs bearing <n0> <n1> m bearing <n2> <n3> m", [45, 300, 165, 300], ["", "m", "", "m"]),
+    # … but a colon with a space after it is a title's, and a comma before three digits a separator
+    ("Triangle at 1.5 m/s: bearing 030 for 1,500 m", "triangle at <n0> mps bearing <n1> for <n2> m", [1.5, 30, 1500],
+     ["mps", "", "m"]),
 ])
 def test_shorthand_and_narrative_forms(text, words, numbers, units):
     n = normalize(text)

@@ -278,7 +278,31 @@ _LABEL_AFTER = {"sp": "spacing", "spc": "spacing", "ls": "spacing", "ext": "exte
                 "alt": "altitude", "rad": "radius"}
 
 
+def _cells_and_symbols(t: str) -> str:
+    """A phone note's or a config line's notation: "start=-41.29,174.83; move=hdg:330,dist:250m",
+    "↓ 6m", "spiral ccw ×4", "≈3m over bottom", "Ø40m", "0,5nm" (a decimal comma, glued to its unit)."""
+    t = re.sub(r"\s*×\s*", " x ", t)
+    t = re.sub(r"↓\s*", " descend to ", t)
+    t = re.sub(r"↑\s*", " climb to ", t)
+    t = re.sub(r"≈\s*", " about ", t)
+    t = re.sub(r"[øØ⌀]\s*(?=\d)", " diameter ", t)
+    # one or two digits after the comma: "1,200 m" (three) is a thousands separator
+    t = re.sub(r"(?<![\d,.])(\d+),(\d{1,2})(?=\s?(?:nmi|nm|kn|kts?|mps|m/s|m|km|ft|yd)\b)", r"\1.\2", t)
+    # a cell's key and its value: "n=2" is a count, "d=40m" a distance, "s:1.5kts" a speed ("S=400m" a leg south)
+    # (a colon only glued on both sides: "Triangle at 1.5 m/s: bearing 030 …" is a list's title)
+    t = re.sub(r"\bn(?:\s*=\s*|:)(?=\d{1,2}\b(?![.\d])(?!\s*(?:m|ft|yd|km|nm|nmi|mps)\b))", " x", t)
+    t = re.sub(r"\bd(?:\s*=\s*|:)(?=\d)", " distance ", t)
+    t = re.sub(r"\bs(?:\s*=\s*|:)(?=\d+(?:\.\d+)?\s*(?:kn|kts?|knots?|mps|m/s)\b)", " speed ", t)
+    t = re.sub(r"\b([a-z]{2,})(?:\s*=\s*|:)(?=[-+\w(\[])", r"\1 ", t)
+    t = re.sub(r"\b([nsew])\s*=\s*(?=\d)", r"\1 ", t)
+    # "legs [045:300m, 165:300m]": a bearing and its distance
+    t = re.sub(r"(?<![\w.:])([0-3]\d\d):(\d+(?:\.\d+)?)\s*m\b", lambda m: f"bearing {m.group(1)} , {m.group(2)} m"
+               if int(m.group(1)) < 360 else m.group(0), t)
+    return re.sub(r"[\[\]{}]", " ", t)
+
+
 def _shorthand(t: str) -> str:
+    t = _cells_and_symbols(t)
     t = re.sub(r"\banti[\s-]?clk\b", "counterclockwise", t)
     t = re.sub(r"(?<=\d)\s*ms\b", " mps", t)  # "@1.5ms": metres a second
     t = re.sub(r"\bv\s*=\s*(?=\d)", "speed ", t)  # "v=1.2m/s"
@@ -303,7 +327,7 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"(?<![\w.])(ne|nw|se|sw|nne|ene|ese|sse|ssw|wsw|wnw|nnw)(?=\d)", r"\1 ", t)  # "NE100", "SW50m"
     t = re.sub(r"\bsp\s+(?=x\s*\d|\d+\s*x\b|cw\b|ccw\b)", "spiral ", t)  # "SP x8 r80 cw": a spiral, not a spacing
     t = re.sub(r"\b(sp|r)\s*=?\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15", "r=15"
-    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)\s+(l|r)\b",
+    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)[\s,]+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
     t = re.sub(r"\b(?:wet|splash)\b(?=\s*[:@]?\s*[-+]?\d)", " start at ", t)  # "wet 44.61N …", not "once it's wet"
