@@ -151,6 +151,7 @@ def test_words_are_canonical(text, words):
     ("orbit ccw Ø40m ×1", "orbit ccw radius <n0> m <n1> times", [20, 1], ["m", ""]),
     ("250° 0,5nm @1,5m/s", "<n0> deg <n1> m at <n2> mps", [250, 926, 1.5], ["deg", "m", "mps"]),
     ("legs=[045:300m, 165:300m]", "legs bearing <n0> <n1> m bearing <n2> <n3> m", [45, 300, 165, 300], ["", "m", "", "m"]),
+    ("st N68°12.000 E14°33.000 / hdg 090,250m", "start at <p0> heading <n0> <n1> m", [90, 250], ["", "m"]),
     # … but a colon with a space after it is a title's, and a comma before three digits a separator
     ("Triangle at 1.5 m/s: bearing 030 for 1,500 m", "triangle at <n0> mps bearing <n1> for <n2> m", [1.5, 30, 1500],
      ["mps", "", "m"]),

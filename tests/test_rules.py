@@ -394,6 +394,19 @@ def read(text: str) -> str:
     (f"{START} The students voted for a proper lawnmower, so first have it dive to 6 m, then run east 150 m. Once it "
      f"gets there, mow to the left with lines 25 m apart over 100 m. {END}",
      "[Az: d, 6] [Mv: 90, 150, 1, n, n] [Tr: left, 25, 100, n, n]"),
+    # shorthand of set P: cells, arrows, glued altitudes, "x3 each", a cue after a pause
+    ("st 38.7969N 75.1538W → dep 20 → 045 1km → orb x2 r30 cw → fin 38.7968N 75.1535W",
+     "[Az: d, 20] [Mv: 45, 1000, 1, n, n] [Cr: 2, 30, cw, n, n]"),
+    ("st 38.7969N 75.1538W // 180 350m dpt 10 // loops r12 r24 ccw x3 each // fin 38.7968N 75.1535W",
+     "[Mv: 180, 350, 1, d, 10] [Cr: 3, 12, ccw, n, n] [Cr: 3, 24, ccw, n, n]"),
+    ("st 38.7969N 75.1538W; brg 315 350m a5 @0.8; spir cw 6T r70 a4; fin 38.7968N 75.1535W",
+     "[Mv: 315, 350, 0.8, a, 5] [Sp: 6, 70, cw, a, 4]"),
+    ("ST 38.7969N 75.1538W / BOX DPT 6: HDG 000 400YD, HDG 090 400YD / FIN 38.7968N 75.1535W",
+     "[Mv: 0, 365.76, 1, d, 6] [Mv: 90, 365.76, 1, n, n]"),
+    ("start,38.7969,-75.1538\nhex,side 150m,hdgs 000 120 240,spd 1.2m/s\nend,38.7968,-75.1535",
+     "[Mv: 0, 150, 1.2, n, n] [Mv: 120, 150, 1.2, n, n] [Mv: 240, 150, 1.2, n, n]"),
+    ("start,38.7969,-75.1538\nmove,hdg 090,250m,0.7m/s\nlawnmower,R,sp 10m,ext 60m\nend,38.7968,-75.1535",
+     "[Mv: 90, 250, 0.7, n, n] [Tr: right, 10, 60, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

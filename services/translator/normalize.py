@@ -223,6 +223,9 @@ def _coordinate_forms(t: str) -> str:
 
     t = re.sub(r"(?<![\w.-])([NSEWnsew])?\s?(\d{1,3})-(\d{1,2}(?:\.\d+)?)(?:-(\d{1,2}(?:\.\d+)?))?\s?([NSEWnsew])?(?![\w-])",
                lambda m: dashed(m) if (m.group(1) or m.group(5)) else m.group(0), t)
+    # … and with a degree sign but no minute sign: "N68°12.000 E14°33.000"
+    t = re.sub(r"(?<![\w.])([NSns])\s?(\d{1,2})°\s?(\d{1,2}\.\d+)(?!['\d])\s*,?\s*([EWew])\s?(\d{1,3})°\s?(\d{1,2}\.\d+)"
+               r"(?!['\d])", r" \1 \2° \3' \4 \5° \6' ", t)
     # a hemisphere before degrees and decimal minutes, no signs: "S64 46.380 W064 03.150"
     t = re.sub(r"(?<![\w.])([NSns])\s?(\d{1,2})\s+(\d{1,2}\.\d+)\s*,?\s*([EWew])\s?(\d{1,3})\s+(\d{1,2}\.\d+)(?![\w.])",
                r" \1 \2° \3' \4 \5° \6' ", t)
@@ -287,7 +290,8 @@ def _cells_and_symbols(t: str) -> str:
     t = re.sub(r"≈\s*", " about ", t)
     t = re.sub(r"[øØ⌀]\s*(?=\d)", " diameter ", t)
     # one or two digits after the comma: "1,200 m" (three) is a thousands separator
-    t = re.sub(r"(?<![\d,.])(\d+),(\d{1,2})(?=\s?(?:nmi|nm|kn|kts?|mps|m/s|m|km|ft|yd)\b)", r"\1.\2", t)
+    # (and one digit after one or two: "hdg 270,50m" is a heading, then a distance)
+    t = re.sub(r"(?<![\d,.])(\d{1,2}),(\d)(?=\s?(?:nmi|nm|kn|kts?|mps|m/s|m|km|ft|yd)\b)", r"\1.\2", t)
     # a cell's key and its value: "n=2" is a count, "d=40m" a distance, "s:1.5kts" a speed ("S=400m" a leg south)
     # (a colon only glued on both sides: "Triangle at 1.5 m/s: bearing 030 …" is a list's title)
     t = re.sub(r"\bn(?:\s*=\s*|:)(?=\d{1,2}\b(?![.\d])(?!\s*(?:m|ft|yd|km|nm|nmi|mps)\b))", " x", t)
@@ -324,10 +328,11 @@ def _shorthand(t: str) -> str:
                r"|x)\s*=?\s*(?=-?\d)",
                r"\1 ", t)  # and labels glued to them: ext120, hdg300
     t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
+    t = re.sub(r"(?<![\w.])a(?=\d+(?:\.\d+)?\b(?!\s*(?:x\b|times\b)))", "altitude ", t)  # "spir cw 6T r70 a4", "@a4"
     t = re.sub(r"(?<![\w.])(ne|nw|se|sw|nne|ene|ese|sse|ssw|wsw|wnw|nnw)(?=\d)", r"\1 ", t)  # "NE100", "SW50m"
-    t = re.sub(r"\bsp\s+(?=x\s*\d|\d+\s*x\b|cw\b|ccw\b)", "spiral ", t)  # "SP x8 r80 cw": a spiral, not a spacing
+    t = re.sub(r"\bsp\s+(?=x\s*\d|\d+\s*(?:x|t|turns)\b|cw\b|ccw\b)", "spiral ", t)  # "SP x8 r80 cw": a spiral, not a spacing
     t = re.sub(r"\b(sp|r)\s*=?\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15", "r=15"
-    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep)[\s,]+(l|r)\b",
+    t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep|side)[\s,]+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
     t = re.sub(r"\b(?:wet|splash)\b(?=\s*[:@]?\s*[-+]?\d)", " start at ", t)  # "wet 44.61N …", not "once it's wet"
@@ -395,8 +400,9 @@ def _prepare(text: str) -> str:
     t = _coordinate_forms(t)
     t = _capital_letters(t)
     t = t.lower()
-    t = re.sub(r"(?<=\d)\s*(?:->|=>|→)\s*(?=\d)", " , ", t)  # "brg 090 -> 162 -> 234": a list of bearings
-    t = re.sub(r"->|=>|→|\|", " ; ", t)
+    # "brg 090 -> 162 -> 234": a list of bearings (but "dep 20 → 045 1km": a leg after a depth)
+    t = re.sub(r"(?<=\d)\s*(?:->|=>|→)\s*(?=\d+(?:\.\d+)?°?\s*(?:->|=>|→|;|,|$))", " , ", t)
+    t = re.sub(r"->|=>|→|\||(?<![:/])//", " ; ", t)
     t = re.sub(r"(?<=[\w.)])\s+-+\s+(?=[a-z(])", " , ", t)  # "… west 150 m - long sides at …": a dash between clauses
     t = re.sub(r"\bm\s*/\s*s(?:ec)?\b", " mps ", t)
     t = re.sub(r"\bkm\s*/\s*h(?:r)?\b", " kph ", t)

@@ -720,6 +720,10 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             j += 1
         if (j < len(words) and not sentence_break(j) and words[j] in CUE_ROLES
                 and (n + 1 >= len(values) or j < values[n + 1].pos)
+                # "… 300, speed 1.2 m/s", "depth 6: heading 000 400 yd": a cue after a pause that leads
+                # straight into the next number is that number's
+                # (the words, not the segment's values: the next number may be in the next segment)
+                and not (breaks[j] and j + 1 < len(words) and _is(words[j + 1], "<n"))
                 and not (n + 1 < len(values) and values[n + 1].pos == j + 2
                          and set(CUE_ROLES[words[j]]) & set(CUE_ROLES.get(words[j + 1], ())))):
             # … but in "spacing 10 m total extent 60 m" "total" goes with the cue after it, to 60
@@ -918,9 +922,11 @@ def _assign(kind: str, seg: Segment, norm: Normalized) -> tuple[list[Cmd], set[i
     for ks in by_role.values():
         ks.sort(key=lambda k: next(v.pos for v in seg.values if v.index == k))
     # "three circles of 10, 20 and 30 m": a count of commands, not of turns
+    # ("loops r12 r24 r36 ccw x3 each": each one's turns)
     counted = [v for v in seg.values if v.index in by_role.get("turns", ())
                and (v.cue in ("", "circles", "loops", "orbits", "spirals", "rings") or (
-                   v.cue == "times" and len(by_role.get("turns", ())) == 1))]  # "loop it four times, radii of 6, 12, 18, 24 m"
+                   v.cue == "times" and len(by_role.get("turns", ())) == 1))  # "loop it four times, radii of 6, 12, 18, 24 m"
+               and " ".join(norm.words[v.end + 1:v.end + 3]) not in ("times each", "times apiece")]
     if kind in ("Cr", "Sp") and counted and len(by_role.get("radius", [])) == norm.numbers[counted[0].index] > 1:
         by_role["turns"].remove(counted[0].index)
         if not by_role["turns"]:

@@ -69,7 +69,8 @@ def _split_number_words(text: str) -> str:
 
 def _whisper_writing(text: str) -> str:
     # 1,000 -> 1000; not "-33.8480,151.2650" (a pair) nor "0.9,545.4" (a list of decimals)
-    text = re.sub(r"(?<![\d.,])(\d{1,3}),(\d{3})(?![\d.,])", r"\1\2", text)
+    # (a group led by a zero is no thousands: "hdg 090,250m" is a cell, then the next)
+    text = re.sub(r"(?<![\d.,])([1-9]\d{0,2}),(\d{3})(?![\d.,])", r"\1\2", text)
     text = re.sub(r"\b(\d+\.\d+)\.(\d+)\b", r"\1\2", text)  # 36.8.021 -> 36.8021
     return text
 
