@@ -407,6 +407,17 @@ def read(text: str) -> str:
      "[Mv: 0, 150, 1.2, n, n] [Mv: 120, 150, 1.2, n, n] [Mv: 240, 150, 1.2, n, n]"),
     ("start,38.7969,-75.1538\nmove,hdg 090,250m,0.7m/s\nlawnmower,R,sp 10m,ext 60m\nend,38.7968,-75.1535",
      "[Mv: 90, 250, 0.7, n, n] [Tr: right, 10, 60, n, n]"),
+    # the sentences after the end position's are the story's (set P's sign-offs) …
+    (f"{START} Go north 100 m, then circle twice clockwise with a 20 m radius. {END} Ferries run every 40 minutes, "
+     "it's minus 12 on deck and the swell stays under a 1-metre chop until eight. Thanks a million!",
+     "[Mv: 0, 100, 1, n, n] [Cr: 2, 20, cw, n, n]"),
+    # … unless one gives the legs a value
+    ("1. Start at 38.7969 N, 75.1538 W\n2. North 300 m\n3. East 300 m\n4. End at 38.7968 N, 75.1535 W\n"
+     "Note: all legs at 1.2 m/s and 5 m depth.", "[Mv: 0, 300, 1.2, d, 5] [Mv: 90, 300, 1.2, n, n]"),
+    (f"{START} Head due west for 180 m. When it has finished, it can surface and wait for us at 38.7968 N, 75.1535 W.",
+     "[Mv: 270, 180, 1, n, n]"),
+    (f"{START} Spiral outward counter-clockwise, five turns to a radius of 60 m. When it has finished spiralling it "
+     f"should come up. {END}", "[Sp: 5, 60, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -434,6 +445,13 @@ def test_a_value_said_with_the_story_before_the_start_is_used_and_doubted():
                              f"Go west 600 m, then run a lawnmower to the left. {END}"))
     assert print_mission(r.mission) == f"{S} [Mv: 270, 600, 1, n, n] [Tr: left, 100, 400, n, n] {E}"
     assert "before the start" in r.doubts[2] and "context" in r.doubts[0]
+
+
+def test_one_position_said_for_both_the_start_and_the_end():
+    r = rules.read(normalize("A pentagon, 150 m a side, on bearings 0, 72, 144, 216 and 288, in that order, at 0.9 m/s, "
+                             "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))
+    assert print_mission(r.mission) == ("[S: 43.17, 28] " + " ".join(f"[Mv: {b}, 150, 0.9, n, n]" for b in (0, 72, 144, 216, 288))
+                                        + " [E: 43.17, 28]")
 
 
 def test_the_end_may_be_the_launch_point_when_the_text_says_so():

@@ -427,6 +427,14 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bto (?:finish|end|close|wrap up|come home|finish off|round off)(?: the (?:mission|dive|day|run))? ,",
                " finally , ", t)
     # "surface and recover at …", "surface for pick-up at …", "surface at <end>": the end itself
+    # ("… surface and wait for us at <p>": there too)
+    t = re.sub(r"\b(?:surface|come up) and (?:wait|hold|loiter|stay)(?: there)?(?: for (?:us|the boat|pick ?up|recovery))?"
+               r" (?=at\b)", " end ", t)
+    # one position for both: "starting and ending at <p>", "launch and recover at <p>": where it started
+    t = re.sub(r"\b(start(?:ing|s)?|launch(?:ing|es)?|begin(?:ning|s)?) and (?:end(?:ing|s)?|finish(?:ing|es)?|recover(?:ing)?)"
+               r" (at|from)\b", r"back home , \1 \2", t)
+    # "when it has finished spiralling", "once done circling": the command said before, no new one
+    t = re.sub(r"\b(finish(?:ed|es)?|done|completed?) (?:spiral+ing|circling|orbiting|looping|mowing|loitering)\b", r"\1", t)
     t = re.sub(r"(?<!\bthe )\bsurface (?:and |to )?(?=(?:recover|be recovered|for (?:pick ?up|recovery|collection)|at)\b)",
                " ", t)
     # surfacing is a depth change to 0 m: "bring it up to the surface", "surface it"; "on the
@@ -438,6 +446,7 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bbetween (?:the )?(?:vehicle|auv|it|sub|robot) and the (?:seabed|bottom|seafloor|floor|sea floor)\b",
                " above the bottom ", t)
     t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
+    t = re.sub(r"\b(?:for|just this) once\b", " ", t)  # "the sea is calm for once": no count
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|in|its|"

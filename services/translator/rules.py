@@ -319,7 +319,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
     segs: list[Segment] = []
     positions: list[int] = []
     cur = Segment()
-    sentence, start_sentence = 0, -1
+    sentence, start_sentence, last_position_sentence = 0, -1, -1
 
     def close(next_strong: bool) -> None:
         nonlocal cur
@@ -384,6 +384,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                     and "from" in cur.words[-4:]):
                 close(True)  # … but "it spirals out from the start point, <p>, three turns …" goes on
             positions.append(int(w[2:-1]))
+            last_position_sentence = sentence
             i += 1
             continue
         kind = _head_kind(words, i, cur, breaks, norm)
@@ -525,6 +526,18 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         # words after the end position that say no value ("please don't go any further south, there's
         # a cable there") are the story's, not the mission's
         segs = [seg for seg in segs if seg.positions_seen < len(positions) or seg.values or seg.head]
+        # … and so are the sentences after the end position's, when the mission was told before it
+        # ("… finish at <p>. Ferries run every 40 minutes.", "… recover at <p>. It's minus 12 on deck."),
+        # unless one gives the legs a value of the mission ("Note: all legs at 1.2 m/s and 5 m depth")
+        if any(not seg.before_start and seg.positions_seen < len(positions) and (seg.values or seg.head) for seg in segs):
+            after = [seg for seg in segs if seg.positions_seen == len(positions) and seg.sentence > last_position_sentence]
+            kept = {s.sentence for s in after if set(s.words) & {"throughout", "legs", "leg", "sides", "side", "rings", "circles",
+                                                                 "orbits", "lines", "lanes", "passes"}
+                    and any(norm.units[v.index] in ("m", "mps", "deg") for v in s.values)}
+            dropped = [seg for seg in after if seg.sentence not in kept]
+            segs = [seg for seg in segs if seg not in dropped]
+            if segs:  # their numbers are the story's: no command is to use them
+                segs[-1].ignored += [k for seg in dropped for k in [*seg.ignored, *(v.index for v in seg.values)]]
     for seg in segs:
         if seg.before_start:
             for v in list(seg.values):
