@@ -152,6 +152,11 @@ def test_words_are_canonical(text, words):
     ("250° 0,5nm @1,5m/s", "<n0> deg <n1> m at <n2> mps", [250, 926, 1.5], ["deg", "m", "mps"]),
     ("legs=[045:300m, 165:300m]", "legs bearing <n0> <n1> m bearing <n2> <n3> m", [45, 300, 165, 300], ["", "m", "", "m"]),
     ("st N68°12.000 E14°33.000 / hdg 090,250m", "start at <p0> heading <n0> <n1> m", [90, 250], ["", "m"]),
+    # a range said by its ends and its step is the list it stands for; an uneven one stays as said
+    ("radii from 10 m up to 50 m in 10 m steps", "radii <n0> m <n1> m <n2> m <n3> m and <n4> m", [10, 20, 30, 40, 50],
+     ["m"] * 5),
+    ("from 10 m to 35 m in 10 m steps", "from <n0> m to <n1> m in <n2> m steps", [10, 35, 10], ["m"] * 3),
+    ("over the reported sinking position", "over the reported position", [], []),
     # … but a colon with a space after it is a title's, and a comma before three digits a separator
     ("Triangle at 1.5 m/s: bearing 030 for 1,500 m", "triangle at <n0> mps bearing <n1> for <n2> m", [1.5, 30, 1500],
      ["mps", "", "m"]),

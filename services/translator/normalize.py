@@ -447,6 +447,8 @@ def _prepare(text: str) -> str:
                " above the bottom ", t)
     t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
     t = re.sub(r"\b(?:for|just this) once\b", " ", t)  # "the sea is calm for once": no count
+    # "the reported sinking position", "the dive site": a place, no depth change
+    t = re.sub(r"\b(sinking|dive|diving|descent|drop|splash) (position|site|point|location|spot|zone)\b", r"\2", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|in|its|"
@@ -520,7 +522,20 @@ def _prepare(text: str) -> str:
     digits = r"((?:(?:\d|0\d+) )*(?:\d|0\d+))\b(?![.\d])"
     t = re.sub(rf"\b(\d+) point {digits}", lambda m: m.group(1) + "." + m.group(2).replace(" ", ""), t)
 
-    return _diameters(t)
+    return _diameters(_ranges(t))
+
+
+def _ranges(t: str) -> str:
+    """"radii from 10 m up to 50 m in 10 m steps": the list it stands for (at most 12 values)."""
+    def listed(m: re.Match) -> str:
+        a, b, step = float(m.group(1)), float(m.group(2)), float(m.group(3))
+        n = (b - a) / step if step > 0 else -1
+        if not (0 < n <= 11 and abs(n - round(n)) < 1e-9):
+            return m.group(0)
+        values = [f"{a + k * step:g} m" for k in range(round(n) + 1)]
+        return " , ".join(values[:-1]) + " and " + values[-1]
+    return re.sub(r"\b(?:from )?(\d+(?:\.\d+)?) ?m (?:up )?to (\d+(?:\.\d+)?) ?m ?,? (?:in|at) (?:steps of |increments of )?"
+                  r"(\d+(?:\.\d+)?) ?m(?: steps| increments)?\b", listed, t)
 
 
 def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
