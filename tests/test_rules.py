@@ -418,6 +418,9 @@ def read(text: str) -> str:
      "[Mv: 270, 180, 1, n, n]"),
     (f"{START} Spiral outward counter-clockwise, five turns to a radius of 60 m. When it has finished spiralling it "
      f"should come up. {END}", "[Sp: 5, 60, ccw, n, n]"),
+    # "every ring …" names the rings just said: no new ring
+    (f"{START} Fly three rings with radii of 10, 20 and 30 m, twice around each, every ring counter-clockwise, at "
+     f"8 m depth. {END}", "[Cr: 2, 10, ccw, d, 8] [Cr: 2, 20, ccw, n, n] [Cr: 2, 30, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

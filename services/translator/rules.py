@@ -1574,14 +1574,20 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     10 m depth and the last two at 14 m") to the commands of the run before it that each selector
     picks. False, and nothing changed, where the segment is not of that shape."""
     leads = bool(seg.words) and seg.words[0] in SELECTORS | set(EVERY_ONE)  # "all legs being run at …": no leg
-    if (seg.head not in (None, "Poly") or (seg.head and not _selecting(seg)) or (seg.verb and not leads) or seg.compass
+    # "…, every ring counter-clockwise", "each circle at 8 m depth": the word names the run, no new one
+    # (the head word closed the segment before it, so "every" is that one's last word)
+    every_before = bool(seg.head) and seg.start > 0 and norm.words[seg.start - 1] in EVERY_ONE
+    names_run = _names_the_run(norm.words, seg.start, seg.stop) if every_before else (
+        leads and seg.words[0] in EVERY_ONE and _names_the_run(norm.words, seg.start + 1, seg.stop))
+    if ((seg.head not in (None, "Poly") and not names_run) or (seg.head and not _selecting(seg) and not names_run)
+            or (seg.verb and not leads) or seg.compass
             or seg.repeat or not (seg.values or seg.dirs) or not cmds):
         return False
     words = norm.words
     groups: list[tuple[str, int, list[Value], list[str]]] = []  # selector, count, values, turn directions
     values = {v.pos: v for v in seg.values}
     before: list[Value] = []
-    j = seg.start
+    j = seg.start - 1 if every_before and names_run else seg.start
     while j < seg.stop:
         w = words[j]
         if w in SELECTORS or (w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS) or (
