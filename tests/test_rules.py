@@ -421,6 +421,11 @@ def read(text: str) -> str:
     # "every ring …" names the rings just said: no new ring
     (f"{START} Fly three rings with radii of 10, 20 and 30 m, twice around each, every ring counter-clockwise, at "
      f"8 m depth. {END}", "[Cr: 2, 10, ccw, d, 8] [Cr: 2, 20, ccw, n, n] [Cr: 2, 30, ccw, n, n]"),
+    # a depth said after a leg's "and", before "run a lawnmower", is the lawnmower's; "wherever the
+    # lawnmower finishes" is the one just said
+    (f"{START} Go 250 m east and, 5 m above the seabed, run a lawnmower to the left, 25 m spacing and 100 m extent, "
+     f"and, wherever the lawnmower finishes, orbit once clockwise at a 30 m radius. {END}",
+     "[Mv: 90, 250, 1, n, n] [Tr: left, 25, 100, a, 5] [Cr: 1, 30, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -402,6 +402,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             elif cur.head is None and cur.verb and not cur.compass and all(
                     not norm.units[v.index] and _count_noun(words, v.end + 1) for v in cur.values):
                 cur.head = kind  # "go and circle", "fly three concentric circles"
+            elif cur.head is None and cur.verb and not cur.compass and kind in ("Cr", "Sp", "Tr") and cur.values and all(
+                    v.role in ("depth", "alt") for v in cur.values):
+                cur.head = kind  # "…, 5 m above the seabed, run a lawnmower": the depth it was said with
             elif cur.head == kind and not cur.values and not cur.dirs:
                 pass  # "circle, loiter …": one command said twice
             elif cur.head == "Cr" and kind == "Cr" and cur.head_word in ("ripple", "ripples") and not (
@@ -440,7 +443,12 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                                     and cur.head is not None and not (cur.head == "Az" and cur.values)):
             # … but "dive to 10 m, run south-east 500 m": the depth change is complete, a leg begins
             if cur.head is not None or cur.compass or _core_move(cur, norm):
+                # "go 250 m east and, 5 m above the seabed, run a lawnmower …": the lawnmower's
+                ahead = next((KIND_OF_HEAD[x] for x in words[i + 1:i + 4] if x in KIND_OF_HEAD), None)
+                moved = _z_for_next(cur, norm, i) if ahead in ("Cr", "Sp", "Tr") and cur.head is None and _is_leg(
+                    cur, norm) else []
                 close(False)
+                cur.values = moved
             cur.verb = True
             cur.words.append(w)
             i += 1
@@ -1067,6 +1075,9 @@ def _read(norm: Normalized) -> Reading:
         if (seg.head in ("Cr", "Sp", "Tr") and not (seg.values or seg.dirs or seg.sides or seg.repeat)
                 and any(later.head == seg.head for later in segs[s_i + 1:])):
             continue  # "the students voted for a proper lawnmower, so …": the lawnmower is said, with its values, later
+        if (seg.head in ("Cr", "Sp", "Tr") and not (seg.values or seg.dirs or seg.sides or seg.repeat or seg.compass)
+                and prev is not None and prev.kind == seg.head):
+            continue  # "…, and, wherever the lawnmower finishes, orbit …": the one just said
         if _select(seg, cmds, norm, used):
             continue
         if prev is not None and _z_for_run(seg, cmds, norm, used) and not seg.values:
