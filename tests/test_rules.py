@@ -455,6 +455,18 @@ def test_a_value_said_with_the_story_before_the_start_is_used_and_doubted():
     assert "before the start" in r.doubts[2] and "context" in r.doubts[0]
 
 
+def test_what_is_said_to_come_before_a_pattern_told_already_is_put_before_it_and_noted():
+    r = rules.read(normalize(f"{START} The box goes 400 m north, then 400 m east, 400 m south and finally 400 m west, "
+                             f"every side at 1.2 m/s. Before the box pattern, though, it has to descend to 30 m. {END}"))
+    assert print_mission(r.mission) == f"{S} [Az: d, 30] " + " ".join(
+        f"[Mv: {b}, 400, 1.2, n, n]" for b in (0, 90, 180, 270)) + f" {E}"
+    assert rules.ORDER_NOTE in r.doubts[1] and 1 in r.notes and not r.guessed()
+    # told after, and said to come before something told later: as said
+    r = rules.read(normalize(f"{START} Before the lawnmower, though, it has to get down to 20 m and run 300 m on "
+                             f"bearing 045. The lawnmower steps off to starboard, 25 m between lines, 150 m in total. {END}"))
+    assert print_mission(r.mission) == f"{S} [Az: d, 20] [Mv: 45, 300, 1, n, n] [Tr: right, 25, 150, n, n] {E}"
+
+
 def test_one_position_said_for_both_the_start_and_the_end():
     r = rules.read(normalize("A pentagon, 150 m a side, on bearings 0, 72, 144, 216 and 288, in that order, at 0.9 m/s, "
                              "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))

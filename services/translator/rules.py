@@ -138,6 +138,7 @@ class Segment:
     start: int = 0  # the words it was read from: norm.words[start:stop]
     stop: int = 0
     positions_seen: int = 0  # how many positions came before it ended
+    moved_before: bool = False  # said after a pattern, done before it ("before the box, though, …")
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
@@ -577,6 +578,7 @@ def _names_a_place(words: list[str], v: Value, norm: Normalized) -> bool:
 
 
 REPEAT_NOTE = "a repeat of an earlier command"
+ORDER_NOTE = "said after the pattern it comes before ('before the box, though, …'): put before it"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
 def _counts_turns(words: list[str], end: int) -> bool:
@@ -1020,6 +1022,7 @@ def _read(norm: Normalized) -> Reading:
     # identical spiral searches for the lost mooring"): read as context, and said to be so
     context = [seg for seg in segs if seg.before_start]
     segs = [seg for seg in segs if not seg.before_start]
+    segs = _done_before(segs)
     told = _told_before(context, segs, norm)
     named = [seg.head for seg in context if seg.head in ("Cr", "Sp", "Tr") and not seg.values]
     first = segs[0] if segs else None
@@ -1218,6 +1221,8 @@ def _read(norm: Normalized) -> Reading:
             _z_to_run_start(new[0], seg, cmds, norm)
         for c in new if seg.kind_guess else ():
             c.doubts.append(seg.kind_guess)
+        for c in new if seg.moved_before else ():
+            c.doubts.append(ORDER_NOTE)
         _same_values(seg, new, cmds, context, norm)
         for c in new if like is not None else ():
             c.direction = c.direction or like.direction
@@ -1276,6 +1281,27 @@ def _read(norm: Normalized) -> Reading:
 
 PARTICIPLES = {"going", "diving", "descending", "dropping", "rising", "climbing", "ascending", "sinking", "coming",
                "getting", "settling", "way"}  # "… on the way", "going down to 10 m"
+
+
+def _done_before(segs: list[Segment]) -> list[Segment]:
+    """"… every side at 1.2 m/s. Before the box pattern, though, it has to descend to 30 m": a
+    sentence that says what comes before a pattern already told is moved to before it."""
+    out = list(segs)
+    for seg in segs:
+        w = seg.words
+        if len(w) < 3 or w[0] != "before" or w[1] not in ("the", "that", "this"):
+            continue
+        at = out.index(seg)
+        target = next((k for k, s in enumerate(out[:at]) if w[2] in s.words and (
+            w[2] in POLYGONS or (KIND_OF_HEAD.get(w[2]) == s.head and s.head is not None))), None)
+        if target is None:
+            continue  # "before the lawnmower, …" with the lawnmower told after: as said
+        moved = [s for s in out[at:] if s.sentence == seg.sentence]
+        for s in moved:
+            s.moved_before = True
+        out = [s for s in out if s not in moved]
+        out[target:target] = moved
+    return out
 
 
 def _participle(seg: Segment) -> bool:
@@ -1822,7 +1848,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             c.doubts.append(BARE_AT_GUESS)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
-            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE}:
+            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE}:
                 notes.add(len(out))
         if c.unitless:
             unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
