@@ -330,6 +330,8 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"(?<![\w.])d(?=\d)", "depth ", t)  # "SW 500m d20"
     t = re.sub(r"(?<![\w.])a(?=\d+(?:\.\d+)?\b(?!\s*(?:x\b|times\b)))", "altitude ", t)  # "spir cw 6T r70 a4", "@a4"
     t = re.sub(r"(?<![\w.])(ne|nw|se|sw|nne|ene|ese|sse|ssw|wsw|wnw|nnw)(?=\d)", r"\1 ", t)  # "NE100", "SW50m"
+    # … and one letter glued to a distance with its unit: "N300m E300m" (not "S33.85" of a position)
+    t = re.sub(r"(?<![\w.])([nsew])(?=\d+(?:\.\d+)?\s*(?:m|km|ft|yd|nm|nmi)\b)", r"\1 ", t)
     t = re.sub(r"\bsp\s+(?=x\s*\d|\d+\s*(?:x|t|turns)\b|cw\b|ccw\b)", "spiral ", t)  # "SP x8 r80 cw": a spiral, not a spacing
     t = re.sub(r"\b(sp|r)\s*=?\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15", "r=15"
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep|side)[\s,]+(l|r)\b",

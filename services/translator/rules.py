@@ -431,6 +431,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             continue
         if w in MOVE_VERBS and i > 0 and words[i - 1] in ("without", "no", "any", "not", "never"):
             w = ""  # "without any transit": no leg
+        if w == "head" and i > 0 and words[i - 1] in DETERMINERS | {"a", "coral", "well", "reef", "pier", "jetty", "rock"}:
+            w = ""  # "around the coral head with radii of …": a thing, not a leg
         if w == "leg" and i > 0 and words[i - 1] in DISTRIBUTIVE - {"them"} | SELECTORS:
             w = ""  # "each leg at 0.8 m/s", "the first leg at 8 m depth": the legs said, no new one
         if w in MOVE_VERBS and i > 0 and words[i - 1] in ("being", "be", "is", "are", "were", "was"):
