@@ -467,6 +467,13 @@ def test_what_is_said_to_come_before_a_pattern_told_already_is_put_before_it_and
     assert print_mission(r.mission) == f"{S} [Az: d, 20] [Mv: 45, 300, 1, n, n] [Tr: right, 25, 150, n, n] {E}"
 
 
+def test_the_same_heading_is_the_last_legs_and_noted():
+    r = rules.read(normalize(f"{START} Head 120 m on a heading of 060 and circle twice clockwise at a 20 m radius; then "
+                             f"continue on the same heading for another 120 m. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 60, 120, 1, n, n] [Cr: 2, 20, cw, n, n] [Mv: 60, 120, 1, n, n] {E}"
+    assert rules.SAME_HEADING_NOTE in r.doubts[3] and 3 in r.notes
+
+
 def test_one_position_said_for_both_the_start_and_the_end():
     r = rules.read(normalize("A pentagon, 150 m a side, on bearings 0, 72, 144, 216 and 288, in that order, at 0.9 m/s, "
                              "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))

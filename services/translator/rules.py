@@ -581,6 +581,7 @@ def _names_a_place(words: list[str], v: Value, norm: Normalized) -> bool:
 
 REPEAT_NOTE = "a repeat of an earlier command"
 ORDER_NOTE = "said after the pattern it comes before ('before the box, though, …'): put before it"
+SAME_HEADING_NOTE = "the bearing of the leg before ('on the same heading')"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
 def _counts_turns(words: list[str], end: int) -> bool:
@@ -1436,6 +1437,14 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
             for c in new:
                 if "speed" not in c.said:
                     c.values["speed"] = round(fast * factor, 6)
+    if {"heading", "bearing", "course", "direction"} & set(seg.words):
+        # "then continue on the same heading for another 120 m": the last leg's
+        last = next((c for c in reversed(cmds) if c.kind == "Mv"), None)
+        bearing = None if last is None else float(COMPASS_DEG[last.compass]) if last.compass else last.values.get("bear")
+        for c in new if bearing is not None else ():
+            if c.kind == "Mv" and c.compass is None and "bear" not in c.values:
+                c.values["bear"] = bearing
+                c.doubts.append(SAME_HEADING_NOTE)
     if ("depth" in seg.words or "altitude" in seg.words) and "first" in seg.words:
         first = next((c for c in cmds if c.values.keys() & {"depth", "alt"}), None)
         for c in new if first is not None else ():
@@ -1850,7 +1859,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             c.doubts.append(BARE_AT_GUESS)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
-            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE}:
+            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE}:
                 notes.add(len(out))
         if c.unitless:
             unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
