@@ -426,6 +426,11 @@ def read(text: str) -> str:
     (f"{START} Go 250 m east and, 5 m above the seabed, run a lawnmower to the left, 25 m spacing and 100 m extent, "
      f"and, wherever the lawnmower finishes, orbit once clockwise at a 30 m radius. {END}",
      "[Mv: 90, 250, 1, n, n] [Tr: left, 25, 100, a, 5] [Cr: 1, 30, cw, n, n]"),
+    # "Everything at …" after the legs is every leg's; a leg said whole in a cell, then the next
+    (f"{START} Head north 200 m, then east 120 m, then south 80 m. Everything at 1.2 m/s and 5 m depth. {END}",
+     "[Mv: 0, 200, 1.2, d, 5] [Mv: 90, 120, 1.2, n, n] [Mv: 180, 80, 1.2, n, n]"),
+    ("st 38.7969, -75.1538, 380m brg240, 380m hdg 300, N 380m, rec 38.7968, -75.1535",
+     "[Mv: 240, 380, 1, n, n] [Mv: 300, 380, 1, n, n] [Mv: 0, 380, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

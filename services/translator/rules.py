@@ -485,8 +485,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 continue
             if slot in COMPASS_DEG:
                 if cur.compass or cur.head == "Poly" or (cur.head not in (None, "Az") and not cur.verb) or any(
-                        v for v in cur.values if norm.units[v.index] == "deg"):
-                    close(False)
+                        v for v in cur.values if norm.units[v.index] == "deg") or (
+                        brk and _has_bearing(cur, norm) and _has_distance(cur, norm)):
+                    close(False)  # (… and "380m hdg 300, N 380m": a leg said whole, then the next)
                 cur.compass.append(slot)
             elif slot in ("left", "right"):
                 cur.sides.append(slot)
@@ -1639,7 +1640,7 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     while j < seg.stop:
         w = words[j]
         if w in SELECTORS or (w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS) or (
-                w in EVERY_ONE and (groups or _names_the_run(words, j + 1, seg.stop))):
+                w in EVERY_ONE and (groups or w == "everything" or _names_the_run(words, j + 1, seg.stop))):
             if w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS:
                 j += 1
                 w = words[j]
