@@ -158,6 +158,9 @@ def test_words_are_canonical(text, words):
     ("from 10 m to 35 m in 10 m steps", "from <n0> m to <n1> m in <n2> m steps", [10, 35, 10], ["m"] * 3),
     ("over the reported sinking position", "over the reported position", [], []),
     ("N300m E300m; S 33.85 E 151.2", "north <n0> m east <n1> m <p0>", [300, 300], ["m", "m"]),
+    # no latitude is 100: "north a hundred east a hundred" are legs
+    ("then north a hundred east a hundred south a hundred", "then north <n0> east <n1> south <n2>", [100, 100, 100],
+     ["", "", ""]),
     # … but a colon with a space after it is a title's, and a comma before three digits a separator
     ("Triangle at 1.5 m/s: bearing 030 for 1,500 m", "triangle at <n0> mps bearing <n1> for <n2> m", [1.5, 30, 1500],
      ["mps", "", "m"]),

@@ -557,6 +557,8 @@ def _take_coordinates(t: str, coords: list[tuple[float, float]]) -> str:
             return m.group(0)
         if ";" in m.group(0) and not re.search(r"[.°']", m.group(0)):
             return m.group(0)  # "N 100 | E 100": two legs on two lines, not a position
+        if m.group("ah1") and not re.search(r"[.°']", m.group(0)) and float(m.group("ad")) > 90:
+            return m.group(0)  # "then north 100 east 100 south 100": legs (no latitude is 100)
         return keyed(m)
 
     def bare(m: re.Match) -> str:
