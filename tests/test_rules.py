@@ -431,6 +431,9 @@ def read(text: str) -> str:
      "[Mv: 0, 200, 1.2, d, 5] [Mv: 90, 120, 1.2, n, n] [Mv: 180, 80, 1.2, n, n]"),
     ("st 38.7969, -75.1538, 380m brg240, 380m hdg 300, N 380m, rec 38.7968, -75.1535",
      "[Mv: 240, 380, 1, n, n] [Mv: 300, 380, 1, n, n] [Mv: 0, 380, 1, n, n]"),
+    # each radius with its own turns, a circle each
+    ("start=38.7969,-75.1538 | alt=3 | circles cw: r=10m x2, r=20m x2, r=30m x1 | end=38.7968,-75.1535",
+     "[Az: a, 3] [Cr: 2, 10, cw, n, n] [Cr: 2, 20, cw, n, n] [Cr: 1, 30, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -498,6 +498,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 cur.dirs.append(slot)
             i += 1
             continue
+        if (w == "radius" and brk == "," and "radius" in cur.words and cur.head in ("Cr", "Sp", None)
+                and any(not norm.units[v.index] and words[v.end + 1:v.end + 2] == ["times"] for v in cur.values)):
+            close(False)  # "circles cw: r=10m x2, r=20m x2, r=30m x1": each radius with its turns
         if w in ("heading", "bearing", "course", "azimuth", "headings", "bearings") and i + 1 < len(words) and _is(
                 words[i + 1], "<n") and (_is_leg(cur, norm) or cur.head not in (None, "Az", "Poly") or (
                     brk and cur.words[:1] in (["depth"], ["altitude"]) and len(cur.values) == 1)):
