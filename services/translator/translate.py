@@ -22,7 +22,7 @@ from .errors import NoStartError, TranslationError
 from . import rules
 from .evaluate import commands_equal, comparable_commands, missions_match
 from .normalize import CoordinateError, Normalized, normalize
-from .slips import heard_doubts
+from .slips import heard_doubts, repair
 from .vocab import MAX_NUMBERS, MAX_PAIRS, MAX_SLOTS
 
 DEFAULT_CHECKPOINT = Path(__file__).with_name("checkpoint")
@@ -155,7 +155,7 @@ class Translator:
         every command with a value recognisers mishear is marked for the speaker to confirm."""
         t = self._read(text)
         if from_speech:
-            t.uncertain = _merge_doubts(t.uncertain, [Doubt(i, why) for i, why in heard_doubts(t.mission, str(text))])
+            t.uncertain = _merge_doubts(t.uncertain, [Doubt(i, why) for i, why in heard_doubts(t.mission, repair(str(text)))])
         return t
 
     def _read(self, text: object) -> Translation:
