@@ -434,6 +434,18 @@ def read(text: str) -> str:
     # each radius with its own turns, a circle each
     ("start=38.7969,-75.1538 | alt=3 | circles cw: r=10m x2, r=20m x2, r=30m x1 | end=38.7968,-75.1535",
      "[Az: a, 3] [Cr: 2, 10, cw, n, n] [Cr: 2, 20, cw, n, n] [Cr: 1, 30, cw, n, n]"),
+    # "everything at …" said after the last leg, in its sentence, is every leg's; "the middle one"
+    (f"{START} Run east 400 m, then south 150 m, then west 400 m, everything at 1.5 m/s and 5 m deep. {END}",
+     "[Mv: 90, 400, 1.5, d, 5] [Mv: 180, 150, 1.5, n, n] [Mv: 270, 400, 1.5, n, n]"),
+    (f"{START} Three rings, all clockwise, twice round each, with radii of 25, 50 and 75 m: the inner one at 3 m "
+     f"altitude, the middle one at 6 m and the outer one at 9 m altitude. {END}",
+     "[Cr: 2, 25, cw, a, 3] [Cr: 2, 50, cw, a, 6] [Cr: 2, 75, cw, a, 9]"),
+    # a note after the end that gives every leg a value, in brackets
+    ("1. Start at 38.7969 N, 75.1538 W\n2. 400 m on bearing 020\n3. 200 m on bearing 110\n4. End at 38.7968 N, "
+     "75.1535 W\n(all at 1.8 m/s)", "[Mv: 20, 400, 1.8, n, n] [Mv: 110, 200, 1.8, n, n]"),
+    # repeats that grow, said once for all of them
+    (f"{START} Circle once clockwise at a 20 m radius, then do that twice more, each time 10 m wider. {END}",
+     "[Cr: 1, 20, cw, n, n] [Cr: 1, 30, cw, n, n] [Cr: 1, 40, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -491,6 +491,7 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(?:that|this|that same|this same) (speed|pace|depth|altitude|radius)\b", r"the same \1", t)
     t = re.sub(r"\b(every|each) one\b(?! (?:turn|lap|loop|time|orbit|revolution)s?\b)", r"\1 thing", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
+    t = _repeats_that_grow(t)
     t = re.sub(r"\ba single (lap|turn|loop|orbit|revolution|pass|circuit)\b", r"1 \1", t)
     t = re.sub(r"\ba (lap|turn|loop|orbit|revolution|circuit) (each|apiece)\b", r"1 \1 \2", t)
     t = re.sub(r"\b(?:a|one) single\s+((?:(?:cw|ccw)\s+)?(?:circle|orbit|ring|loiter))\b", r"\1 1 times", t)
@@ -525,6 +526,20 @@ def _prepare(text: str) -> str:
     t = re.sub(rf"\b(\d+) point {digits}", lambda m: m.group(1) + "." + m.group(2).replace(" ", ""), t)
 
     return _diameters(_ranges(t))
+
+
+_HOW_MANY_MORE = {"once": 1, "one": 1, "twice": 2, "two": 2, "three": 3, "four": 4, "five": 5}
+
+
+def _repeats_that_grow(t: str) -> str:
+    """"circle once at 20 m, then do that twice more, each time 10 m wider": the repeats said one by
+    one ("repeat that 10 m wider, then repeat that 10 m wider"), each from the one before."""
+    def spelled(m: re.Match) -> str:
+        n = int(m.group(1)) if m.group(1).isdigit() else _HOW_MANY_MORE[m.group(1)]
+        return " , then ".join([f"repeat that {m.group(2)} {m.group(3)}"] * min(n, 5))
+    return re.sub(r"\b(?:do|repeat|fly|run)\s+(?:that|it|this|the same)(?:\s+(?:circle|ring|orbit|loop|spiral|one|thing))?"
+                  r"(?:\s+again)?\s+(once|twice|one|two|three|four|five|[1-5])(?:\s+times?)?\s+more\s*,?\s*each\s+time\s+"
+                  r"((?:\S+\s+){0,3}?(?:m|meters?|metres?))\s+(wider|bigger|larger|further out|deeper|shallower)\b", spelled, t)
 
 
 def _ranges(t: str) -> str:

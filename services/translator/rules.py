@@ -439,9 +439,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             cur.words.append(w)  # "all legs being run at a depth of 5 m": said of the legs, no new one
             i += 1
             continue
-        if w in ("all", "every", "each") and brk and _names_the_run(words, i + 1, len(words)) and (
-                cur.values and _is_leg(cur, norm)):
-            close(False)  # "…, and finally 200 m west, all legs being run at 5 m depth": the run's, not the last leg's
+        if w in ("all", "every", "each", "everything") and brk and (
+                w == "everything" or _names_the_run(words, i + 1, len(words))) and cur.values and _is_leg(cur, norm):
+            # "…, and finally 200 m west, all legs being run at 5 m depth", "…, then north 150 m, everything at
+            # 1.5 m/s and 5 m deep": the run's, not the last leg's
+            close(False)
         if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
                                     and cur.head is not None and not (cur.head == "Az" and cur.values)):
             # … but "dive to 10 m, run south-east 500 m": the depth change is complete, a leg begins
@@ -546,9 +548,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         # unless one gives the legs a value of the mission ("Note: all legs at 1.2 m/s and 5 m depth")
         if any(not seg.before_start and seg.positions_seen < len(positions) and (seg.values or seg.head) for seg in segs):
             after = [seg for seg in segs if seg.positions_seen == len(positions) and seg.sentence > last_position_sentence]
-            kept = {s.sentence for s in after if set(s.words) & {"throughout", "legs", "leg", "sides", "side", "rings", "circles",
-                                                                 "orbits", "lines", "lanes", "passes"}
-                    and any(norm.units[v.index] in ("m", "mps", "deg") for v in s.values)}
+            kept = {s.sentence for s in after if (set(s.words) & {"throughout", "legs", "leg", "sides", "side", "rings",
+                                                                  "circles", "orbits", "lines", "lanes", "passes"}
+                                                  and any(norm.units[v.index] in ("m", "mps", "deg") for v in s.values))
+                    or any(norm.units[v.index] in ("m", "mps") and set(norm.words[max(0, v.pos - 3):v.pos]) & (
+                        DISTRIBUTIVE - {"them"} | {"everything"}) for v in s.values)}  # "(all at 1.8 m/s, …)"
             dropped = [seg for seg in after if seg.sentence not in kept]
             segs = [seg for seg in segs if seg not in dropped]
             if segs:  # their numbers are the story's: no command is to use them
@@ -1064,6 +1068,7 @@ def _read(norm: Normalized) -> Reading:
             seg.repeat = False  # "then again, at 1.5 m/s but at 3 m depth, head northwest 500 m": as before
         if seg.repeat and seg.head is None and prev is not None and seg.values and (
                 (prev.kind != "Mv" and any(norm.units[v.index] == "m" and v.role not in ("depth", "alt")
+                                           and " ".join(norm.words[v.pos + 2:v.pos + 3]) not in GROWING
                                            for v in seg.values))
                 or (seg.verb and (seg.compass or _has_bearing(seg, norm)) and _has_distance(seg, norm))
                 or (not seg.strong_before and all(v.role in ("speed", "depth", "alt") for v in seg.values))):
@@ -1542,7 +1547,7 @@ def _z(values: dict[str, float]) -> dict:
 # "both long legs …, the short ones …", "the inner ring …"
 ORDINALS = {"first": 0, "sec": 1, "second": 1, "third": 2, "fourth": 3, "fifth": 4, "sixth": 5}
 SELECTORS = set(ORDINALS) | {"last", "other", "others", "rest", "remaining", "long", "longer", "short", "shorter",
-                             "inner", "outer", "whole"}
+                             "inner", "outer", "whole", "middle"}
 EVERY_ONE = ("all", "whole", "each", "every", "everything")
 
 
@@ -1691,8 +1696,11 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
             sizes = [c.values.get(role) for c in run]
             if None in sizes or len(set(sizes)) < 2:
                 return False
-            pick = max if word in ("long", "longer", "outer") else min
-            picked = [k for k, size in enumerate(sizes) if size == pick(sizes)]  # type: ignore[type-var]
+            if word == "middle":  # "the inner one at 3 m, the middle one at 6 m and the outer one at 9 m"
+                picked = [k for k, size in enumerate(sizes) if size not in (min(sizes), max(sizes))]  # type: ignore[type-var]
+            else:
+                pick = max if word in ("long", "longer", "outer") else min
+                picked = [k for k, size in enumerate(sizes) if size == pick(sizes)]  # type: ignore[type-var]
         if not picked or (count and len(picked) != count):
             return False
         for v in vals:
@@ -1767,6 +1775,9 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
     return [prev]
 
 
+GROWING = ("wider", "larger", "bigger", "further", "out")  # "repeat that 10 m wider": the radius grows by it
+
+
 def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> list[Cmd]:
     """Copies of what a repeat says again, with what it changes: a turn direction or side ("the same
     lawnmower again but to the right"), a depth or altitude relative to the one in force ("5 m
@@ -1802,7 +1813,7 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
             first.values["alt"] = z_m - delta if word in ("deeper", "lower") else z_m + delta
         else:
             for copy, original in zip(copies, originals):
-                if word in ("wider", "larger", "bigger", "further", "out") and "radius" in original.values:
+                if word in GROWING and "radius" in original.values:
                     copy.values["radius"] = original.values["radius"] + delta
                 elif v.role and v.role in ROLES_OF.get(copy.kind, ()):
                     copy.values[v.role] = delta
