@@ -446,6 +446,13 @@ def read(text: str) -> str:
     # repeats that grow, said once for all of them
     (f"{START} Circle once clockwise at a 20 m radius, then do that twice more, each time 10 m wider. {END}",
      "[Cr: 1, 20, cw, n, n] [Cr: 1, 30, cw, n, n] [Cr: 1, 40, cw, n, n]"),
+    # compass words that say why, around a lawnmower's side: "the north face", "the lines step south",
+    # "the north side on that heading"
+    (f"{START} Run east for 300 m past the north face; after that, lawnmower to starboard (on that heading the "
+     f"lines step south) with 30 m line spacing across a 150 m extent. {END}",
+     "[Mv: 90, 300, 1, n, n] [Tr: right, 30, 150, n, n]"),
+    (f"{START} Run east 500 m, then lawnmower to the left, which is the north side on that heading, 25 m between "
+     f"lines over a 125 m extent. {END}", "[Mv: 90, 500, 1, n, n] [Tr: left, 25, 125, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

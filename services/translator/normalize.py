@@ -489,6 +489,8 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(half|twice|double) (?:of )?(?:that|the|this|its|the same) (speed|pace)\b",
                lambda m: f"the same {m.group(2)} {'halved' if m.group(1) == 'half' else 'doubled'}", t)
     t = re.sub(r"\b(?:that|this|that same|this same) (speed|pace|depth|altitude|radius)\b", r"the same \1", t)
+    # "the north side on that heading", "along this course": the leg's line, pointed at, no bearing said
+    t = re.sub(r"\b(on|along|for|with) (that|this) (heading|bearing|course)\b", r"\1 \2 line", t)
     t = re.sub(r"\b(every|each) one\b(?! (?:turn|lap|loop|time|orbit|revolution)s?\b)", r"\1 thing", t)
     t = re.sub(r"\btwice\b", " 2 times ", t)
     t = _repeats_that_grow(t)

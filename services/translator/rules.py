@@ -55,7 +55,7 @@ LIGHT_VERBS = {"do", "does", "make", "run", "fly", "perform", "complete", "repea
 REPEAT_WORDS = {"repeat", "repeats", "repeated", "repeating", "again", "redo", "another", "same"}
 SAME_VALUE = "same-value"  # "same" naming a value said before ("at the same speed"), not a command
 # after a compass word, a word that makes it a place: "north-west of the dock", "the west coast"
-PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner",
+PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner", "face", "faces",
                "slope", "rim", "entrance", "breakwater", "quay", "pier", "harbour", "harbor", "mole"}
 # a shape said before its legs: its speed, depth and side length belong to the legs that follow
 POLYGONS = {"square", "rectangle", "triangle", "diamond", "pentagon", "hexagon", "heptagon", "octagon", "polygon",
@@ -483,6 +483,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 if cur.values and cur.values[-1].end == i - 1 and norm.units[cur.values[-1].index] == "m" and \
                         words[i + 1] == "of":
                     cur.ignored.append(cur.values.pop().index)  # "roughly 300 m west of the wellhead": where it is
+                i += 1
+                continue
+            if slot in COMPASS_DEG and i > 0 and words[i - 1] in ("step", "steps", "stepping", "stepped") and (
+                    cur.head == "Tr" or (segs and segs[-1].head == "Tr") or "lines" in cur.words):
+                cur.words.append(slot)  # "a lawnmower to starboard (on that heading the lines step south)": why
                 i += 1
                 continue
             if slot in COMPASS_DEG:
