@@ -501,6 +501,22 @@ def test_the_same_heading_is_the_last_legs_and_noted():
     assert rules.SAME_HEADING_NOTE in r.doubts[3] and 3 in r.notes
 
 
+@pytest.mark.parametrize("said, middle", [
+    ("At 2 m/s and 40 m depth, run 1.5 km to the south-east. Circle twice counter-clockwise at a 50 m radius, 5 m off "
+     "the seabed. Then come back the way it went, at the same speed and depth.",
+     "[Mv: 135, 1500, 2, d, 40] [Cr: 2, 50, ccw, a, 5] [Mv: 315, 1500, 2, d, 40]"),
+    ("At 1.4 m/s, run 350 m due west, spiral out three turns counter-clockwise to a 45 m radius, and then come back "
+     "east the same distance at the same speed.", "[Mv: 270, 350, 1.4, n, n] [Sp: 3, 45, ccw, n, n] [Mv: 90, 350, 1.4, n, n]"),
+    ("Head 0.5 nautical miles on 075°, then come back on the reciprocal for the same distance.",
+     "[Mv: 75, 926, 1, n, n] [Mv: 255, 926, 1, n, n]"),
+])
+def test_a_leg_flown_back_is_the_last_one_turned_round_and_noted(said, middle):
+    r = rules.read(normalize(f"{START} {said} {END}"))
+    assert print_mission(r.mission) == f"{S} {middle} {E}"
+    last = len(r.mission.commands) - 2
+    assert rules.RETRACE_NOTE in r.doubts[last] and last in r.notes
+
+
 def test_one_position_said_for_both_the_start_and_the_end():
     r = rules.read(normalize("A pentagon, 150 m a side, on bearings 0, 72, 144, 216 and 288, in that order, at 0.9 m/s, "
                              "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))

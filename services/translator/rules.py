@@ -139,9 +139,10 @@ class Segment:
     stop: int = 0
     positions_seen: int = 0  # how many positions came before it ended
     moved_before: bool = False  # said after a pattern, done before it ("before the box, though, …")
+    retrace: bool = False  # "come back the way it went", "on the reciprocal": the last leg backwards
 
     def empty(self) -> bool:
-        return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat)
+        return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat or self.retrace)
 
 
 @dataclass
@@ -542,6 +543,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             i = end + 1
             continue
         cur.words.append(w)
+        if cur.verb and (w in RETRACE_WORDS or (w in ("came", "went", "come") and cur.words[-3:-1] in (
+                ["way", "it"], ["way", "she"], ["way", "we"]))):
+            cur.retrace = True  # "then come back the way it went", "back on the reciprocal"
         i += 1
     close(True)
     if len(positions) >= 2:
@@ -1241,6 +1245,7 @@ def _read(norm: Normalized) -> Reading:
         for c in new if seg.moved_before else ():
             c.doubts.append(ORDER_NOTE)
         _same_values(seg, new, cmds, context, norm)
+        _retrace(seg, new, cmds)
         for c in new if like is not None else ():
             c.direction = c.direction or like.direction
             c.side = c.side or like.side
@@ -1459,12 +1464,46 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
             if c.kind == "Mv" and c.compass is None and "bear" not in c.values:
                 c.values["bear"] = bearing
                 c.doubts.append(SAME_HEADING_NOTE)
+    said_same = [k for k, w in enumerate(seg.words) if w == SAME_VALUE]
+    z_word = next((w for k in said_same for w in seg.words[k + 1:k + 4] if w in ("depth", "altitude")), None)
+    if z_word is not None and "first" not in seg.words:
+        # "… come back the way it went, at the same speed and depth": the last one said
+        role = "depth" if z_word == "depth" else "alt"
+        said = next((c.values[role] for c in reversed(cmds) if role in c.values), None)
+        for c in new if said is not None else ():
+            if not c.values.keys() & {"depth", "alt"}:
+                c.values[role] = said
     if ("depth" in seg.words or "altitude" in seg.words) and "first" in seg.words:
         first = next((c for c in cmds if c.values.keys() & {"depth", "alt"}), None)
         for c in new if first is not None else ():
             role = "depth" if "depth" in first.values else "alt"
             if not c.values.keys() & {"depth", "alt"}:
                 c.values[role] = first.values[role]  # "… at the same depth as the first leg"
+
+
+RETRACE_WORDS = {"reciprocal", "retracing", "retrace", "retraces", "retraced"}
+RETRACE_NOTE = "the leg before, flown back ('the way it went', 'on the reciprocal')"
+
+
+def _retrace(seg: Segment, new: list[Cmd], cmds: list[Cmd]) -> None:
+    """"Then come back the way it went", "come back on the reciprocal for the same 600 yards", "come
+    back east the same distance": the last leg's bearing turned round and its distance, where the
+    leg says neither."""
+    last = next((c for c in reversed(cmds) if c.kind == "Mv"), None)
+    if last is None:
+        return
+    bearing = float(COMPASS_DEG[last.compass]) if last.compass else last.values.get("bear")
+    same_length = SAME_VALUE in seg.words and {"distance", "length", "way"} & set(seg.words)
+    for c in new:
+        if c.kind != "Mv" or not (seg.retrace or same_length):
+            continue
+        if seg.retrace and c.compass is None and "bear" not in c.values and bearing is not None:
+            c.values["bear"] = (bearing + 180) % 360
+            c.doubts.append(RETRACE_NOTE)
+        if "dist" not in c.values and "dist" in last.values:
+            c.values["dist"] = last.values["dist"]
+            if RETRACE_NOTE not in c.doubts:
+                c.doubts.append(RETRACE_NOTE)
 
 
 def _relative_depths(cmds: list[Cmd], norm: Normalized) -> None:
@@ -1879,7 +1918,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             c.doubts.append(BARE_AT_GUESS)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
-            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE}:
+            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE}:
                 notes.add(len(out))
         if c.unitless:
             unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
