@@ -517,6 +517,14 @@ def test_a_leg_flown_back_is_the_last_one_turned_round_and_noted(said, middle):
     assert rules.RETRACE_NOTE in r.doubts[last] and last in r.notes
 
 
+def test_a_pattern_at_the_end_of_each_leg_is_flown_after_every_leg_and_noted():
+    r = rules.read(normalize(f"{START} Run 200 m each on bearings 010, 100 and 190, in that order, at 4 m altitude, "
+                             f"orbiting once clockwise with a 10 m radius at the end of every leg. {END}"))
+    legs = [f"[Mv: {b}, 200, 1, {'a, 4' if b == 10 else 'n, n'}] [Cr: 1, 10, cw, n, n]" for b in (10, 100, 190)]
+    assert print_mission(r.mission) == f"{S} {' '.join(legs)} {E}"
+    assert all(rules.EACH_LEG_NOTE in r.doubts[i] and i in r.notes for i in (2, 4, 6))
+
+
 def test_one_position_said_for_both_the_start_and_the_end():
     r = rules.read(normalize("A pentagon, 150 m a side, on bearings 0, 72, 144, 216 and 288, in that order, at 0.9 m/s, "
                              "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))

@@ -1272,6 +1272,9 @@ def _read(norm: Normalized) -> Reading:
                     c.values.setdefault(role, value)
                 c.said.add(role)
             shape_legs += 1
+        if _after_each_leg(seg, new, cmds, norm):
+            last_new = new
+            continue
         cmds.extend(new)
         last_new = new
     for p in pending:  # attributes said last with nothing after them: the last command's
@@ -1479,6 +1482,29 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
             role = "depth" if "depth" in first.values else "alt"
             if not c.values.keys() & {"depth", "alt"}:
                 c.values[role] = first.values[role]  # "… at the same depth as the first leg"
+
+
+EACH_LEG_NOTE = "one after every leg, as said ('at the end of each leg')"
+
+
+def _after_each_leg(seg: Segment, new: list[Cmd], cmds: list[Cmd], norm: Normalized) -> bool:
+    """"…, and at the end of each leg orbit the well there once", "orbiting once clockwise at the end
+    of every leg": a copy of the pattern after each leg of the run just said. True where done."""
+    words = norm.words[max(0, seg.start - 6):seg.stop]  # (said before the pattern's head word, too)
+    each = any(a in ("each", "every") and b in ("leg", "legs", "side", "sides") for a, b in zip(words, words[1:]))
+    if not (each and len(new) == 1 and new[0].kind in ("Cr", "Sp") and ("end" in words or "after" in words)):
+        return False
+    run = _trailing_run(cmds, lambda c: c.kind == "Mv")
+    if len(run) < 2:
+        return False
+    start = len(cmds) - len(run)
+    rebuilt = cmds[:start]
+    for leg in run:
+        copy = Cmd(kind=new[0].kind, values=dict(new[0].values), direction=new[0].direction,
+                   doubts=[*new[0].doubts, EACH_LEG_NOTE], sentence=new[0].sentence, said=set(new[0].said))
+        rebuilt += [leg, copy]
+    cmds[:] = rebuilt
+    return True
 
 
 RETRACE_WORDS = {"reciprocal", "retracing", "retrace", "retraces", "retraced"}
@@ -1918,7 +1944,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             c.doubts.append(BARE_AT_GUESS)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
-            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE}:
+            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE}:
                 notes.add(len(out))
         if c.unitless:
             unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
