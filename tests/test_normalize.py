@@ -158,6 +158,12 @@ def test_words_are_canonical(text, words):
     ("from 10 m to 35 m in 10 m steps", "from <n0> m to <n1> m in <n2> m steps", [10, 35, 10], ["m"] * 3),
     ("over the reported sinking position", "over the reported position", [], []),
     ("N300m E300m; S 33.85 E 151.2", "north <n0> m east <n1> m <p0>", [300, 300], ["m", "m"]),
+    # "down the corridor" is a way, not a depth; "a nautical mile on 090°" a distance, "about a nautical
+    # mile long" the story's
+    ("head due west 400 m down the proposed corridor", "head due west <n0> m along the proposed corridor", [400],
+     ["m"]),
+    ("then a nautical mile on 090°; it is about a nautical mile long", "then <n0> m on <n1> deg it is about a nautical "
+     "mile long", [1852, 90], ["m", "deg"]),
     # no latitude is 100: "north a hundred east a hundred" are legs
     ("then north a hundred east a hundred south a hundred", "then north <n0> east <n1> south <n2>", [100, 100, 100],
      ["", "", ""]),

@@ -525,6 +525,12 @@ def test_a_pattern_at_the_end_of_each_leg_is_flown_after_every_leg_and_noted():
     assert all(rules.EACH_LEG_NOTE in r.doubts[i] and i in r.notes for i in (2, 4, 6))
 
 
+def test_a_cue_said_with_held_or_kept_before_its_value():
+    r = rules.read(normalize(f"{START} Three legs of 150 m each on bearings 060, 180 and 300, in that order, all at "
+                             f"1.2 m/s with the altitude held at 4 m. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 60, 150, 1.2, a, 4] [Mv: 180, 150, 1.2, n, n] [Mv: 300, 150, 1.2, n, n] {E}"
+
+
 def test_one_position_said_for_both_the_start_and_the_end():
     r = rules.read(normalize("A pentagon, 150 m a side, on bearings 0, 72, 144, 216 and 288, in that order, at 0.9 m/s, "
                              "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))

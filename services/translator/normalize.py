@@ -449,6 +449,9 @@ def _prepare(text: str) -> str:
                " above the bottom ", t)
     t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
     t = re.sub(r"\b(?:for|just this) once\b", " ", t)  # "the sea is calm for once": no count
+    t = re.sub(r"\bdown the\b", " along the ", t)  # "400 m down the proposed corridor": a way, no depth
+    t = re.sub(r"(?<!half )(?<!of )(?<!and )\ba (nautical mile|kilomet(?:er|re)|cable)\b(?! and a half)"
+               r"(?= (?:on|at|heading|bearing|course|due|north|south|east|west)\b)", r"1 \1", t)  # "then a nautical mile on 090°"
     # "the reported sinking position", "the dive site": a place, no depth change
     t = re.sub(r"\b(sinking|dive|diving|descent|drop|splash) (position|site|point|location|spot|zone)\b", r"\2", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
@@ -463,7 +466,8 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
                r"which\b|is\b|was\b|of\b|for\b|to\b|we\b|at\b(?![^.;,]{0,25}\b(?:m|ft|feet|yards?|yd|km|meters?|metres?)\b)))", r"\1 thing", t)
     # a value for every leg: "at 1.2 m/s the whole way"
-    t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route)|all the way(?! (?:back|home|to)\b)"
+    t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route|thing|lot|job|dive|plan)"
+               r"|all the way(?! (?:back|home|to)\b)"
                r"|for the (?:whole|entire) (?:mission|run|survey|route))\b", " throughout ", t)
     # "repeat the ring twice as wide": a radius doubled, not two turns
     t = re.sub(r"\btwice (?:as (?:wide|large|big|broad)|the (?:radius|size|diameter|width))\b", " doubled ", t)

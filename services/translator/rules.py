@@ -92,7 +92,8 @@ for _role, _words in CUES.items():
 FILLER = {"of", "a", "an", "the", "to", "at", "is", "about", "approximately", "roughly", "around", "some", "set",
           "be", "by", "with", "and", "approx", "circa", "nominal", "constant", "steady", "maintain", "hold",
           "keeping", "keep", "holding", "target", "its", "line", "lines", "lane", "lanes", "track", "sea",
-          "please", "exactly", "just", "only", "for", "in", "on", "must", "should", "we", "want", "that"}
+          "please", "exactly", "just", "only", "for", "in", "on", "must", "should", "we", "want", "that",
+          "held", "kept"}  # "with the altitude held at 4 m"
 ROLES_OF = {"Mv": ("bear", "dist", "speed", "depth", "alt"), "Tr": ("spacing", "extent", "depth", "alt"),
             "Az": ("depth", "alt"), "Cr": ("turns", "radius", "depth", "alt"), "Sp": ("turns", "radius", "depth", "alt")}
 REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp": ("radius",), "Az": ()}
