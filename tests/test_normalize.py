@@ -147,7 +147,7 @@ def test_words_are_canonical(text, words):
     ("circle=cw,r=20m,n=2; N=400m; mv brg=180 d=40m", "circle cw radius <n0> m <n1> times north <n2> m move bearing "
      "<n3> distance <n4> m", [20, 2, 400, 180, 40], ["m", "", "m", "", "m"]),
     ("↓30ft → spiral ccw ×4 r40m ≈3m over bottom", "descend to <n0> m spiral ccw <n1> times radius <n2> m about <n3> m "
-     "over bottom", [9.144, 4, 40, 3], ["m", "", "m", "m"]),
+     "above the bottom", [9.144, 4, 40, 3], ["m", "", "m", "m"]),
     ("orbit ccw Ø40m ×1", "orbit ccw radius <n0> m <n1> times", [20, 1], ["m", ""]),
     ("250° 0,5nm @1,5m/s", "<n0> deg <n1> m at <n2> mps", [250, 926, 1.5], ["deg", "m", "mps"]),
     ("legs=[045:300m, 165:300m]", "legs bearing <n0> <n1> m bearing <n2> <n3> m", [45, 300, 165, 300], ["", "m", "", "m"]),
@@ -158,6 +158,9 @@ def test_words_are_canonical(text, words):
     ("from 10 m to 35 m in 10 m steps", "from <n0> m to <n1> m in <n2> m steps", [10, 35, 10], ["m"] * 3),
     ("over the reported sinking position", "over the reported position", [], []),
     ("N300m E300m; S 33.85 E 151.2", "north <n0> m east <n1> m <p0>", [300, 300], ["m", "m"]),
+    ("spiral ccw ×4 r40m ≈3m over bottom; radii of 12, 24 and 36 m, one each; the low on the 21st",
+     "spiral ccw <n0> times radius <n1> m about <n2> m above the bottom radii of <n3> m <n4> m and <n5> m <n6> times "
+     "each the low on the", [4, 40, 3, 12, 24, 36, 1], ["", "m", "m", "m", "m", "m", ""]),
     # "down the corridor" is a way, not a depth; "a nautical mile on 090°" a distance, "about a nautical
     # mile long" the story's
     ("head due west 400 m down the proposed corridor", "head due west <n0> m along the proposed corridor", [400],

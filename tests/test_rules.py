@@ -536,6 +536,12 @@ def test_a_cue_said_with_held_or_kept_before_its_value():
         f"{S} [Mv: 60, 150, 1.2, a, 4] [Mv: 180, 150, 1.2, n, n] [Mv: 300, 150, 1.2, n, n] {E}"))
 
 
+def test_a_depth_said_with_both_after_two_commands_is_theirs():
+    r = rules.read(normalize(f"{START} It runs 600 m on 030° at 1.2 m/s and then lawnmowers to the right with 40 m "
+                             f"spacing over a 160 m extent, both 5 m off the seabed. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 30, 600, 1.2, a, 5] [Tr: right, 40, 160, n, n] {E}"
+
+
 def test_one_position_said_for_both_the_start_and_the_end():
     r = rules.read(normalize("A pentagon, 150 m a side, on bearings 0, 72, 144, 216 and 288, in that order, at 0.9 m/s, "
                              "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))

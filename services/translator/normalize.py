@@ -320,6 +320,7 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(" + "|".join(_LABEL_AFTER) + r")\b",
                lambda m: f"{_LABEL_AFTER[m.group(2)]} {m.group(1)}", t)
     t = re.sub(r"(?<![\w.])(\d+)t\b", r"\1 turns", t)  # "circ 1t r20": turns
+    t = re.sub(r"(?<![\w.])(?:[12]\d|3[01])(?:st|nd|rd|th)\b", " ", t)  # "on the 21st": a date, not "21 st(art)"
     t = re.sub(r"(?<![\w.])(1|2|3|4|5|6|7|8|9)(?:st|nd|rd|th)\b",
                lambda m: ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth")[
                    int(m.group(1)) - 1], t)  # "dpt20 on 1st": an ordinal, not a start
@@ -450,6 +451,9 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
     t = re.sub(r"\b(?:for|just this) once\b", " ", t)  # "the sea is calm for once": no count
     t = re.sub(r"\bdown the\b", " along the ", t)  # "400 m down the proposed corridor": a way, no depth
+    t = re.sub(r"(\d)\s*(m|ft|feet|metres?|meters?) over (?:the )?(bottom|seabed|seafloor|sea floor|reef)\b", r"\1 \2 above the \3",
+               t)  # "≈3m over bottom": an altitude, not an extent
+    t = re.sub(r"\b(?:one|1) (each|apiece)\b", r"1 times \1", t)  # "radii of 12, 24 and 36 m, one each"
     t = re.sub(r"(?<!half )(?<!of )(?<!and )\ba (nautical mile|kilomet(?:er|re)|cable)\b(?! and a half)"
                r"(?= (?:on|at|heading|bearing|course|due|north|south|east|west)\b)", r"1 \1", t)  # "then a nautical mile on 090°"
     # "the reported sinking position", "the dive site": a place, no depth change

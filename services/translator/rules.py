@@ -1241,6 +1241,8 @@ def _read(norm: Normalized) -> Reading:
             c.sentence = seg.sentence
         if len(new) == 1 and prev is not None and prev.kind == kind:
             _z_to_run_start(new[0], seg, cmds, norm)
+        elif len(new) == 1 and prev is not None:
+            _z_for_both(new[0], prev, seg, norm)
         for c in new if seg.kind_guess else ():
             c.doubts.append(seg.kind_guess)
         for c in new if seg.moved_before else ():
@@ -1678,6 +1680,19 @@ def _z_to_run_start(cmd: Cmd, seg: Segment, cmds: list[Cmd], norm: Normalized) -
         return
     run[0].values[role] = cmd.values.pop(role)
     run[0].sources[role] = cmd.sources.pop(role)
+
+
+def _z_for_both(cmd: Cmd, prev: Cmd, seg: Segment, norm: Normalized) -> None:
+    """"It runs 600 m on 030° and then lawnmowers to the right …, both 5 m off the seabed": the depth
+    said last with "both" is the two commands', from the first (the second holds it)."""
+    role = next((r for r in ("depth", "alt") if r in cmd.values and r in cmd.sources), None)
+    if role is None or prev.values.keys() & {"depth", "alt"} or prev.sentence != seg.sentence:
+        return
+    v = next((x for x in seg.values if x.index == cmd.sources[role]), None)
+    if v is None or "both" not in norm.words[max(0, v.pos - 2):v.pos]:
+        return
+    prev.values[role] = cmd.values.pop(role)
+    prev.sources[role] = cmd.sources.pop(role)
 
 
 def _names_the_run(words: list[str], j: int, stop: int) -> bool:
