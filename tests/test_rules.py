@@ -536,6 +536,12 @@ def test_a_cue_said_with_held_or_kept_before_its_value():
         f"{S} [Mv: 60, 150, 1.2, a, 4] [Mv: 180, 150, 1.2, n, n] [Mv: 300, 150, 1.2, n, n] {E}"))
 
 
+def test_a_depth_kept_after_then_is_the_next_commands_even_after_a_speed():
+    r = rules.read(normalize(f"{START} Go south for 300 m at 1.2 m/s, and then, keeping 3 m above the seabed, circle "
+                             f"clockwise once at a 25 m radius. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 180, 300, 1.2, n, n] [Cr: 1, 25, cw, a, 3] {E}"
+
+
 def test_a_depth_said_with_both_after_two_commands_is_theirs():
     r = rules.read(normalize(f"{START} It runs 600 m on 030° at 1.2 m/s and then lawnmowers to the right with 40 m "
                              f"spacing over a 160 m extent, both 5 m off the seabed. {END}"))

@@ -688,8 +688,10 @@ def _z_for_next(seg: Segment, norm: Normalized, head_pos: int) -> list[Value]:
     if last.role not in ("depth", "alt") or norm.units[last.index] != "m":
         return []
     between = words[seg.values[-2].end + 1:last.pos]
-    if not ({"and"} | HOLD_VERBS) & set(between) or seg.values[-2].role in ("depth", "alt", "speed") or norm.units[
-            seg.values[-2].index] == "mps":
+    # ("… at 1.2 m/s, and then, keeping 3 m above the seabed, circle …": the circle's, after "then")
+    told_next = bool({"then", "keeping", "holding"} & set(between))
+    if not ({"and"} | HOLD_VERBS) & set(between) or (not told_next and (
+            seg.values[-2].role in ("depth", "alt", "speed") or norm.units[seg.values[-2].index] == "mps")):
         return []  # "at 1.2 m/s and 25 m depth circle …": the leg's attributes, said together
     after = set(words[last.end + 1:head_pos])
     if not after <= Z_CUES | FILLER | SUBJECTS | {"bottom", "seabed", "seafloor", "off", "above", "m"}:
