@@ -542,6 +542,21 @@ def test_a_depth_kept_after_then_is_the_next_commands_even_after_a_speed():
     assert print_mission(r.mission) == f"{S} [Mv: 180, 300, 1.2, n, n] [Cr: 1, 25, cw, a, 3] {E}"
 
 
+@pytest.mark.parametrize("said", [
+    "The first side runs north for 80 m; the second east for 80 m and the last one south for 80 m, closing the "
+    "square, all three sides at 0.8 m/s and 2 m above the seabed.",
+    "Leg one runs north for 80 m, leg two east for 80 m and leg three south for 80 m, which closes the triangle; the "
+    "three legs are flown at 0.8 m/s and 2 m above the seabed.",
+])
+def test_the_shape_the_legs_close_is_no_new_one_and_the_legs_named_after_them_get_the_values(said):
+    from services.translator.evaluate import missions_match
+    from shared.language import parse_mission
+
+    r = rules.read(normalize(f"{START} {said} {END}"))
+    assert missions_match(r.mission, parse_mission(
+        f"{S} [Mv: 0, 80, 0.8, a, 2] [Mv: 90, 80, 0.8, n, n] [Mv: 180, 80, 0.8, n, n] {E}")), print_mission(r.mission)
+
+
 def test_a_depth_said_with_both_after_two_commands_is_theirs():
     r = rules.read(normalize(f"{START} It runs 600 m on 030° at 1.2 m/s and then lawnmowers to the right with 40 m "
                              f"spacing over a 160 m extent, both 5 m off the seabed. {END}"))

@@ -451,6 +451,9 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
     t = re.sub(r"\b(?:for|just this) once\b", " ", t)  # "the sea is calm for once": no count
     t = re.sub(r"\bdown the\b", " along the ", t)  # "400 m down the proposed corridor": a way, no depth
+    # "…, closing the square, all four sides at 0.8 m/s": the shape the legs make, no new one
+    t = re.sub(r"\b(clos(?:e|es|ing)|complet(?:e|es|ing)|finish(?:es|ing)?) (?:the|this|our|that) (?:square|box|rectangle|"
+               r"triangle|pentagon|hexagon|octagon|diamond|polygon|shape|loop|circuit)\b", r"\1 it", t)
     t = re.sub(r"(\d)\s*(m|ft|feet|metres?|meters?) over (?:the )?(bottom|seabed|seafloor|sea floor|reef)\b", r"\1 \2 above the \3",
                t)  # "≈3m over bottom": an altitude, not an extent
     t = re.sub(r"\b(?:one|1) (each|apiece)\b", r"1 times \1", t)  # "radii of 12, 24 and 36 m, one each"

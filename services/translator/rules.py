@@ -1724,6 +1724,10 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     every_before = bool(seg.head) and seg.start > 0 and norm.words[seg.start - 1] in EVERY_ONE
     names_run = _names_the_run(norm.words, seg.start, seg.stop) if every_before else (
         leads and seg.words[0] in EVERY_ONE and _names_the_run(norm.words, seg.start + 1, seg.stop))
+    # "…; the three legs are flown at 1.4 m/s and 15 m depth": the run, counted
+    the_run = (not leads and norm.words[seg.start:seg.start + 1] == ["the"] and seg.start + 2 < seg.stop
+               and _is(norm.words[seg.start + 1], "<n") and _names_the_run(norm.words, seg.start + 1, seg.stop))
+    leads = leads or the_run
     if ((seg.head not in (None, "Poly") and not names_run) or (seg.head and not _selecting(seg) and not names_run)
             or (seg.verb and not leads) or seg.compass
             or seg.repeat or not (seg.values or seg.dirs) or not cmds):
@@ -1736,7 +1740,8 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     while j < seg.stop:
         w = words[j]
         if w in SELECTORS or (w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS) or (
-                w in EVERY_ONE and (groups or w == "everything" or _names_the_run(words, j + 1, seg.stop))):
+                w in EVERY_ONE and (groups or w == "everything" or _names_the_run(words, j + 1, seg.stop))) or (
+                the_run and j == seg.start):
             if w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS:
                 j += 1
                 w = words[j]
@@ -1747,7 +1752,7 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                     count = int(norm.numbers[values[at].index])
                     used.add(values.pop(at).index)
                     j = max(j, at)
-            groups.append(("whole" if w in EVERY_ONE else w, count, [], []))
+            groups.append(("whole" if w in EVERY_ONE or w == "the" else w, count, [], []))
         elif j in values and not (j + 1 < seg.stop and words[j + 1] in SELECTORS):
             if not groups:
                 before.append(values.pop(j))  # "1.2 m/s on all five legs": only "all" may take these
