@@ -557,6 +557,12 @@ def test_the_shape_the_legs_close_is_no_new_one_and_the_legs_named_after_them_ge
         f"{S} [Mv: 0, 80, 0.8, a, 2] [Mv: 90, 80, 0.8, n, n] [Mv: 180, 80, 0.8, n, n] {E}")), print_mission(r.mission)
 
 
+def test_everything_is_every_command_of_the_mission_whatever_its_kind():
+    r = rules.read(normalize(f"{START} Go south 150 m and circle once clockwise at a 12 m radius, then south another "
+                             f"150 m. Everything is flown 1 m off the bottom at 1.2 m/s. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 180, 150, 1.2, a, 1] [Cr: 1, 12, cw, n, n] [Mv: 180, 150, 1.2, n, n] {E}"
+
+
 def test_a_depth_said_with_both_after_two_commands_is_theirs():
     r = rules.read(normalize(f"{START} It runs 600 m on 030° at 1.2 m/s and then lawnmowers to the right with 40 m "
                              f"spacing over a 160 m extent, both 5 m off the seabed. {END}"))

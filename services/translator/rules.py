@@ -1769,6 +1769,8 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     groups[0][2][:0] = before
     kind = cmds[-1].kind
     run = _trailing_run(cmds, lambda c: c.kind == kind or {c.kind, kind} <= {"Cr", "Sp"})
+    if "everything" in seg.words and len(groups) == 1 and groups[0][0] == "whole":
+        run = list(cmds)  # "Everything is flown 1 m off the bottom": legs and circles alike
     if len(run) < 2:
         return False
     _cue_roles(norm, seg.values)
@@ -1813,6 +1815,8 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                 role = v.role
                 if role in ("depth", "alt") and k - 1 in picked:
                     continue  # "the first two at 10 m depth": the second holds the depth the first went to
+                if role not in ROLES_OF[c.kind]:
+                    continue  # "everything at 1.2 m/s": the legs' speed, not the circles'
                 if role in ("depth", "alt"):
                     c.values.pop("alt" if role == "depth" else "depth", None)
                 c.values[role] = norm.numbers[v.index]
