@@ -631,7 +631,12 @@ WORDS = ["start", "at", "end", "circle", "spiral", "track", "left", "right", "no
          # the words of selectors, references and relative values
          "the first", "the last", "two", "legs", "both", "long", "short", "the other", "rings", "keep", "and",
          "deeper", "shallower", "that speed", "half that speed", "box", "the same box", "ones", "recover at",
-         "T-112", "23:30", "in 1791", "r-15", "one lap each on radii of", "the whole"]
+         "T-112", "23:30", "in 1791", "r-15", "one lap each on radii of", "the whole",
+         # and of the classes of sets P and Q
+         "everything", "come back the way it went", "on the reciprocal", "at the end of each leg", "orbit", "=", ":",
+         "×2", "↓", "Ø40m", "0,5nm", "on the 21st", "closing the square", "before the box", "the middle one",
+         "do that twice more, each time 10 m wider", "north a hundred", "N300m", "hdg:330", "n=2", "for once",
+         "starting and ending at", "from 10 m up to 50 m in 10 m steps", "the three legs", "then", "same heading"]
 
 
 @settings(max_examples=400, deadline=None)
