@@ -563,6 +563,24 @@ def test_everything_is_every_command_of_the_mission_whatever_its_kind():
     assert print_mission(r.mission) == f"{S} [Mv: 180, 150, 1.2, a, 1] [Cr: 1, 12, cw, n, n] [Mv: 180, 150, 1.2, n, n] {E}"
 
 
+def test_silent_classes_of_the_fresh_sets_are_read_or_refused():
+    # a list of diameters with "diameter" after it: every one halved
+    r = rules.read(normalize(f"{START} Ripple at 12 m depth: clockwise circles of 40, 80 and 120 m diameter, one turn "
+                             f"each. {END}"))
+    assert print_mission(r.mission) == f"{S} [Cr: 1, 20, cw, d, 12] [Cr: 1, 40, cw, n, n] [Cr: 1, 60, cw, n, n] {E}"
+    # "everything at …" said after a lawnmower in the same sentence: the leg's too
+    r = rules.read(normalize(f"{START} Transit 250 m north-east, then lawnmower to the right, lanes 20 m apart and "
+                             f"100 m across, everything at 3 m above the bottom. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 45, 250, 1, a, 3] [Tr: right, 20, 100, n, n] {E}"
+    # values and no command read: refused, not a mission of two ends
+    with pytest.raises(TranslationError, match="no command"):
+        rules.read(normalize("st 23.0241S 43.1522W / hex 150m sides d6: 000, 060, 120 / fin 23.0240S 43.1521W"))
+    # the start said after the end: refused by this reader, not swapped or taken in order
+    with pytest.raises(TranslationError, match="start position is said after the end"):
+        rules.read(normalize("Transit 1.5 km on heading 200. We'll recover at 23.9069 N, 35.4767 E. Start is the dock "
+                             "at 23.9200 N, 35.4850 E, of course."))
+
+
 def test_a_depth_said_with_both_after_two_commands_is_theirs():
     r = rules.read(normalize(f"{START} It runs 600 m on 030° at 1.2 m/s and then lawnmowers to the right with 40 m "
                              f"spacing over a 160 m extent, both 5 m off the seabed. {END}"))

@@ -389,6 +389,9 @@ def _diameters(t: str) -> str:
     t = re.sub(r"\bdiameters\b\s*(?:of\s*)?((?:\d+(?:\.\d+)?(?:\s*" + _units + r")?(?!\s*(?:[a-z]+\s+)?(?:deep|depth|down|"
                r"above|off|below|altitude|high)\b)\s*(?:,|and|or)?\s*)+)",
                lambda m: "radii " + re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)", lambda x: half(x.group(1)), m.group(1)), t)
+    # "circles of 40, 80 and 120 m diameter": the list before, said with one unit and "diameter" after
+    t = re.sub(r"(?<![\w.])((?:\d+(?:\.\d+)?\s*(?:,|and|or)\s*)+)(?=\d+(?:\.\d+)?\s*(?:m|meters?|metres?|ft|feet|yd|yards?)?\s*"
+               r"diameters?\b)", lambda m: re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)", lambda x: half(x.group(1)), m.group(1)), t)
     t = re.sub(r"(?<![\w.])(\d+(?:\.\d+)?)(\s*(?:m|meters?|metres?|ft|feet|foot|yd|yards?|km)?\s*)(?:-\s*|in\s+|across\s+(?:the\s+)?)?diameter\b",
                lambda m: f"{half(m.group(1))}{m.group(2)} radius", t)
     return re.sub(r"\bdiameter\b\s*(?:of|is|:|=)?\s*(?:about |approximately |roughly )?(\d+(?:\.\d+)?)",

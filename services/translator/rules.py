@@ -442,7 +442,8 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             i += 1
             continue
         if w in ("all", "every", "each", "everything") and brk and (
-                w == "everything" or _names_the_run(words, i + 1, len(words))) and cur.values and _is_leg(cur, norm):
+                w == "everything" or _names_the_run(words, i + 1, len(words))) and cur.values and (
+                _is_leg(cur, norm) or (w == "everything" and cur.head in ("Tr", "Cr", "Sp"))):
             # "…, and finally 200 m west, all legs being run at 5 m depth", "…, then north 150 m, everything at
             # 1.5 m/s and 5 m deep": the run's, not the last leg's
             close(False)
@@ -1033,6 +1034,12 @@ def _ends_at(norm: Normalized, position: int) -> bool:
     return bool(before) and before[-1] in END_WORDS
 
 
+def _starts_at(norm: Normalized, position: int) -> bool:
+    """Whether the words just before position ``position`` say the mission starts there."""
+    at = norm.words.index(f"<p{position}>")
+    return bool({"start", "starts", "launch", "launches", "begin", "begins", "deploy"} & set(norm.words[max(0, at - 5):at]))
+
+
 def _read(norm: Normalized) -> Reading:
     segs, positions = _segments(norm)
     if not positions:
@@ -1041,6 +1048,10 @@ def _read(norm: Normalized) -> Reading:
         # "launched from the survey launch once it reaches the estuary … recover at <p>": where it
         # ends is said, where it starts is not
         raise NoStartError("no start position: the only position given is where the mission ends")
+    if len(positions) >= 2 and _ends_at(norm, positions[0]) and _starts_at(norm, positions[-1]):
+        # "… We'll recover at <p>. Start is the dock at <p>, of course.": this reader takes the
+        # positions in order; it says so rather than swap the ends of a mission told around them
+        raise TranslationError("the start position is said after the end position")
     # what is said before the start position is the story around the mission ("we need two
     # identical spiral searches for the lost mooring"): read as context, and said to be so
     context = [seg for seg in segs if seg.before_start]
@@ -1987,6 +1998,9 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
     else:
         raise TranslationError("no end position")
     out.append(End(lat_deg=lat, lon_deg=lon))
+    if len(out) == 2 and norm.numbers:
+        # "hex 150m sides d6: 000, 060, …" read as nothing but the two ends: not a reading to hand over
+        raise TranslationError("the text gives values but no command was read from them")
     unused = [k for k in range(len(norm.numbers)) if k not in used]
     for k in unused:
         v = norm.numbers[k]
