@@ -46,15 +46,16 @@ def run(translator, cases):
 
 # Written independently of the generator, by helpers who saw only the language contract and the
 # case format (README: "The translator's figures"). Each set was first measured fresh, then its
-# failures were studied and their classes fixed (J and K were the fresh pair of the last round:
-# measured, then studied once their figures were taken; N was written at the very end and only
-# measured). Frozen: never edited to fit.
-INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefghijklmn"}
+# failures were studied and their classes fixed (N and O were the fresh pair of the last round:
+# measured, then only their silent wrong missions studied once their figures were taken; P and Q
+# were written during it to be studied). Frozen: never edited to fit.
+INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefghijklmnopq"}
 
 
 @pytest.mark.parametrize("name, floor", [("a", 0.95), ("b", 0.95), ("c", 0.95), ("d", 0.96), ("e", 0.94),
-                                         ("f", 0.95), ("g", 0.96), ("h", 0.96), ("i", 0.97), ("j", 0.94),
-                                         ("k", 0.92), ("l", 0.97), ("m", 0.93), ("n", 0.91)])
+                                         ("f", 0.95), ("g", 0.96), ("h", 0.96), ("i", 0.97), ("j", 0.95),
+                                         ("k", 0.94), ("l", 0.97), ("m", 0.94), ("n", 0.92), ("o", 0.89),
+                                         ("p", 0.92), ("q", 0.94)])
 def test_independent_sets(fast, name, floor):
     """Floors a little under what is measured today (see the README), so a regression fails; every
     reject refused; a wrong mission with no command marked uncertain at most 2 in 100."""
