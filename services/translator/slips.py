@@ -1,4 +1,5 @@
-"""What speech recognisers get wrong in a mission, repaired before normalisation.
+"""What speech recognisers get wrong in a mission: the slips repaired before normalisation, and
+(``heard_doubts``, at the end) the values they are known to mishear, marked in a transcript.
 
 A pure function of text, safe on typed text too: each repair fires only where the slip's
 reading is the one a mission can have, and leaves anything else as it was.
