@@ -161,6 +161,11 @@ def test_words_are_canonical(text, words):
     ("spiral ccw ×4 r40m ≈3m over bottom; radii of 12, 24 and 36 m, one each; the low on the 21st",
      "spiral ccw <n0> times radius <n1> m about <n2> m above the bottom radii of <n3> m <n4> m and <n5> m <n6> times "
      "each the low on the", [4, 40, 3, 12, 24, 36, 1], ["", "m", "m", "m", "m", "m", ""]),
+    # signed decimals with degree signs; a time before a colon; "after that" points at nothing
+    ("Start at -41.2750°, 174.7850°. Head 135° for 260 m", "start at <p0> head <n0> deg for <n1> m", [135, 260],
+     ["deg", "m"]),
+    ("the turning basin, 14:20: a reefer went over; after that spiral out", "the turning basin time a reefer went over "
+     "then spiral out", [], []),
     # "down the corridor" is a way, not a depth; "a nautical mile on 090°" a distance, "about a nautical
     # mile long" the story's
     ("head due west 400 m down the proposed corridor", "head due west <n0> m along the proposed corridor", [400],

@@ -581,6 +581,11 @@ def test_silent_classes_of_the_fresh_sets_are_read_or_refused():
                              "at 23.9200 N, 35.4850 E, of course."))
 
 
+def test_a_value_said_again_after_thats_is_said_once():
+    r = rules.read(normalize(f"{START} Head west for a quarter of a nautical mile, that's 0.25 nmi at 2.5 knots. {END}"))
+    assert print_mission(r.mission) == f"{S} [Mv: 270, 463, 1.28611, n, n] {E}"
+
+
 def test_a_depth_said_with_both_after_two_commands_is_theirs():
     r = rules.read(normalize(f"{START} It runs 600 m on 030° at 1.2 m/s and then lawnmowers to the right with 40 m "
                              f"spacing over a 160 m extent, both 5 m off the seabed. {END}"))

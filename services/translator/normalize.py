@@ -123,7 +123,7 @@ _PAIR_KEYWORD = re.compile(
 _PAIR_BARE = re.compile(
     r"(?P<cue>\b(?:at|from|to|position|point|location|is|start|end|begin|finish|near|coordinates?|reach|mark"
     r"|splash|wet|launch|deploy|drop|recover|recovery|pickup|pick up|pu|som|eom|lch|rec|longitude|lon|lng)"
-    r"\s*[:,]?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*\)?"
+    r"\s*[:,]?\s*)\(?\s*(?P<ad>-?\d+(?:\.\d+)?)\s*°?\s*(?P<comma>,?)\s*(?P<bd>-?\d+(?:\.\d+)?)\s*°?\s*\)?"
     r"(?!\.?\d)(?!\s*(?:m\b|meters?\b|metres?\b|ft\b|feet\b|km\b))"
 )
 _LIST_GOES_ON = re.compile(r"\s*(?:,\s*-?\d|and\s+-?\d)")
@@ -262,7 +262,7 @@ _UNIT_AFTER = r"(?!\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?|km|nm|nmi|kn|k
 
 
 def _names_and_times(t: str) -> str:
-    t = re.sub(r"(?<![\w.:])(?:[01]?\d|2[0-3])[:h][0-5]\d(?::[0-5]\d)?(?:\s*(?:hrs|h|utc|z|local|lt)\b)?(?![\w:]|\.\d)",
+    t = re.sub(r"(?<![\w.:])(?:[01]?\d|2[0-3])[:h][0-5]\d(?::[0-5]\d)?(?:\s*(?:hrs|h|utc|z|local|lt)\b)?(?!\w|:\d|\.\d)",
                " time ", t)
     t = re.sub(r"(?<![\w.])(?:[01]\d|2[0-3])[0-5]\d\s*(?:hrs|h|utc|local|lt)\b", " time ", t)
     t = re.sub(r"(?<![\w.])([A-Za-z]{2,5})-?(\d{1,4})([A-Za-z]?)(?![\w.])",
@@ -454,6 +454,7 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bevery (?=\d+(?:\.\d+)?\s*(?:m|ft|feet|foot|meters?|metres?|yd|yards?)\b)", " spaced ", t)
     t = re.sub(r"\b(?:for|just this) once\b", " ", t)  # "the sea is calm for once": no count
     t = re.sub(r"\bdown the\b", " along the ", t)  # "400 m down the proposed corridor": a way, no depth
+    t = re.sub(r"\bafter that\b", " then ", t)  # "and after that spiral out 3 turns": no spiral pointed at
     # "…, closing the square, all four sides at 0.8 m/s": the shape the legs make, no new one
     t = re.sub(r"\b(clos(?:e|es|ing)|complet(?:e|es|ing)|finish(?:es|ing)?) (?:the|this|our|that) (?:square|box|rectangle|"
                r"triangle|pentagon|hexagon|octagon|diamond|polygon|shape|loop|circuit)\b", r"\1 it", t)

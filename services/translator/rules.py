@@ -520,7 +520,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
             if cur.values and norm.numbers[cur.values[-1].index] == norm.numbers[k] and norm.units[k] in ("m", "mps") and (
                     norm.units[k] == norm.units[cur.values[-1].index]) and set(
-                    words[cur.values[-1].end + 1:i]) <= {"which", "is", "that", "ie", "i", "e", "or", "so"}:
+                    words[cur.values[-1].end + 1:i]) <= {"which", "is", "that", "thats", "ie", "i", "e", "or", "so"}:
                 # "half a nautical mile — 0.5 nmi —", "at half a metre per second, which is 0.5 m/s": said twice
                 cur.ignored.append(k)
                 i = end + 1
