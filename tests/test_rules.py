@@ -489,9 +489,9 @@ def test_what_is_said_to_come_before_a_pattern_told_already_is_put_before_it_and
         f"[Mv: {b}, 400, 1.2, n, n]" for b in (0, 90, 180, 270)) + f" {E}"
     assert rules.ORDER_NOTE in r.doubts[1] and 1 in r.notes and not r.guessed()
     # told after, and said to come before something told later: as said
-    r = rules.read(normalize(f"{START} Before the lawnmower, though, it has to get down to 20 m and run 300 m on "
-                             f"bearing 045. The lawnmower steps off to starboard, 25 m between lines, 150 m in total. {END}"))
-    assert print_mission(r.mission) == f"{S} [Az: d, 20] [Mv: 45, 300, 1, n, n] [Tr: right, 25, 150, n, n] {E}"
+    assert read(f"{START} Before the lawnmower, though, it has to get down to 20 m and run 300 m on bearing 045. The "
+                f"lawnmower steps off to starboard, 25 m between lines, 150 m in total. {END}") == (
+        f"{S} [Az: d, 20] [Mv: 45, 300, 1, n, n] [Tr: right, 25, 150, n, n] {E}")
 
 
 def test_the_same_heading_is_the_last_legs_and_noted():
@@ -558,20 +558,18 @@ def test_the_shape_the_legs_close_is_no_new_one_and_the_legs_named_after_them_ge
 
 
 def test_everything_is_every_command_of_the_mission_whatever_its_kind():
-    r = rules.read(normalize(f"{START} Go south 150 m and circle once clockwise at a 12 m radius, then south another "
-                             f"150 m. Everything is flown 1 m off the bottom at 1.2 m/s. {END}"))
-    assert print_mission(r.mission) == f"{S} [Mv: 180, 150, 1.2, a, 1] [Cr: 1, 12, cw, n, n] [Mv: 180, 150, 1.2, n, n] {E}"
+    assert read(f"{START} Go south 150 m and circle once clockwise at a 12 m radius, then south another 150 m. "
+                f"Everything is flown 1 m off the bottom at 1.2 m/s. {END}") == (
+        f"{S} [Mv: 180, 150, 1.2, a, 1] [Cr: 1, 12, cw, n, n] [Mv: 180, 150, 1.2, n, n] {E}")
 
 
 def test_silent_classes_of_the_fresh_sets_are_read_or_refused():
     # a list of diameters with "diameter" after it: every one halved
-    r = rules.read(normalize(f"{START} Ripple at 12 m depth: clockwise circles of 40, 80 and 120 m diameter, one turn "
-                             f"each. {END}"))
-    assert print_mission(r.mission) == f"{S} [Cr: 1, 20, cw, d, 12] [Cr: 1, 40, cw, n, n] [Cr: 1, 60, cw, n, n] {E}"
+    assert read(f"{START} Ripple at 12 m depth: clockwise circles of 40, 80 and 120 m diameter, one turn each. {END}") == (
+        f"{S} [Cr: 1, 20, cw, d, 12] [Cr: 1, 40, cw, n, n] [Cr: 1, 60, cw, n, n] {E}")
     # "everything at …" said after a lawnmower in the same sentence: the leg's too
-    r = rules.read(normalize(f"{START} Transit 250 m north-east, then lawnmower to the right, lanes 20 m apart and "
-                             f"100 m across, everything at 3 m above the bottom. {END}"))
-    assert print_mission(r.mission) == f"{S} [Mv: 45, 250, 1, a, 3] [Tr: right, 20, 100, n, n] {E}"
+    assert read(f"{START} Transit 250 m north-east, then lawnmower to the right, lanes 20 m apart and 100 m across, "
+                f"everything at 3 m above the bottom. {END}") == f"{S} [Mv: 45, 250, 1, a, 3] [Tr: right, 20, 100, n, n] {E}"
     # values and no command read: refused, not a mission of two ends
     with pytest.raises(TranslationError, match="no command"):
         rules.read(normalize("st 23.0241S 43.1522W / hex 150m sides d6: 000, 060, 120 / fin 23.0240S 43.1521W"))
