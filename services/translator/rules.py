@@ -179,6 +179,10 @@ class Cmd:
     sentence: int = 0  # the sentence it was said in
     sources: dict[str, int] = field(default_factory=dict)  # which number of the text each value is
 
+    def bearing(self) -> float | None:
+        """A leg's bearing: its compass word's, else the number said for it."""
+        return float(COMPASS_DEG[self.compass]) if self.compass is not None else self.values.get("bear")
+
 
 def _is(tok: str, prefix: str) -> bool:
     return tok.startswith(prefix) and tok.endswith(">")
@@ -1027,17 +1031,20 @@ END_WORDS = {"end", "ends", "ending", "finish", "finishes", "finishing", "recove
              "terminate", "terminates", "pickup", "pick", "home", "return", "returns", "back"}
 
 
+def _words_before(norm: Normalized, position: int, n: int) -> list[str]:
+    at = norm.words.index(f"<p{position}>")
+    return norm.words[max(0, at - n):at]
+
+
 def _ends_at(norm: Normalized, position: int) -> bool:
     """Whether the words just before position ``position`` say the mission ends there."""
-    at = norm.words.index(f"<p{position}>")
-    before = [w for w in norm.words[max(0, at - 3):at] if w not in ("at", "to", "the", "up", "on", "position", "point")]
+    before = [w for w in _words_before(norm, position, 3) if w not in ("at", "to", "the", "up", "on", "position", "point")]
     return bool(before) and before[-1] in END_WORDS
 
 
 def _starts_at(norm: Normalized, position: int) -> bool:
     """Whether the words just before position ``position`` say the mission starts there."""
-    at = norm.words.index(f"<p{position}>")
-    return bool({"start", "starts", "launch", "launches", "begin", "begins", "deploy"} & set(norm.words[max(0, at - 5):at]))
+    return bool({"start", "starts", "launch", "launches", "begin", "begins", "deploy"} & set(_words_before(norm, position, 5)))
 
 
 def _read(norm: Normalized) -> Reading:
@@ -1478,7 +1485,7 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
     if {"heading", "bearing", "course", "direction"} & set(seg.words):
         # "then continue on the same heading for another 120 m": the last leg's
         last = next((c for c in reversed(cmds) if c.kind == "Mv"), None)
-        bearing = None if last is None else float(COMPASS_DEG[last.compass]) if last.compass else last.values.get("bear")
+        bearing = None if last is None else last.bearing()
         for c in new if bearing is not None else ():
             if c.kind == "Mv" and c.compass is None and "bear" not in c.values:
                 c.values["bear"] = bearing
@@ -1534,7 +1541,7 @@ def _retrace(seg: Segment, new: list[Cmd], cmds: list[Cmd]) -> None:
     last = next((c for c in reversed(cmds) if c.kind == "Mv"), None)
     if last is None:
         return
-    bearing = float(COMPASS_DEG[last.compass]) if last.compass else last.values.get("bear")
+    bearing = last.bearing()
     same_length = SAME_VALUE in seg.words and {"distance", "length", "way"} & set(seg.words)
     for c in new:
         if c.kind != "Mv" or not (seg.retrace or same_length):
@@ -1939,6 +1946,10 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     return copies
 
 
+# doubts that say what the words were taken to point at, with nothing guessed
+NOTES = frozenset({REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE})
+
+
 def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[int]) -> Reading:
     out = []
     doubts: dict[int, str] = {}
@@ -1954,7 +1965,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if c.kind == "Mv":
             if c.compass is not None and "bear" in v:
                 raise TranslationError("a leg has both a compass point and a bearing")
-            bearing = float(COMPASS_DEG[c.compass]) if c.compass is not None else v.get("bear")
+            bearing = c.bearing()
             if bearing is None or "dist" not in v:
                 raise TranslationError("a leg without its " + ("direction" if bearing is None else "distance"))
             extra = {"speed_mps": v["speed"]} if "speed" in v else {}
@@ -1982,7 +1993,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
             c.doubts.append(BARE_AT_GUESS)
         if c.doubts:
             doubts[len(out)] = "; ".join(dict.fromkeys(c.doubts))
-            if set(c.doubts) <= {REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE}:
+            if set(c.doubts) <= NOTES:
                 notes.add(len(out))
         if c.unitless:
             unitless[len(out)] = "; ".join(dict.fromkeys(c.unitless))
