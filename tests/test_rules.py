@@ -280,7 +280,7 @@ def read(text: str) -> str:
     # "do one lap each on radii of …" is circles; "keep 2 m above the bottom, and spiral …" the spiral's
     (f"{START} Head out east 150 m, and at 10 m depth do one lap each on radii of 20, 40 and 60 meters, all of "
      f"them clockwise. {END}",
-     "[Mv: 90, 150, 1, n, n] [Cr: 1, 20, cw, d, 10] [Cr: 1, 40, cw, d, 10] [Cr: 1, 60, cw, d, 10]"),
+     "[Mv: 90, 150, 1, n, n] [Cr: 1, 20, cw, d, 10] [Cr: 1, 40, cw, n, n] [Cr: 1, 60, cw, n, n]"),
     (f"{START} Go east 80 m, keep 2 m above the bottom, and spiral out clockwise five turns to 50 m. {END}",
      "[Mv: 90, 80, 1, n, n] [Sp: 5, 50, cw, a, 2]"),
     # "then do it again at 30 m radius and once more at 45 m": two repeats
@@ -369,7 +369,7 @@ def read(text: str) -> str:
     (f"{START} The students want a simple spiral so they can practise. Descend to 7 m first, then spiral outwards "
      f"clockwise, five turns, out to 50 m. {END}", "[Az: d, 7] [Sp: 5, 50, cw, n, n]"),
     (f"{START} Keeping 4 m above the bottom, loop it three times: with radii of 6, 12 and 18 m, all anticlockwise. {END}",
-     "[Cr: 1, 6, ccw, a, 4] [Cr: 1, 12, ccw, a, 4] [Cr: 1, 18, ccw, a, 4]"),
+     "[Cr: 1, 6, ccw, a, 4] [Cr: 1, 12, ccw, n, n] [Cr: 1, 18, ccw, n, n]"),
     ("st 38.7969N 75.1538W -> 030/200 -> 150/200 -> fin 38.7968N 75.1535W", "[Mv: 30, 200, 1, n, n] [Mv: 150, 200, 1, n, n]"),
     ("st 38.7969N 75.1538W | N 100 | E 100 | S 100 | fin 38.7968N 75.1535W",
      "[Mv: 0, 100, 1, n, n] [Mv: 90, 100, 1, n, n] [Mv: 180, 100, 1, n, n]"),

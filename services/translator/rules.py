@@ -24,6 +24,7 @@ from shared.language import Adjust, Circle, End, Mission, Move, Spiral, Start, T
 
 from .errors import NoStartError, TranslationError
 from .normalize import COMPASS_DEG, Normalized
+from .ripples import read_rings
 
 # words that head a command of one kind
 HEADS = {
@@ -1078,10 +1079,21 @@ def _read(norm: Normalized) -> Reading:
     shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
     shape_legs = shape_n = shape_all = 0
     last_new: list[Cmd] = []  # the commands the last segment made
+    read_to = 0  # segments before this one were read with the one before them (a set of rings)
     for s_i, seg in enumerate(segs):
+        if s_i < read_to:
+            continue
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
         nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        rings = _ring_set(segs, s_i, pending, norm)
+        if rings is not None:
+            new, read_to, placed = rings
+            used |= placed
+            pending, shape, shape_legs = [], {}, 0
+            cmds.extend(new)
+            last_new = new
+            continue
         if (seg.compass and not (seg.head or seg.verb or seg.values or seg.dirs or seg.sides) and nxt is not None
                 and not nxt.compass and _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
             continue  # "the swell is from the north-west, so … head 315 for 400 m": why, not where
@@ -1325,6 +1337,51 @@ def _read(norm: Normalized) -> Reading:
         reading.doubts[0] = "words before the start position were read as context, not as commands"
         reading.notes.add(0)  # the model reads no context better: not a guess that it should settle
     return reading
+
+
+def _ring_set(segs: list[Segment], s_i: int, pending: list[Segment], norm: Normalized) -> (
+        tuple[list[Cmd], int, set[int]] | None):
+    """Rings said as a set from segment ``s_i`` on ("three rings with radii of 10, 20 and 30 m, the
+    first two clockwise, the last one anticlockwise, one lap each", and a sentence after it that
+    only describes them): a circle each, the segment after them and the numbers used; None where
+    they are not such a set (see ``ripples.py``)."""
+    first = segs[s_i]
+    if first.head != "Cr" or first.compass or first.sides:
+        return None
+    if any(v.role not in ("depth", "alt") for p in pending for v in p.values) or any(p.dirs or p.sides for p in pending):
+        return None
+    stop = s_i + 1
+    sentence_start = stop
+    while stop < len(segs):
+        s = segs[stop]
+        if s.sentence != segs[stop - 1].sentence:
+            lead = norm.words[s.start:s.start + 3]
+            if s.sentence != segs[stop - 1].sentence + 1 or not set(lead) & RING_SET_LEADS:
+                break
+            sentence_start = stop
+        if (s.positions_seen != first.positions_seen or s.compass or s.sides or s.head not in (None, "Cr")
+                or s.retrace or s.repeat or (s.verb and s.head is None and (s.strong_before or s.sentence != first.sentence
+                                                                 or _has_bearing(s, norm)))):
+            stop = sentence_start if s.sentence != first.sentence else stop
+            break
+        stop += 1
+        if stop == len(segs) or segs[stop].sentence != s.sentence:
+            sentence_start = stop
+    # "… and at 10 m depth do one lap each on radii of …": said before the rings, of the first
+    pre_z = [(v.role, norm.numbers[v.index], v.index) for p in pending for v in p.values] + [
+        (v.role, norm.numbers[v.index], v.index) for v in first.values if v.pos < first.start and v.role in ("depth", "alt")]
+    got = read_rings(norm, first.start, segs[stop - 1].stop, pre_z)
+    if got is None:
+        return None
+    rings, used = got
+    new = [Cmd(kind="Cr", values=dict(r.values), direction=r.direction, said=set(r.values),
+               sources=dict(r.sources), sentence=first.sentence, doubts=list(r.doubts)) for r in rings]
+    return new, stop, used
+
+
+# how a sentence that goes on describing a set of rings starts: "All three rings at 6 m depth.",
+# "The inner two get one lap each …", "Each ring one turn, clockwise …"
+RING_SET_LEADS = {"all", "each", "every", "both", "the", "inner", "outer", "first", "last"}
 
 
 PARTICIPLES = {"going", "diving", "descending", "dropping", "rising", "climbing", "ascending", "sinking", "coming",
