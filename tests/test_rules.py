@@ -453,6 +453,22 @@ def read(text: str) -> str:
      "[Mv: 90, 300, 1, n, n] [Tr: right, 30, 150, n, n]"),
     (f"{START} Run east 500 m, then lawnmower to the left, which is the north side on that heading, 25 m between "
      f"lines over a 125 m extent. {END}", "[Mv: 90, 500, 1, n, n] [Tr: left, 25, 125, n, n]"),
+    # of set T: a speed for "all straight legs", said before them, holds past the circles between them
+    (f"{START} All straight legs at 1.4 m/s. Go south 80 m, then east 80 m. There, circle once clockwise at 10 m "
+     f"radius. Then carry on north 80 m and west 80 m. {END}",
+     "[Mv: 180, 80, 1.4, n, n] [Mv: 90, 80, 1.4, n, n] [Cr: 1, 10, cw, n, n] [Mv: 0, 80, 1.4, n, n] "
+     "[Mv: 270, 80, 1.4, n, n]"),
+    # what is said before a shape is the shape's: its speed every side's, its altitude from the first
+    (f"{START} At 1.6 m/s and 4 m off the bottom, fly a box of 70 m sides: east, south, west, north. {END}",
+     "[Mv: 90, 70, 1.6, a, 4] [Mv: 180, 70, 1.6, n, n] [Mv: 270, 70, 1.6, n, n] [Mv: 0, 70, 1.6, n, n]"),
+    # a transect with a bearing and a distance is a leg; "at 2 knots again" is the value again
+    (f"{START} First transect 1.2 km on 100 at 2 knots, then 300 m on 190, and finally 1.2 km on 280 at 2 knots "
+     f"again. {END}",
+     "[Mv: 100, 1200, 1.028888, n, n] [Mv: 190, 300, 1, n, n] [Mv: 280, 1200, 1.028888, n, n]"),
+    # "that westbound leg" names the leg said; "survey to the left: …" is a lawnmower; "bring it up to 2 m" a depth
+    (f"{START} Go west 200 m. That westbound leg is the template for the lines: survey to the left, 20 m spacing, "
+     f"80 m extent. When the survey is done, bring the vehicle up to 2 m. {END}",
+     "[Mv: 270, 200, 1, n, n] [Tr: left, 20, 80, n, n] [Az: d, 2]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

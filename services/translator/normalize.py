@@ -411,6 +411,9 @@ def _prepare(text: str) -> str:
     t = re.sub(r"->|=>|→|\||(?<![:/])//", " ; ", t)
     t = re.sub(r"(?<=[\w.)])\s+-+\s+(?=[a-z(])", " , ", t)  # "… west 150 m - long sides at …": a dash between clauses
     t = re.sub(r"\bm\s*/\s*s(?:ec)?\b", " mps ", t)
+    # "bring the vehicle up to 2 m and terminate …": a depth to climb to
+    t = re.sub(r"\b(?:bring|brings|bringing|take|takes|taking)\s+(?:(?:it|her|the\s+(?:vehicle|auv))\s+)?up\s+to\b"
+               r"(?=\s*\d)", " ascend to ", t)
     t = re.sub(r"\bkm\s*/\s*h(?:r)?\b", " kph ", t)
     t = _shorthand(t)
     t = re.sub(r"(?<=[a-z])'(?=[a-z])", "", t)  # "let's" -> "lets": a lone "s" would read as south
@@ -663,6 +666,11 @@ def _canonical_words(t: str) -> tuple[list[str], list[str]]:
     # "north east" is northeast, but "north east south and west" is a list of four
     t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b(?!\s*,?\s*(?:and )?(?:north|south|east|west)\b)",
                r"\1\2", t)
+    # "that westbound leg is the template for …", "the end of the north leg": a leg said already, by its
+    # direction — a name, not a new leg
+    t = re.sub(r"\b(?:(that|this|its)\s+(?:north|south|east|west|northeast|northwest|southeast|southwest)"
+               r"(?:erly|ward|wards|bound)?|(the)\s+(?:north|south|east|west)(?:bound|ward))\s+(leg|transit)\b",
+               lambda m: f"{m[1] or m[2]} {m[3]}", t)
     t = re.sub(r"\b(north|south|east|west)(?:erly|ward|wards|bound)\b", r"\1", t)
     # punctuation is kept this far only as a barrier: "100 m west, northwest 50 m" is two legs
     words = re.findall(r"<[np]\d+>|[a-z]+|\d+|[,;.:/()!?]", t)

@@ -271,8 +271,10 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     if w in POLYGONS:
         kind = "Poly"
     if w == "survey" and not (i + 1 < len(words) and words[i + 1] in {"lines", "line", "pattern", "grid", "lanes",
-                                                                       "legs", "tracks", "passes", "mower"}):
-        kind = None  # "survey the area" heads nothing; "survey lines" is a lawnmower
+                                                                       "legs", "tracks", "passes", "mower"}) and not (
+            norm is not None and cur.head != "Tr" and any(
+                _is(x, "<w") and norm.slots[int(x[2:-1])] in ("left", "right") for x in words[i + 1:i + 4])):
+        kind = None  # "survey the area" heads nothing; "survey lines", "survey to the left: …" is a lawnmower
     if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
         kind = None
     if w in ("lines", "lanes", "passes", "tracks", "legs", "transect", "transects", "grid", "survey", "loop", "box",
@@ -452,6 +454,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             # "…, and finally 200 m west, all legs being run at 5 m depth", "…, then north 150 m, everything at
             # 1.5 m/s and 5 m deep": the run's, not the last leg's
             close(False)
+        if w in ("leg", "transit", "run") and i > 0 and words[i - 1] in ("that", "this", "its", "same"):
+            cur.words.append(w)  # "that leg is the template for …": the leg said, named
+            i += 1
+            continue
         if w in MOVE_VERBS and not (w in ("make", "come", "run", "carry", "step", "leg")
                                     and cur.head is not None and not (cur.head == "Az" and cur.values)):
             # … but "dive to 10 m, run south-east 500 m": the depth change is complete, a leg begins
@@ -878,6 +884,9 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
     if seg.head:
         if seg.head == "Tr" and seg.compass and not seg.sides:
             return "Mv"  # "track north 100 m": a leg
+        if seg.head == "Tr" and not seg.sides and _has_bearing(seg, norm) and _has_distance(seg, norm) and not any(
+                v.role in ("spacing", "extent") for v in seg.values):
+            return "Mv"  # "First transect 1.5 km on 100 at 3 knots": a leg
         if seg.head == "Az" and (seg.compass or any(norm.units[v.index] == "deg" for v in seg.values)):
             return "Mv"
         return seg.head
@@ -1121,6 +1130,8 @@ def _read(norm: Normalized) -> Reading:
                 v.role == "radius" or (norm.units[v.index] == "m" and v.role not in ("depth", "alt"))
                 for v in seg.values) and any(v.role == "turns" for v in seg.values):
             seg.repeat = False  # "fly the same three rings as on T-112: clockwise, once each, 12, 24 and 36 m": all said
+        if seg.repeat and seg.words == ["again"] and not seg.strong_before and prev is not None and not seg.values:
+            continue  # "…, and finally 1.5 km on 280 at 3 knots again": that value again, not the leg
         if seg.repeat and prev is not None:
             cmds += _repeat(seg, cmds, norm, used)
             continue
@@ -1157,13 +1168,18 @@ def _read(norm: Normalized) -> Reading:
                 # "all three straight legs in this plan run at 1.5 m/s": every leg, whatever comes between
                 shape_all = next((int(norm.numbers[v.index]) for v in seg.values if v.role == "count"
                                   and set(seg.words) & {"all", "every", "each"}), 0)
-                for v in seg.values:
+                if not shape_all and not shape_n and set(seg.words) & {"all", "every"} and seg.head_word in (
+                        "legs", "sides"):
+                    shape_all = len(norm.words)  # "All straight legs at 1.3 m/s.": every leg the text says
+                # "At 1.4 m/s and 6 m off the bottom, fly a box of 90 m sides: west, north, …": the shape's
+                for v in [v for p in pending for v in p.values] + seg.values:
                     role = v.role or ("dist" if norm.units[v.index] in ("m", "") else "")
                     if role in ("extent", "radius"):
                         role = "dist"  # "all four legs are 250 m long": a length of a shape's legs is their distance
                     if role in ROLES_OF["Mv"]:
                         shape[role] = norm.numbers[v.index]
                         used.add(v.index)
+                pending = []
                 continue
         if (seg.head == "Az" and seg.values and not seg.compass and not seg.strong_before and not seg.leads
                 and _participle(seg) and prev is not None and prev.kind == "Mv"
