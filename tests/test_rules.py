@@ -346,7 +346,7 @@ def read(text: str) -> str:
      f"north 300 m. {END}", "[Mv: 180, 300, 1, d, 14] [Mv: 0, 300, 1, d, 6]"),
     (f"{START} Go 100 m on bearing 300 at 5 m depth and orbit twice clockwise at 8 m radius, then repeat that leg and "
      f"that same orbit. {END}",
-     "[Mv: 300, 100, 1, d, 5] [Cr: 2, 8, cw, n, n] [Mv: 300, 100, 1, d, 5] [Cr: 2, 8, cw, n, n]"),
+     "[Mv: 300, 100, 1, d, 5] [Cr: 2, 8, cw, n, n] [Mv: 300, 100, 1, n, n] [Cr: 2, 8, cw, n, n]"),
     (f"{START} Firstly, at 3 m depth, go 60 m on bearing 010 and orbit the dolphin once clockwise at 7 m radius; "
      f"thereafter do the same again 2 m deeper. {END}",
      "[Mv: 10, 60, 1, d, 3] [Cr: 1, 7, cw, n, n] [Mv: 10, 60, 1, d, 5] [Cr: 1, 7, cw, n, n]"),
@@ -469,6 +469,25 @@ def read(text: str) -> str:
     (f"{START} Go west 200 m. That westbound leg is the template for the lines: survey to the left, 20 m spacing, "
      f"80 m extent. When the survey is done, bring the vehicle up to 2 m. {END}",
      "[Mv: 270, 200, 1, n, n] [Tr: left, 20, 80, n, n] [Az: d, 2]"),
+    # repeats of a group: the pattern again "N m further <compass>" (a leg there first), "once more another …",
+    # "that pair twice more", "the same ripple again" (every ring of it), "repeat that ripple 2 m shallower"
+    (f"{START} Head east 100 m and orbit once clockwise with a 15 m radius. Then the same again 40 m further east, "
+     f"and once more another 40 m further east. {END}",
+     "[Mv: 90, 100, 1, n, n] [Cr: 1, 15, cw, n, n] [Mv: 90, 40, 1, n, n] [Cr: 1, 15, cw, n, n] "
+     "[Mv: 90, 40, 1, n, n] [Cr: 1, 15, cw, n, n]"),
+    (f"{START} Spiral out clockwise, three turns, radius 20 m. Then the same spiral again, centred 60 m further "
+     f"south. {END}", "[Sp: 3, 20, cw, n, n] [Mv: 180, 60, 1, n, n] [Sp: 3, 20, cw, n, n]"),
+    (f"{START} At 5 m depth, go 80 m on 045 and then 80 m on 135; repeat that pair twice more. {END}",
+     "[Mv: 45, 80, 1, d, 5] [Mv: 135, 80, 1, n, n] [Mv: 45, 80, 1, n, n] [Mv: 135, 80, 1, n, n] "
+     "[Mv: 45, 80, 1, n, n] [Mv: 135, 80, 1, n, n]"),
+    (f"{START} At 8 m depth go north 50 m, then fly a two-ring ripple, radii 10 and 20 m, clockwise, once round "
+     f"each. After that, move east 90 m and do the same ripple again. {END}",
+     "[Mv: 0, 50, 1, d, 8] [Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n] [Mv: 90, 90, 1, n, n] "
+     "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n]"),
+    (f"{START} At 10 m depth go west 60 m, then fly circles of radius 15 and 25 m, clockwise, once each. Then "
+     f"repeat that ripple 2 m shallower. {END}",
+     "[Mv: 270, 60, 1, d, 10] [Cr: 1, 15, cw, n, n] [Cr: 1, 25, cw, n, n] [Cr: 1, 15, cw, d, 8] "
+     "[Cr: 1, 25, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -673,7 +692,11 @@ WORDS = ["start", "at", "end", "circle", "spiral", "track", "left", "right", "no
          "everything", "come back the way it went", "on the reciprocal", "at the end of each leg", "orbit", "=", ":",
          "×2", "↓", "Ø40m", "0,5nm", "on the 21st", "closing the square", "before the box", "the middle one",
          "do that twice more, each time 10 m wider", "north a hundred", "N300m", "hdg:330", "n=2", "for once",
-         "starting and ending at", "from 10 m up to 50 m in 10 m steps", "the three legs", "then", "same heading"]
+         "starting and ending at", "from 10 m up to 50 m in 10 m steps", "the three legs", "then", "same heading",
+         # and of ring sets and of set T
+         "radii of 10, 20 and 30 m", "the inner two", "the outer one", "alternating", "in that order", "wider than the last",
+         "growing by", "in total", "a two-ring ripple", "further", "another", "that pair", "twice more", "that westbound leg",
+         "all straight legs", "survey to the left", "bring it up to", "transect"]
 
 
 @settings(max_examples=400, deadline=None)

@@ -118,7 +118,7 @@ def _small_count(norm: Normalized, words: list[str], k: int) -> int | None:
     if k + 1 >= len(words):
         return None
     n = _num(words[k + 1])
-    if n is None or norm.units[n] or norm.numbers[n] > 8 or words[k + 2:k + 3] and words[k + 2] in TURN_NOUNS:
+    if n is None or norm.units[n] or not 1 <= norm.numbers[n] <= 8 or norm.numbers[n] != int(norm.numbers[n]) or words[k + 2:k + 3] and words[k + 2] in TURN_NOUNS:
         return None
     return n
 
@@ -191,8 +191,9 @@ def _values(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
                 pass  # "twice as wide (30 m)": the radius is said beside it
             elif noun in TURN_NOUNS and after[1:3] == ["in", "total"]:
                 whole.count = int(value)
-            elif noun in RING_NOUNS and after[1:2] != ["each"]:
-                whole.count = int(value)
+            elif noun in RING_NOUNS and after[1:2] != ["each"] or (
+                    noun in ("ring", "circle") and after[1:2] in (["ripple"], ["pattern"], ["set"])):
+                whole.count = int(value)  # "three rings", "a two-ring ripple"
             elif noun in ("loops", "orbits", "circles", "rings") and before[-2:] == ["of", "the"]:
                 whole.count = int(value)
             elif noun in TURN_NOUNS or noun in ("ring", "circle", "rings", "circles") and after[1:2] == ["each"] or (

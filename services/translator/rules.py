@@ -1095,6 +1095,14 @@ def _read(norm: Normalized) -> Reading:
         _cue_roles(norm, seg.values)
         prev = cmds[-1] if cmds else None
         nxt = segs[s_i + 1] if s_i + 1 < len(segs) else None
+        if (seg.repeat and nxt is not None and seg.words[-1:] in (["further"], ["farther"], ["another"]) and nxt.compass
+                and not (nxt.head or nxt.verb or nxt.repeat) and nxt.sentence == seg.sentence and all(
+                    norm.words[v.pos + 2:v.pos + 3] in (["further"], ["farther"]) for v in nxt.values)):
+            # "the same spiral again, centred 100 m further | east", "… and once more another | 50 m further east"
+            seg.compass += nxt.compass
+            seg.values += nxt.values
+            read_to = s_i + 2
+            nxt = segs[s_i + 2] if s_i + 2 < len(segs) else None
         rings = _ring_set(segs, s_i, pending, norm)
         if rings is not None:
             new, read_to, placed = rings
@@ -1943,6 +1951,16 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
         if all(picked):
             return [c for c in picked if c is not None]
     head = seg.head or ("Mv" if set(seg.words) & {"leg", "legs", "transit", "pass"} else None)  # "repeat the last leg"
+    if head in ("Cr", "Sp") and set(seg.words) & {"ripple", "ripples", "rings", "circles", "both", "spirals"}:
+        # "do the same ripple again", "repeat both circles there": the last run of rings, whole
+        last = max(i for i, c in enumerate(cmds) if c.kind == head) if any(c.kind == head for c in cmds) else -1
+        first = last
+        while first > 0 and cmds[first - 1].kind == head:
+            first -= 1
+        if last >= 0 and (last > first or "both" not in seg.words):
+            return cmds[first:last + 1][-2:] if "both" in seg.words else cmds[first:last + 1]
+    if head is None and "pair" in seg.words and len(cmds) >= 2:
+        return cmds[-2:]  # "go 100 m on 060 and then 100 m on 120; repeat that pair twice more"
     if head in ("Cr", "Sp", "Tr", "Mv", "Az"):
         of_kind = [c for c in cmds if c.kind == head]
         n = int(counts[0]) if counts and counts[0] == int(counts[0]) else 1
@@ -1971,6 +1989,14 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     lawnmower again but to the right"), a depth or altitude relative to the one in force ("5 m
     deeper", on the first copy), a radius ("10 m wider", "twice as wide") or any value it names."""
     originals = _repeated(seg, cmds, norm)
+    # "then the same again 50 m further east, and once more another 50 m further east": a leg to
+    # each copy's place first; "repeat that pair twice more": that many copies
+    offsets = [v for v in seg.values if norm.units[v.index] == "m"
+               and norm.words[v.pos + 2:v.pos + 3] in (["further"], ["farther"])]
+    times = [v for v in seg.values if not norm.units[v.index] and norm.words[v.pos + 1:v.pos + 2] == ["times"]
+             and norm.words[v.pos + 2:v.pos + 3] in (["more"], ["again"], ["over"])]
+    if offsets and any(c.kind != "Mv" for c in originals):
+        originals = [c for c in originals if c.kind != "Mv"]  # the pattern again, at the new place
     copies = [Cmd(kind=c.kind, values=dict(c.values), compass=c.compass, direction=c.direction, side=c.side,
                   doubts=[REPEAT_NOTE], sentence=seg.sentence if len(originals) > 1 else 0) for c in originals]
     z_mode, z_m = _z_in_force(cmds)
@@ -1988,7 +2014,7 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
             copy.values["radius"] = original.values["radius"] * 2
     for v in seg.values:
         used.add(v.index)
-        if _counts_commands(v, norm):
+        if _counts_commands(v, norm) or v in offsets or v in times:
             continue  # "the same two circles": how many, said above
         word = norm.words[v.pos + 2] if v.pos + 2 < len(norm.words) else ""
         delta = norm.numbers[v.index]
@@ -2008,15 +2034,39 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                 elif not v.role and norm.units[v.index] == "m" and copy.kind in ("Cr", "Sp"):
                     copy.values["radius"] = delta  # "orbit once more at 24 m, same direction"
     z_mode, z_m = _z_in_force(cmds)
-    for copy, original in zip(copies, originals):
-        # a copy flown right after its original, at the depth already held, says none: "circle at
-        # 4 m depth, then repeat the ring twice as wide" is "[Cr: …, d, 4] [Cr: …, n, n]"
-        if (original is cmds[-1] and z_mode in copy.values and copy.values[z_mode] == z_m
+    for copy in copies:
+        # a copy flown at the depth already held says none: "circle at 4 m depth, then repeat the
+        # ring twice as wide" is "[Cr: …, d, 4] [Cr: …, n, n]"
+        if (z_mode in copy.values and copy.values[z_mode] == z_m
                 and len(copy.values.keys() & {"depth", "alt"}) == 1):
             del copy.values[z_mode]
         z_mode, z_m = _z_in_force(cmds + [copy])
         copy.said = set(copy.values)
-    return copies
+    if not (offsets or times):
+        return copies
+    n = max(len(offsets), int(norm.numbers[times[0].index]) if times else 1)
+    last_leg = next((c for c in reversed(cmds) if c.kind == "Mv"), None)
+    out: list[Cmd] = []
+    for i in range(n):
+        if offsets:
+            leg = Cmd(kind="Mv", values={"dist": norm.numbers[offsets[min(i, len(offsets) - 1)].index]},
+                      doubts=[REPEAT_NOTE], sentence=seg.sentence)
+            if seg.compass:
+                leg.compass = seg.compass[min(i, len(seg.compass) - 1)]
+            elif last_leg is not None and last_leg.bearing() is not None:
+                leg.compass, leg.values["bear"] = last_leg.compass, last_leg.values.get("bear", 0.0)
+                if leg.compass is not None:
+                    del leg.values["bear"]  # "… 100 m further": on, the way the last leg went
+            else:
+                continue
+            leg.said = set(leg.values)
+            out.append(leg)
+        out += [copy if i == 0 else Cmd(kind=copy.kind, values={k: v for k, v in copy.values.items()
+                                                                  if k not in ("depth", "alt")},
+                                        compass=copy.compass, direction=copy.direction, side=copy.side,
+                                        doubts=[REPEAT_NOTE], sentence=copy.sentence, said=set(copy.said))
+                for copy in copies]
+    return out
 
 
 # doubts that say what the words were taken to point at, with nothing guessed
