@@ -66,6 +66,14 @@ def rings(text: str) -> str:
     # an item said without its turns and direction is as the one before it
     ("Then orbit counter-clockwise, once at 20 m radius, then at 40 m, then at 60 m radius, 7 m deep.",
      "[Cr: 1, 20, ccw, d, 7] [Cr: 1, 40, ccw, n, n] [Cr: 1, 60, ccw, n, n]"),
+    # rings picked out one by one, each clause going on about the one it picked; "the middle one"
+    ("Then the rings, all clockwise and once round each: the inner one at 10 m radius, 2 m off the bottom; the "
+     "middle one at 20 m radius, 3 m off the bottom; the outer one at 30 m radius, 4 m off the bottom.",
+     "[Cr: 1, 10, cw, a, 2] [Cr: 1, 20, cw, a, 3] [Cr: 1, 30, cw, a, 4]"),
+    # a length said of one ring, beside the others' altitudes, when every ring has its radius: its altitude
+    ("Then three rings, all clockwise, twice round each, with radii of 20, 40 and 60 m: the inner one at 3 m "
+     "altitude, the middle one at 5 m and the outer one at 7 m altitude.",
+     "[Cr: 2, 20, cw, a, 3] [Cr: 2, 40, cw, a, 5] [Cr: 2, 60, cw, a, 7]"),
 ])
 def test_a_set_of_rings_gives_a_circle_each_with_what_was_said_of_it(text, expected):
     assert rings(text) == expected
@@ -95,3 +103,12 @@ def test_turns_as_many_as_the_rings_said_before_them_count_the_rings_and_say_so(
     assert print_mission(r.mission) == (f"{S} {LEG} [Cr: 2, 6, cw, n, n] [Cr: 2, 12, cw, n, n] "
                                         f"[Cr: 2, 18, cw, n, n] {E}")
     assert not r.doubts
+
+
+def test_a_ring_named_after_the_set_is_no_new_ring():
+    assert rings("Then it flies circles of 12, 24 and 36 m radius, three laps each, clockwise. After it has finished "
+                 "the outer ring, bring it up to 2 m.") == (
+        "[Cr: 3, 12, cw, n, n] [Cr: 3, 24, cw, n, n] [Cr: 3, 36, cw, n, n] [Az: d, 2]")
+    # "orbit a 120 ft diameter circle three times": one circle, the verb's
+    assert rings("At 15 ft depth, orbit a 120 ft diameter circle three times clockwise.") == (
+        "[Cr: 3, 18.288, cw, d, 4.572]")

@@ -65,7 +65,8 @@ class _Clause:
     start: int
     stop: int
     soft: bool = False  # cut at a link word ("and …"), not at punctuation
-    picked: Whom | None = None  # ("ids", [..]) | ("from_end", n) | ("rest",)
+    picked: Whom | None = None  # ("ids", [..]) | ("from_end", n) | ("middle",) | ("rest",)
+    pick_word: str = ""  # the word that picked them: "first", "inner" …
     radii: list[tuple[float, int]] = field(default_factory=list)  # (radius, number index)
     said: list[tuple[str, float | str, int]] = field(default_factory=list)  # (role, value, number index)
     everyone: bool = False
@@ -127,6 +128,8 @@ def _picked(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
     """Which rings the clause picks out, if any; False where it picks in a way not understood."""
     for k, w in enumerate(words):
         before = words[k - 1] if k else "the"
+        if w in ORDINAL or w in FROM_START | FROM_END | OTHERS | {"middle"}:
+            c.pick_word = w
         if w in ORDINAL and before in ("the", "a", "its", "then", "and", "with", "for"):
             n = _small_count(norm, words, k)
             if n is not None:
@@ -143,6 +146,12 @@ def _picked(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
             if n is not None:
                 whole.used.add(n)
             c.picked = ("ids", list(range(many))) if w in FROM_START else ("from_end", many)
+            return True
+        if w == "middle" and before == "the":
+            n = _small_count(norm, words, k)
+            if n is not None:
+                whole.used.add(n)
+            c.picked = ("middle",)  # "the inner one …; the middle one …; the outer one …"
             return True
         if w in OTHERS and before == "the":
             n = _small_count(norm, words, k)
@@ -227,6 +236,8 @@ def read_rings(norm: Normalized, a: int, b: int, before: list[tuple[str, float, 
             return None
         c.everyone = bool(set(words) & EVERY) or (soft and bool(clauses) and clauses[-1].everyone)
         c.opens = bool(set(words[:3]) & OPENERS)
+        if c.picked is None and not (c.radii or c.everyone or c.opens) and clauses and clauses[-1].picked:
+            c.picked = clauses[-1].picked  # "the inner one at 10 m radius, 2 m off the bottom; …": still that one
         c.bare_times = "times" in words and "each" not in words
         whole.alternating |= bool({"alternating", "alternate", "alternately"} & set(words))
         whole.ordered |= ("order" in words and "that" in words) or "respectively" in words
@@ -253,9 +264,9 @@ def _resolve(clauses: list[_Clause], whole: _Set) -> list[Ring] | None:
     after_list = False
     for c in clauses:
         radii = c.radii
-        if c.picked is not None and radii and c.picked == ("ids", [0]) and not c.said:
+        if c.picked is not None and radii and c.picked == ("ids", [0]) and not c.said and c.pick_word == "first":
             c.picked = None  # "first at 10 m radius, then 20 m, then 30 m": a list's first item
-        if c.picked is not None and radii and c.picked == ("from_end", 1) and not whole.count:
+        if c.picked is not None and radii and c.picked == ("from_end", 1) and not whole.count and rings:
             c.picked = None  # "… and a final 60 m ring with just one turn but counter-clockwise": one more
             c.everyone = False
         if c.picked is not None:
@@ -308,7 +319,9 @@ def _resolve(clauses: list[_Clause], whole: _Set) -> list[Ring] | None:
 
 
 def _picked_ids(picked: Whom) -> list[int]:
-    return picked[1] if picked[0] == "ids" else [-1] * (picked[1] if picked[0] == "from_end" else 2)
+    if picked[0] in ("ids", "from_end"):
+        return picked[1] if picked[0] == "ids" else [-1] * picked[1]
+    return [-1] if picked[0] == "middle" else [-1, -1]
 
 
 def _rings(rings: list[Ring], groups: list[list[int]], says: list[Said], free_dirs: list[str], whole: _Set) -> (
@@ -316,6 +329,8 @@ def _rings(rings: list[Ring], groups: list[list[int]], says: list[Said], free_di
     """The rings, once it is known how many there are, with what was said of them."""
     n_rings = max(len(rings), whole.count, *(max(w[1]) + 1 for _, w, _, _, _ in says if w[0] == "ids"))
     radius_said = [s for s in says if s[2] == "radius"]
+    if not rings:  # "the inner one at 10 m radius …; the middle one at 20 m …; the outer one at 30 m …"
+        n_rings = max(n_rings, len(radius_said))
     if whole.step is not None or whole.upto is not None:
         if whole.step is None or len(rings) + len(radius_said) != 1:
             return None
@@ -351,6 +366,14 @@ def _rings(rings: list[Ring], groups: list[list[int]], says: list[Said], free_di
             # "… then cw at 36 m, one turn each, 7 m deep": all of them
             own = any(w in (OWN, TRAILING) and r == role and h != whom for w, h, r, _, _ in says)
             says[k] = (OWN, whom, role, value, source) if own else (EVERYONE, ("all",), role, value, source)
+    z_said = [s[2] for s in says if s[0] == PICKED and s[2] in ("depth", "alt")]
+    listed = {i for g in groups for i in g}
+    for k, (weight, whom, role, value, source) in enumerate(says):
+        ids = _whom(whom, n_rings, groups, set()) if weight == PICKED and role == "radius" else None
+        if z_said and ids and set(ids) <= listed:
+            # "radii of 25, 50 and 75 m: the inner one at 3 m altitude, the middle one at 6 m and …":
+            # each ring has its radius; the length said of one, beside the others' altitudes, is its altitude
+            says[k] = (weight, whom, z_said[0], value, source)
     picked_before: set[int] = set()
     for weight, whom, role, value, source in sorted(says, key=lambda s: s[0]):
         ids = _whom(whom, n_rings, groups, picked_before)
@@ -409,5 +432,7 @@ def _whom(whom: Whom, n_rings: int, groups: list[list[int]], picked_before: set[
         return whom[1] if max(whom[1]) < n_rings else None
     if whom[0] == "from_end":
         return list(range(n_rings - whom[1], n_rings)) if whom[1] < n_rings else None
+    if whom[0] == "middle":
+        return [n_rings // 2] if n_rings % 2 else None
     rest = [i for i in range(n_rings) if i not in picked_before]
     return rest or None

@@ -283,6 +283,13 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # "after the lines", "close the loop", "the end of the transect": said already, not a new one
     if kind in ("Cr", "Sp", "Tr") and _reference(words, breaks, i):
         kind = None
+    if kind == "Cr" and cur.head == "Cr" and w in ("circle", "ring", "loop") and i > 2 and not breaks[i] and (
+            words[i - 1] in ("radius", "diameter") or (words[i - 1] == "m" and words[i - 3] in ("a", "an"))):
+        kind = None  # "orbit a 120 ft diameter circle three times": the circle the verb heads
+    if kind in ("Cr", "Sp", "Tr") and i > 1 and words[i - 2] == "the" and words[i - 1] in (
+            "outer", "inner", "outermost", "innermost", "last", "final", "first") and set(
+            words[max(0, i - 6):i]) & {"after", "finished", "completed", "done", "completing", "finishing"}:
+        kind = None  # "after it has finished the outer ring, bring it up …": the ring said
     if w in ("do", "fly", "make", "perform", "complete") and i + 2 < len(words) and _is(words[i + 1], "<n") and (
             words[i + 2] in TURN_WORDS - {"times"}) and not {"spiral", "spirals", "spiralling"} & set(words[i + 3:i + 8]):
         kind = "Cr"  # "… and at 10 m depth do one lap each on radii of 20, 40 and 60 m"
