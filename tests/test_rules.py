@@ -488,6 +488,18 @@ def read(text: str) -> str:
      f"repeat that ripple 2 m shallower. {END}",
      "[Mv: 270, 60, 1, d, 10] [Cr: 1, 15, cw, n, n] [Cr: 1, 25, cw, n, n] [Cr: 1, 15, cw, d, 8] "
      "[Cr: 1, 25, cw, n, n]"),
+    # circles said after a lawnmower in its sentence, with their direction; bearings listed after a length,
+    # a circle "after each of the three legs"; legs picked out after a shape's last compass point
+    (f"{START} Go north 100 m, then run a lawnmower to the right with 20 m spacing and 80 m extent, and when the "
+     f"lines are done make two counter-clockwise circles of 15 m radius. {END}",
+     "[Mv: 0, 100, 1, n, n] [Tr: right, 20, 80, n, n] [Cr: 2, 15, ccw, n, n]"),
+    (f"{START} Legs of 120 m on 090, 210 and 330, in that order; after each of the three legs, circle once "
+     f"clockwise at a 6 m radius. {END}",
+     "[Mv: 90, 120, 1, n, n] [Cr: 1, 6, cw, n, n] [Mv: 210, 120, 1, n, n] [Cr: 1, 6, cw, n, n] "
+     "[Mv: 330, 120, 1, n, n] [Cr: 1, 6, cw, n, n]"),
+    (f"{START} A square of 50 m sides, north first, then east, south and west, with the first two legs at 2 m "
+     f"altitude and the last two at 4 m altitude. {END}",
+     "[Mv: 0, 50, 1, a, 2] [Mv: 90, 50, 1, n, n] [Mv: 180, 50, 1, a, 4] [Mv: 270, 50, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -732,3 +744,10 @@ def test_commands_described_before_the_start_are_taken_where_named_and_marked():
     assert print_mission(r.mission) == (f"{S} [Mv: 0, 100, 1, n, n] [Mv: 90, 50, 1, n, n] [Mv: 180, 100, 1, n, n] "
                                         f"[Mv: 270, 50, 1, n, n] {E}")
     assert r.doubts
+
+
+def test_recovered_where_it_went_in_ends_at_the_start():
+    assert read("Launch at 38.7969 N, 75.1538 W. Go north 50 m, then south 50 m. Recover where it went in.") == (
+        f"{S} [Mv: 0, 50, 1, n, n] [Mv: 180, 50, 1, n, n] [E: 38.7969, -75.1538]")
+    with pytest.raises(TranslationError, match="no end position"):
+        rules.read(normalize("Launch at 38.7969 N, 75.1538 W. Go north 50 m where it went over the wreck."))

@@ -492,7 +492,10 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
     t = re.sub(r"\b(last|next|previous|other|same) one\b(?! (?:turn|lap|loop|time|orbit|hundred|thousand|point)s?\b)",
                r"\1 thing", t)  # "okay, last one before coffee"
-    t = re.sub(r"\bin turn\b", " in order ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
+    t = re.sub(r"\bin turn\b", " in order ", t)
+    # "legs of 150 m on 090, 210 and 330, in that order": a list of bearings after a length
+    t = re.sub(r"(\d\s*(?:m|metres|meters|km|yd|yards|ft|feet)\b,?\s+on)\s+(?=\d{1,3}°?\s*,\s*\d{1,3}°?\s*"
+               r"(?:,\s*\d{1,3}°?\s*)*,?\s*and\s+\d{1,3}°?(?![\d.]))", r"\1 bearings ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
     t = re.sub(r"\bthe (two|three|four|both)(?= *(?:[.,;:!?)]|$))", " them ", t)  # "… compare the two."
     # "a wreck in about 14 m of water", "the maintained depth is advertised as 16 m": the place, not the plan
     t = re.sub(r"\b\d+(?:\.\d+)?\s*(?:m|ft|feet|metres?|meters?)\s+of water\b", " water ", t)

@@ -319,8 +319,9 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = "Az"  # "go down to 5 m", "come up to 2 m"
     if w == "surface" and i > 0 and words[i - 1] in ("the", "below", "beneath", "under"):
         kind = None  # "5 m below the surface" is a depth, not a command
-    if w in ("turn", "turns", "round", "rounds", "loops", "circles", "spirals", "passes") and cur.head in ("Cr", "Sp", "Tr"):
-        kind = None  # a count of the command already under way
+    if w in ("turn", "turns", "round", "rounds", "loops", "circles", "spirals", "passes") and cur.head in ("Cr", "Sp", "Tr") and not (
+            cur.head == "Tr" and w in ("loops", "circles", "spirals")):
+        kind = None  # a count of the command already under way (but "… lawnmower …, then makes two circles …")
     if w == "loop" and cur.head in ("Cr", "Sp"):
         kind = None
     if w in DESCENDING and i > 0 and not breaks[i] and words[i - 1] in (
@@ -376,7 +377,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if (w in ("the", "both", "all") and i + 1 < len(words) and words[i + 1] in SELECTORS or (
                 w in ("long", "short", "longer", "shorter", "inner", "outer") and brk and i + 1 < len(words)
                 and words[i + 1] in COUNT_NOUNS | {"things", "ones"})) and (
-                cur.values or cur.dirs) and (brk or words[i - 1] in ("and", "with")) and not _selecting(cur) and not any(
+                cur.values or cur.dirs or cur.compass) and (brk or words[i - 1] in ("and", "with")) and not _selecting(cur) and not any(
                 a == "the" and b in SELECTORS for a, b in zip(cur.words, cur.words[1:])) and (
                 cur.head not in ("Cr", "Sp") or any(norm.units[v.index] == "m" and words[v.end + 1:v.end + 2] != []
                                                     and words[v.end + 1] not in CUES["depth"] | CUES["alt"]
@@ -439,9 +440,16 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                     _is(x, "<w") or x in COUNT_ADJECTIVES for x in words[last.end + 1:i]) else []
                 if count:
                     cur.values.pop()  # "come up to 5 m above the seabed and put two circles …": the circles' count
+                # "… lawnmower …, and when the lines are done makes two counter-clockwise circles": the circles'
+                turning = [x for x in words[max(0, i - 3):i] if _is(x, "<w") and norm.slots[int(x[2:-1])] in ("cw", "ccw")
+                           ] if kind in ("Cr", "Sp") and cur.head not in ("Cr", "Sp") else []
+                moved_dirs = cur.dirs[-len(turning):] if turning and len(cur.dirs) >= len(turning) else []
+                if moved_dirs:
+                    cur.dirs = cur.dirs[:-len(moved_dirs)]
                 close(False)
                 cur.head = kind
                 cur.values = count
+                cur.dirs = moved_dirs
             cur.words.append(w)
             i += 1
             continue
@@ -1602,7 +1610,9 @@ def _after_each_leg(seg: Segment, new: list[Cmd], cmds: list[Cmd], norm: Normali
     """"…, and at the end of each leg orbit the well there once", "orbiting once clockwise at the end
     of every leg": a copy of the pattern after each leg of the run just said. True where done."""
     words = norm.words[max(0, seg.start - 6):seg.stop]  # (said before the pattern's head word, too)
-    each = any(a in ("each", "every") and b in ("leg", "legs", "side", "sides") for a, b in zip(words, words[1:]))
+    # "each leg", "every side", "after each of the three legs"
+    each = any(w in ("each", "every") and set(words[k + 1:k + 5]) & {"leg", "legs", "side", "sides"}
+               for k, w in enumerate(words))
     if not (each and len(new) == 1 and new[0].kind in ("Cr", "Sp") and ("end" in words or "after" in words)):
         return False
     run = _trailing_run(cmds, lambda c: c.kind == "Mv")
@@ -2080,6 +2090,16 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
 NOTES = frozenset({REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE})
 
 
+WENT_IN = ({"went", "goes", "was", "is"}, {"in", "splashed", "deployed", "dropped", "put", "launched", "lowered"})
+
+
+def _where_it_went_in(words: list[str]) -> bool:
+    """"Recover where it went in", "pick it up where we splashed it": the end is the start."""
+    return any(w == "where" and (set(words[k + 2:k + 4]) & WENT_IN[0] and set(words[k + 2:k + 5]) & WENT_IN[1]
+                                 or set(words[k + 2:k + 3]) & {"splashed", "deployed", "dropped", "lowered"})
+               for k, w in enumerate(words))
+
+
 def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[int]) -> Reading:
     out = []
     doubts: dict[int, str] = {}
@@ -2132,7 +2152,7 @@ def _build(cmds: list[Cmd], positions: list[int], norm: Normalized, used: set[in
         if any(p not in (positions[0], positions[-1]) for p in positions[1:-1]) and len(positions) > 2:
             raise TranslationError("more than two positions: the language has no command to go to a position")
         lat, lon = norm.coords[positions[-1]]
-    elif set(norm.words) & RETURN_WORDS or any(
+    elif set(norm.words) & RETURN_WORDS or _where_it_went_in(norm.words) or any(
             a == "the" and b in ("launch", "start", "starting", "deployment", "drop", "entry") and c in (
                 "point", "position", "site", "location", "spot") for a, b, c in zip(norm.words, norm.words[1:], norm.words[2:])):
         pass  # "… and return to the start": the end is the start
