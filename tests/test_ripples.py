@@ -74,6 +74,23 @@ def rings(text: str) -> str:
     ("Then three rings, all clockwise, twice round each, with radii of 20, 40 and 60 m: the inner one at 3 m "
      "altitude, the middle one at 5 m and the outer one at 7 m altitude.",
      "[Cr: 2, 20, cw, a, 3] [Cr: 2, 40, cw, a, 5] [Cr: 2, 60, cw, a, 7]"),
+    # depths that step from ring to ring, from the first ring's or one said for them all
+    ("Then three clockwise rings around it, once each, radii 20, 40 and 60 m, the inner ring at 20 m depth and "
+     "each of the next ones 5 m deeper than the one before.",
+     "[Cr: 1, 20, cw, d, 20] [Cr: 1, 40, cw, d, 25] [Cr: 1, 60, cw, d, 30]"),
+    ("Then circle on three rings, radii 15, 30 and 45 m, once around each, clockwise, with each ring 2 m deeper "
+     "than the one before, starting at 10 m depth.",
+     "[Cr: 1, 15, cw, d, 10] [Cr: 1, 30, cw, d, 12] [Cr: 1, 45, cw, d, 14]"),
+    # radii as multiples of the first; a count before the picking word; a list that says what a step says
+    ("Then go round on three rings: the first with a 25 m radius, the second twice that, and the third three "
+     "times it, once around each and alternating clockwise, counter-clockwise, clockwise.",
+     "[Cr: 1, 25, cw, n, n] [Cr: 1, 50, ccw, n, n] [Cr: 1, 75, cw, n, n]"),
+    ("Then three rings with radii of 30, 60 and 90 m, the two inner ones once counter-clockwise and the outer one "
+     "twice clockwise.",
+     "[Cr: 1, 30, ccw, n, n] [Cr: 1, 60, ccw, n, n] [Cr: 2, 90, cw, n, n]"),
+    ("Then four rings, starting at a 10 m radius and stepping out 10 m each time, so 10, 20, 30 and 40 m, one "
+     "clockwise lap each.",
+     "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n] [Cr: 1, 30, cw, n, n] [Cr: 1, 40, cw, n, n]"),
 ])
 def test_a_set_of_rings_gives_a_circle_each_with_what_was_said_of_it(text, expected):
     assert rings(text) == expected
@@ -81,7 +98,7 @@ def test_a_set_of_rings_gives_a_circle_each_with_what_was_said_of_it(text, expec
 
 @pytest.mark.parametrize("text", [
     "Then circle clockwise twice at 10 m radius and then circle anticlockwise once at 20 m radius.",  # two commands
-    "Then rings of 10 and 20 m, each 5 m shallower than the one before.",  # depths relative to each other
+    "Then rings of 10 and 20 m, each 5 m shallower than the one before.",  # no depth to step from
     "Then rings of 10, 20 and 30 m radius, clockwise and anticlockwise, in that order.",  # two directions, three rings
     "Then rings of 10 and 20 m radius at 1.5 m/s.",  # a speed: not a ring's
 ])
@@ -112,3 +129,8 @@ def test_a_ring_named_after_the_set_is_no_new_ring():
     # "orbit a 120 ft diameter circle three times": one circle, the verb's
     assert rings("At 15 ft depth, orbit a 120 ft diameter circle three times clockwise.") == (
         "[Cr: 3, 18.288, cw, d, 4.572]")
+
+
+def test_a_count_of_circles_with_one_radius_is_their_turns():
+    # "two anticlockwise circles of 12 m radius" is one circle flown twice (no ring is picked out)
+    assert rings("Then two anticlockwise circles of 12 m radius at 3 m altitude.") == "[Cr: 2, 12, ccw, a, 3]"

@@ -81,6 +81,7 @@ class _Set:
     count: int = 0  # rings counted ("three rings", "each of the 3 loops")
     step: tuple[float, int] | None = None  # "each one 8 m wider than the last", "growing by 10 m"
     upto: tuple[float, int] | None = None  # "from a 10 m radius out to 50 m"
+    z_step: tuple[float, int] | None = None  # "each ring 2 m deeper than the one before"
     alternating: bool = False
     ordered: bool = False  # "in that order", "respectively"
     used: set[int] = field(default_factory=set)
@@ -140,6 +141,14 @@ def _picked(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
             else:
                 c.picked = ("ids", [ORDINAL[w]])
             return True
+        if (w in FROM_START or w in FROM_END) and k > 1 and words[k - 2] == "the" and _small_count(
+                norm, words, k - 2) is not None:
+            n = _small_count(norm, words, k - 2)  # "the two inner ones once, the outer one twice"
+            assert n is not None
+            whole.used.add(n)
+            many = int(norm.numbers[n])
+            c.picked = ("ids", list(range(many))) if w in FROM_START else ("from_end", many)
+            return True
         if (w in FROM_START or w in FROM_END) and before in ("the", "a", "and", "then", "but"):
             n = _small_count(norm, words, k)
             many = 1 if n is None else int(norm.numbers[n])
@@ -171,8 +180,9 @@ def _values(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
                 return False  # a compass point or a side: not a ring's
             c.said.append(("dir", slot, -1))
             continue
-        if w in ("shallower", "deeper", "higher", "lower"):
-            return False  # depths that change from ring to ring: left to the clause-by-clause reading
+        if w in ("shallower", "deeper", "higher", "lower") and not (k > 1 and words[k - 1] == "m" and _num(words[k - 2])
+                                                                    is not None):
+            return False  # "shallower still": no step said
         n = _num(w)
         if n is None or n in whole.used:
             continue
@@ -184,6 +194,14 @@ def _values(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
                 c.said.append(("depth", value, n))
             elif set(after[:3]) & ALT_CUES or before[-2:] == ["altitude", "of"] or before[-1:] == ["altitude"]:
                 c.said.append(("alt", value, n))
+            elif after[:1] and after[0] in ("deeper", "shallower", "higher", "lower"):
+                if not ({"than", "each", "every"} & set(words)):
+                    return False  # "repeat it 5 m deeper": a ring said from another, not a set
+                # "each ring 2 m deeper than the one before": the depth steps (an altitude, the other way)
+                whole.z_step = (value if after[0] in ("deeper", "lower") else -value, n)
+            elif after[:1] == ["apart"] or (before[-1:] == ["out"] and before[-2:-1] and before[-2] in (
+                    "stepping", "step", "steps", "growing", "increasing", "moving")):
+                whole.step = (value, n)  # "30 m apart starting at 30 m", "stepping out 10 m each time"
             elif after[:1] and after[0] in GROWING:
                 if not ({"than", "each", "every"} & set(words)):
                     return False  # "repeat it 5 m wider": a ring said from another, not a set
@@ -196,11 +214,16 @@ def _values(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
                 c.radii.append((value, n))
         elif norm.units[n] == "":
             noun = after[0] if after else ""
-            if noun == "times" and after[1:2] and after[1] in MULTIPLIED:
+            if noun == "times" and after[1:2] in (["that"], ["it"], ["this"]) or after[1:3] == ["the", "first"]:
+                c.said.append(("times_first", value, n))  # "the second twice that, the third three times it"
+            elif noun == "times" and after[1:2] and after[1] in MULTIPLIED:
                 pass  # "twice as wide (30 m)": the radius is said beside it
+            elif noun == "before" and before[-1:] == ["the"]:
+                pass  # "5 m deeper than the one before"
             elif noun in TURN_NOUNS and after[1:3] == ["in", "total"]:
                 whole.count = int(value)
             elif noun in RING_NOUNS and after[1:2] != ["each"] or (
+                    _slot(noun, norm) in ("cw", "ccw") and after[1:2] and after[1] in RING_NOUNS) or (
                     noun in ("ring", "circle") and after[1:2] in (["ripple"], ["pattern"], ["set"])):
                 whole.count = int(value)  # "three rings", "a two-ring ripple"
             elif noun in ("loops", "orbits", "circles", "rings") and before[-2:] == ["of", "the"]:
@@ -228,6 +251,10 @@ def read_rings(norm: Normalized, a: int, b: int, before: list[tuple[str, float, 
     if len(verbs) > 1:
         return None
     whole = _Set()
+    for role, value, source in before or ():
+        if role == "count":  # "it should fly two | rings around the pile, …": counted before the set's words
+            whole.count = int(value)
+            whole.used.add(source)
     clauses: list[_Clause] = []
     for x, y, soft in _cuts(norm, a, b):
         c = _Clause(x, y, soft)
@@ -247,7 +274,7 @@ def read_rings(norm: Normalized, a: int, b: int, before: list[tuple[str, float, 
         return None
     rings = got
     for role, value, source in before or ():
-        if not any({"depth", "alt"} & r.values.keys() for r in rings):
+        if role in ("depth", "alt") and not any({"depth", "alt"} & r.values.keys() for r in rings):
             rings[0].values[role] = value
             rings[0].sources[role] = source
             whole.used.add(source)
@@ -331,6 +358,14 @@ def _rings(rings: list[Ring], groups: list[list[int]], says: list[Said], free_di
     radius_said = [s for s in says if s[2] == "radius"]
     if not rings:  # "the inner one at 10 m radius …; the middle one at 20 m …; the outer one at 30 m …"
         n_rings = max(n_rings, len(radius_said))
+    if whole.step is not None and len(rings) >= 3 and whole.upto is None:
+        # "starting at a 10 m radius and stepping out 10 m each time, so 10, 20, 30 and 40 m": the list says it
+        if rings[0].values["radius"] == rings[1].values["radius"]:
+            rings.pop(0)
+            says[:] = [s for s in says if s[1] != ("group", 0) or len(groups) > 1]
+        groups[:] = [list(range(len(rings)))]
+        n_rings = max(len(rings), whole.count)
+        whole.step = None
     if whole.step is not None or whole.upto is not None:
         if whole.step is None or len(rings) + len(radius_said) != 1:
             return None
@@ -346,7 +381,7 @@ def _rings(rings: list[Ring], groups: list[list[int]], says: list[Said], free_di
             n_rings = n_up
         rings += [Ring(values={"radius": r0 + i * whole.step[0]}) for i in range(1, n_rings)]
         groups[0] = list(range(n_rings))
-    elif len(rings) == 1 and whole.count > 1 and not radius_said:
+    elif len(rings) == 1 and whole.count > 1 and not radius_said and any(s[0] == PICKED for s in says):
         # "each of the three loops … at a 15 m radius": one radius for them all
         rings += [Ring(values=dict(rings[0].values), sources=dict(rings[0].sources)) for _ in range(whole.count - 1)]
         groups[0] = list(range(whole.count))
@@ -380,9 +415,25 @@ def _rings(rings: list[Ring], groups: list[list[int]], says: list[Said], free_di
         if ids is None:
             return None
         for i in ids:
-            _set(rings[i], role, value, source)
+            if role != "times_first":
+                _set(rings[i], role, value, source)
         if weight == PICKED and whom[0] != "rest":
             picked_before.update(ids)
+    for _weight, whom, role, value, _source in says:
+        if role == "times_first":  # "the first with a 25 m radius, the second twice that"
+            if "radius" not in rings[0].values:
+                return None
+            for i in _whom(whom, n_rings, groups, set()) or ():
+                rings[i].values["radius"] = rings[0].values["radius"] * float(value)
+    if whole.z_step is not None:
+        z0 = _z(rings[0])
+        if z0 is None:
+            return None
+        sign = 1 if z0[0] == "depth" else -1
+        for i, r in enumerate(rings):
+            r.values.pop("depth", None)
+            r.values.pop("alt", None)
+            r.values[z0[0]] = z0[1] + sign * i * whole.z_step[0]
     if free_dirs:
         if whole.alternating:
             other = "ccw" if free_dirs[0] == "cw" else "cw"

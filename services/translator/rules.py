@@ -1408,7 +1408,9 @@ def _ring_set(segs: list[Segment], s_i: int, pending: list[Segment], norm: Norma
             sentence_start = stop
     # "… and at 10 m depth do one lap each on radii of …": said before the rings, of the first
     pre_z = [(v.role, norm.numbers[v.index], v.index) for p in pending for v in p.values] + [
-        (v.role, norm.numbers[v.index], v.index) for v in first.values if v.pos < first.start and v.role in ("depth", "alt")]
+        (v.role, norm.numbers[v.index], v.index) for v in first.values if v.pos < first.start and v.role in ("depth", "alt")
+    ] + [("count", norm.numbers[v.index], v.index) for v in first.values if v.pos < first.start
+         and not norm.units[v.index] and v.role not in ("depth", "alt")]
     got = read_rings(norm, first.start, segs[stop - 1].stop, pre_z)
     if got is None:
         return None
