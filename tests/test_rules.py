@@ -500,6 +500,12 @@ def read(text: str) -> str:
     (f"{START} A square of 50 m sides, north first, then east, south and west, with the first two legs at 2 m "
      f"altitude and the last two at 4 m altitude. {END}",
      "[Mv: 0, 50, 1, a, 2] [Mv: 90, 50, 1, n, n] [Mv: 180, 50, 1, a, 4] [Mv: 270, 50, 1, n, n]"),
+    # legs said as a count and two directions in turn; "All four at …" every leg of the run just said
+    (f"{START} Four legs of 150 m each, alternating between bearing 030 and bearing 120, starting with 030. All "
+     f"four at 1.4 m/s and 6 m depth. {END}",
+     "[Mv: 30, 150, 1.4, d, 6] [Mv: 120, 150, 1.4, n, n] [Mv: 30, 150, 1.4, n, n] [Mv: 120, 150, 1.4, n, n]"),
+    (f"{START} Three legs of 100 m, alternating north-west and north-east, starting north-east. {END}",
+     "[Mv: 45, 100, 1, n, n] [Mv: 315, 100, 1, n, n] [Mv: 45, 100, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -620,10 +626,11 @@ def test_silent_classes_of_the_fresh_sets_are_read_or_refused():
     # values and no command read: refused, not a mission of two ends
     with pytest.raises(TranslationError, match="no command"):
         rules.read(normalize("st 23.0241S 43.1522W / hex 150m sides d6: 000, 060, 120 / fin 23.0240S 43.1521W"))
-    # the start said after the end: refused by this reader, not swapped or taken in order
-    with pytest.raises(TranslationError, match="start position is said after the end"):
-        rules.read(normalize("Transit 1.5 km on heading 200. We'll recover at 23.9069 N, 35.4767 E. Start is the dock "
+    # the start said after the end: each end as the words say, and said to be so
+    r = rules.read(normalize("Transit 1.5 km on heading 200. We'll recover at 23.9069 N, 35.4767 E. Start is the dock "
                              "at 23.9200 N, 35.4850 E, of course."))
+    assert print_mission(r.mission) == "[S: 23.92, 35.485] [Mv: 200, 1500, 1, n, n] [E: 23.9069, 35.4767]"
+    assert "said after the end" in r.doubts[0] and 0 in r.notes
 
 
 def test_a_value_said_again_after_thats_is_said_once():

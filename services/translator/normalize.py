@@ -490,12 +490,13 @@ def _prepare(text: str) -> str:
                " scaled ", t)
     t = re.sub(r"\bone (?=(?:scaled|doubled)\b)", "thing ", t)  # "then one twice as wide": a pronoun
     t = re.sub(r"\bones\b", " things ", t)  # "the short ones": a pronoun, never a number
-    t = re.sub(r"\b(last|next|previous|other|same) one\b(?! (?:turn|lap|loop|time|orbit|hundred|thousand|point)s?\b)",
+    t = re.sub(r"\b(last|next|previous|other|same|first|second|third|final|inner|outer|middle) one\b"
+               r"(?! (?:turn|lap|loop|time|orbit|hundred|thousand|point)s?\b)",
                r"\1 thing", t)  # "okay, last one before coffee"
-    t = re.sub(r"\bin turn\b", " in order ", t)
+    t = re.sub(r"\bin turn\b", " in order ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
     # "legs of 150 m on 090, 210 and 330, in that order": a list of bearings after a length
     t = re.sub(r"(\d\s*(?:m|metres|meters|km|yd|yards|ft|feet)\b,?\s+on)\s+(?=\d{1,3}°?\s*,\s*\d{1,3}°?\s*"
-               r"(?:,\s*\d{1,3}°?\s*)*,?\s*and\s+\d{1,3}°?(?![\d.]))", r"\1 bearings ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
+               r"(?:,\s*\d{1,3}°?\s*)*,?\s*and\s+\d{1,3}°?(?![\d.]))", r"\1 bearings ", t)
     t = re.sub(r"\bthe (two|three|four|both)(?= *(?:[.,;:!?)]|$))", " them ", t)  # "… compare the two."
     # "a wreck in about 14 m of water", "the maintained depth is advertised as 16 m": the place, not the plan
     t = re.sub(r"\b\d+(?:\.\d+)?\s*(?:m|ft|feet|metres?|meters?)\s+of water\b", " water ", t)
@@ -548,7 +549,7 @@ def _prepare(text: str) -> str:
     digits = r"((?:(?:\d|0\d+) )*(?:\d|0\d+))\b(?![.\d])"
     t = re.sub(rf"\b(\d+) point {digits}", lambda m: m.group(1) + "." + m.group(2).replace(" ", ""), t)
 
-    return _diameters(_ranges(t))
+    return _diameters(_ranges(_alternating_legs(t)))
 
 
 _HOW_MANY_MORE = {"once": 1, "one": 1, "twice": 2, "two": 2, "three": 3, "four": 4, "five": 5}
@@ -563,6 +564,31 @@ def _repeats_that_grow(t: str) -> str:
     return re.sub(r"\b(?:do|repeat|fly|run)\s+(?:that|it|this|the same)(?:\s+(?:circle|ring|orbit|loop|spiral|one|thing))?"
                   r"(?:\s+again)?\s+(once|twice|one|two|three|four|five|[1-5])(?:\s+times?)?\s+more\s*,?\s*each\s+time\s+"
                   r"((?:\S+\s+){0,3}?(?:m|meters?|metres?))\s+(wider|bigger|larger|further out|deeper|shallower)\b", spelled, t)
+
+
+_COUNTS = {"two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10}
+_WAY = (r"(?:\d{1,3}(?:\.\d+)?°?|north-?east|north-?west|south-?east|south-?west|north|south|east|west|"
+        r"[ns][ew]|[nsew])")
+# "four legs of 200 m each, alternating between bearing 030 and bearing 150, starting with 030"
+_ALTERNATING = re.compile(
+    rf"\b(?P<n>{'|'.join(_COUNTS)}|\d)\s+(?:legs|runs|lines|transects|passes|sides)\s+(?:of\s+)?"
+    r"(?P<d>\d+(?:\.\d+)?\s*(?:m|km|yd|ft|metres|meters|nm|nmi)\b)(?:\s+(?:each|long|apiece))?\s*,?\s*"
+    r"(?:alternating|alternately|alternate)\s+(?:between\s+|on\s+)?(?:(?:bearings?|headings?|courses?)\s+)?"
+    rf"(?P<a>{_WAY})\s+(?:and|with)\s+(?:(?:bearing|heading|course)\s+)?(?P<b>{_WAY})"
+    rf"(?:\s*,?\s*(?:and\s+)?starting\s+(?:with\s+|on\s+)?(?:(?:bearing|heading|course)\s+)?(?P<s>{_WAY}))?")
+
+
+def _alternating_legs(t: str) -> str:
+    """Legs said as a count and two directions taken in turn, as the legs themselves: "four legs of
+    200 m each, alternating between 030 and 150" is 200 m on 030, 200 m on 150, 200 m on 030, …"""
+    def repl(m: re.Match) -> str:
+        n = _COUNTS.get(m["n"]) or int(m["n"])
+        a, b = m["a"], m["b"]
+        if m["s"] and m["s"].replace("-", "") == b.replace("-", ""):
+            a, b = b, a  # "… starting with 150"
+        ways = [a if i % 2 == 0 else b for i in range(n)]
+        return " , ".join(f"{m['d']} on {w}" if w[0].isdigit() else f"{m['d']} {w}" for w in ways) + " , "
+    return _ALTERNATING.sub(repl, t)
 
 
 def _ranges(t: str) -> str:

@@ -1080,10 +1080,11 @@ def _read(norm: Normalized) -> Reading:
         # "launched from the survey launch once it reaches the estuary … recover at <p>": where it
         # ends is said, where it starts is not
         raise NoStartError("no start position: the only position given is where the mission ends")
-    if len(positions) >= 2 and _ends_at(norm, positions[0]) and _starts_at(norm, positions[-1]):
-        # "… We'll recover at <p>. Start is the dock at <p>, of course.": this reader takes the
-        # positions in order; it says so rather than swap the ends of a mission told around them
-        raise TranslationError("the start position is said after the end position")
+    swapped = len(positions) >= 2 and _ends_at(norm, positions[0]) and _starts_at(norm, positions[-1])
+    if swapped:
+        # "… We'll recover at <p>. Start is the dock at <p>, of course.": the words say which end is
+        # which; taken as they say, and said to be so
+        positions = [positions[-1], *positions[1:-1], positions[0]]
     # what is said before the start position is the story around the mission ("we need two
     # identical spiral searches for the lost mooring"): read as context, and said to be so
     context = [seg for seg in segs if seg.before_start]
@@ -1266,6 +1267,19 @@ def _read(norm: Normalized) -> Reading:
                     for v in seg.values:
                         used.add(v.index)
                     continue
+                if (prev is not None and prev.kind == "Mv" and seg.words[:1] in (["all"], ["every"], ["each"], ["both"])
+                        and roles and roles <= {"speed", "depth", "alt", "count"} and "speed" in roles
+                        and not (seg.dirs or seg.sides)):
+                    # "… 200 m on 150. All four at 1.2 m/s and 6 m depth.": every leg of the run just said
+                    run = _trailing_run(cmds, lambda c: c.kind == "Mv")
+                    for v in seg.values:
+                        used.add(v.index)
+                        if v.role == "speed":
+                            for c in run:
+                                c.values.setdefault("speed", norm.numbers[v.index])
+                        elif v.role in ("depth", "alt") and not {"depth", "alt"} & set(run[0].values):
+                            run[0].values[v.role] = norm.numbers[v.index]
+                    continue
                 if z_only and prev is not None and set(seg.words) & DISTRIBUTIVE:
                     # "…; all legs 6 m above the bottom": from the first of those legs on
                     first = len(cmds) - 1
@@ -1375,6 +1389,10 @@ def _read(norm: Normalized) -> Reading:
     if any(seg.values or seg.head or seg.compass for seg in context):
         reading.doubts[0] = "words before the start position were read as context, not as commands"
         reading.notes.add(0)  # the model reads no context better: not a guess that it should settle
+    if swapped:
+        reading.doubts[0] = "; ".join(filter(None, [reading.doubts.get(0, ""), SWAPPED_NOTE]))
+        # told before the end position, which is said first, the commands are all "before the start": a note
+        reading.notes |= {i for i, why in reading.doubts.items() if why == "said before the start position"} | {0}
     return reading
 
 
@@ -1423,6 +1441,9 @@ def _ring_set(segs: list[Segment], s_i: int, pending: list[Segment], norm: Norma
 # how a sentence that goes on describing a set of rings starts: "All three rings at 6 m depth.",
 # "The inner two get one lap each …", "Each ring one turn, clockwise …"
 RING_SET_LEADS = {"all", "each", "every", "both", "the", "inner", "outer", "first", "last"}
+
+
+SWAPPED_NOTE = "the start position is said after the end position: each taken as the words say"
 
 
 PARTICIPLES = {"going", "diving", "descending", "dropping", "rising", "climbing", "ascending", "sinking", "coming",
