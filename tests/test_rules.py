@@ -506,6 +506,15 @@ def read(text: str) -> str:
      "[Mv: 30, 150, 1.4, d, 6] [Mv: 120, 150, 1.4, n, n] [Mv: 30, 150, 1.4, n, n] [Mv: 120, 150, 1.4, n, n]"),
     (f"{START} Three legs of 100 m, alternating north-west and north-east, starting north-east. {END}",
      "[Mv: 45, 100, 1, n, n] [Mv: 315, 100, 1, n, n] [Mv: 45, 100, 1, n, n]"),
+    # values said by reference to the first block: "again at the first altitude", "the same spacing and
+    # extent as the first block", "on the same side"; "survey the second block to the right" a lawnmower
+    (f"{START} At 4 m altitude, go east 300 m and mow the lawn to the left with 30 m spacing, 120 m extent. Then, "
+     f"again at the first altitude, go north 200 m and run a finer lawnmower on the same side, 15 m spacing and "
+     f"60 m extent. {END}",
+     "[Mv: 90, 300, 1, a, 4] [Tr: left, 30, 120, n, n] [Mv: 0, 200, 1, a, 4] [Tr: left, 15, 60, n, n]"),
+    (f"{START} Run west 400 m, then lawnmower to the right, 40 m spacing, 160 m extent. After that go south 200 m and "
+     f"survey the second block to the left with the same spacing and extent as the first block. {END}",
+     "[Mv: 270, 400, 1, n, n] [Tr: right, 40, 160, n, n] [Mv: 180, 200, 1, n, n] [Tr: left, 40, 160, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -206,8 +206,8 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
         j -= 1
     if j < 0 or words[j] not in DETERMINERS or any(breaks[k] for k in range(j + 1, i + 1)):
         return False
-    if {"same", "identical"} & set(words[j + 1:i]):
-        return False  # "and the same orbit": a repeat, read as one
+    if {"same", "identical", "mirror", "another", "new"} & set(words[j + 1:i]):
+        return False  # "and the same orbit": a repeat, read as one; "the mirror-image lawnmower": a new one
     if j > 0 and words[j - 1] in AFTER_WORDS:
         return True
     if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
@@ -273,7 +273,7 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     if w == "survey" and not (i + 1 < len(words) and words[i + 1] in {"lines", "line", "pattern", "grid", "lanes",
                                                                        "legs", "tracks", "passes", "mower"}) and not (
             norm is not None and cur.head != "Tr" and any(
-                _is(x, "<w") and norm.slots[int(x[2:-1])] in ("left", "right") for x in words[i + 1:i + 4])):
+                _is(x, "<w") and norm.slots[int(x[2:-1])] in ("left", "right") for x in words[i + 1:i + 7])):
         kind = None  # "survey the area" heads nothing; "survey lines", "survey to the left: …" is a lawnmower
     if w in ("lines", "passes", "lanes", "grid", "sweep", "sweeps", "ladder", "square", "box") and cur.head == "Tr":
         kind = None
@@ -1588,8 +1588,10 @@ RELATIVE_NOTE = "a depth said as a change from the one held before"  # a note (n
 def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Segment], norm: Normalized) -> None:
     """Values said by reference to ones said before: "at the same speed" (or "at that speed", the last
     speed said, in the story before the start too), "at half that speed", "at the same depth as the
-    first leg"."""
-    if SAME_VALUE not in seg.words:
+    first leg", "again at the first altitude"."""
+    first_z = any(a in ("first", "original", "initial", "earlier") and b in ("depth", "altitude")
+                  for a, b in zip(seg.words, seg.words[1:]))
+    if SAME_VALUE not in seg.words and not first_z:
         return
     if "speed" in seg.words:
         fast = next((c.values["speed"] for c in reversed(cmds) if "speed" in c.values), None)
@@ -1610,6 +1612,16 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
                 c.values["bear"] = bearing
                 c.doubts.append(SAME_HEADING_NOTE)
     said_same = [k for k, w in enumerate(seg.words) if w == SAME_VALUE]
+    track_words = {w for k in said_same for w in seg.words[k + 1:k + 5]} & {"spacing", "extent", "side"}
+    earlier = [c for c in cmds if c.kind == "Tr"]
+    for c in new if track_words and earlier else ():
+        # "… lawnmower to the left with the same spacing and extent as the first block"
+        giver = earlier[0] if "first" in seg.words else earlier[-1]
+        for role in ("spacing", "extent"):
+            if c.kind == "Tr" and role not in c.values and role in giver.values:
+                c.values[role] = giver.values[role]
+        if c.kind == "Tr" and c.side is None and "side" in track_words:
+            c.side = giver.side  # "… a finer lawnmower on the same side"
     z_word = next((w for k in said_same for w in seg.words[k + 1:k + 4] if w in ("depth", "altitude")), None)
     if z_word is not None and "first" not in seg.words:
         # "… come back the way it went, at the same speed and depth": the last one said
@@ -1618,7 +1630,7 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
         for c in new if said is not None else ():
             if not c.values.keys() & {"depth", "alt"}:
                 c.values[role] = said
-    if ("depth" in seg.words or "altitude" in seg.words) and "first" in seg.words:
+    if ("depth" in seg.words or "altitude" in seg.words) and ("first" in seg.words or first_z):
         first = next((c for c in cmds if c.values.keys() & {"depth", "alt"}), None)
         for c in new if first is not None else ():
             role = "depth" if "depth" in first.values else "alt"
