@@ -91,6 +91,10 @@ def rings(text: str) -> str:
     ("Then four rings, starting at a 10 m radius and stepping out 10 m each time, so 10, 20, 30 and 40 m, one "
      "clockwise lap each.",
      "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n] [Cr: 1, 30, cw, n, n] [Cr: 1, 40, cw, n, n]"),
+    # a transcript: no punctuation, a cue said before the next number, directions one per ring
+    ("then three rings one turn each at six meters depth ten meters radius clockwise twenty meters counter "
+     "clockwise thirty meters clockwise",
+     "[Cr: 1, 10, cw, d, 6] [Cr: 1, 20, ccw, n, n] [Cr: 1, 30, cw, n, n]"),
 ])
 def test_a_set_of_rings_gives_a_circle_each_with_what_was_said_of_it(text, expected):
     assert rings(text) == expected
@@ -134,3 +138,11 @@ def test_a_ring_named_after_the_set_is_no_new_ring():
 def test_a_count_of_circles_with_one_radius_is_their_turns():
     # "two anticlockwise circles of 12 m radius" is one circle flown twice (no ring is picked out)
     assert rings("Then two anticlockwise circles of 12 m radius at 3 m altitude.") == "[Cr: 2, 12, ccw, a, 3]"
+
+
+def test_radii_said_without_their_unit_are_read_and_said_to_be():
+    r = rules.read(normalize(f"{START} then circle counter clockwise once at ten then once at twenty then once at "
+                             f"thirty all at three meters altitude {END}"))
+    assert print_mission(r.mission) == (f"{S} {LEG} [Cr: 1, 10, ccw, a, 3] [Cr: 1, 20, ccw, n, n] "
+                                        f"[Cr: 1, 30, ccw, n, n] {E}")
+    assert all("no unit" in r.doubts[i] for i in (2, 3, 4))

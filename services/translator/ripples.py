@@ -82,6 +82,7 @@ class _Set:
     step: tuple[float, int] | None = None  # "each one 8 m wider than the last", "growing by 10 m"
     upto: tuple[float, int] | None = None  # "from a 10 m radius out to 50 m"
     z_step: tuple[float, int] | None = None  # "each ring 2 m deeper than the one before"
+    unitless: list[int] = field(default_factory=list)  # radii said without their unit
     alternating: bool = False
     ordered: bool = False  # "in that order", "respectively"
     used: set[int] = field(default_factory=set)
@@ -190,7 +191,11 @@ def _values(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
         value = norm.numbers[n]
         if norm.units[n] == "m":
             after = after[1:] if after[:1] == ["m"] else after
-            if set(after[:3]) & DEPTH_CUES or before[-2:] == ["depth", "of"] or before[-1:] == ["depth"]:
+            # a cue said before a number belongs to it unless it follows a number of its own ("6 m depth 10 m radius")
+            before = before if not (len(before) > 2 and before[-2] == "m" and _num(before[-3]) is not None) else []
+            if after[:1] in (["radius"], ["radii"], ["out"]):
+                c.radii.append((value, n))
+            elif set(after[:3]) & DEPTH_CUES or before[-2:] == ["depth", "of"] or before[-1:] == ["depth"]:
                 c.said.append(("depth", value, n))
             elif set(after[:3]) & ALT_CUES or before[-2:] == ["altitude", "of"] or before[-1:] == ["altitude"]:
                 c.said.append(("alt", value, n))
@@ -231,6 +236,10 @@ def _values(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool
             elif noun in TURN_NOUNS or noun in ("ring", "circle", "rings", "circles") and after[1:2] == ["each"] or (
                     _slot(noun, norm) in ("cw", "ccw") and after[1:2] and after[1] in TURN_NOUNS):
                 c.said.append(("turns", value, n))
+            elif before[-1:] == ["at"] and value >= 2:
+                # "… then once at twenty, then once at thirty": a radius said without its unit, and said to be so
+                c.radii.append((value, n))
+                whole.unitless.append(n)
             else:
                 return False
         else:
@@ -279,6 +288,9 @@ def read_rings(norm: Normalized, a: int, b: int, before: list[tuple[str, float, 
             rings[0].sources[role] = source
             whole.used.add(source)
     numbers = [n for n in (_num(w) for w in norm.words[a:b]) if n is not None]
+    for r in rings:
+        if r.sources.get("radius") in whole.unitless:
+            r.doubts.append(f"{r.values['radius']:g} has no unit; read as the radius")
     return (rings, whole.used) if all(n in whole.used for n in numbers) else None
 
 
