@@ -515,6 +515,12 @@ def read(text: str) -> str:
     (f"{START} Run west 400 m, then lawnmower to the right, 40 m spacing, 160 m extent. After that go south 200 m and "
      f"survey the second block to the left with the same spacing and extent as the first block. {END}",
      "[Mv: 270, 400, 1, n, n] [Tr: right, 40, 160, n, n] [Mv: 180, 200, 1, n, n] [Tr: left, 40, 160, n, n]"),
+    # a transcript: the cue between two numbers is the one said after "at"
+    ("start thirty eight point seven nine six nine north seventy five point one five three eight west drive a "
+     "diamond at three meters altitude two hundred meters per side north east then south east then south west "
+     "then north west and end at thirty eight point seven nine six eight north seventy five point one five three "
+     "five west",
+     "[Mv: 45, 200, 1, a, 3] [Mv: 135, 200, 1, n, n] [Mv: 225, 200, 1, n, n] [Mv: 315, 200, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -819,7 +819,10 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             gap_after_this = own_post[0] - v.end - 1
             gap_before_next = nxt.pos - own_post[0] - 1
             # "at 10 m depth, 250 m on bearing 210": a break between the cue and the next number ends it
-            closer_to_this = gap_after_this < gap_before_next or any(
+            # (and "at three meters altitude two hundred meters per side": a number said after "at" keeps a cue that
+            # touches both)
+            closer_to_this = gap_after_this < gap_before_next or (
+                gap_after_this == gap_before_next and v.pos > 0 and words[v.pos - 1] == "at") or any(
                 breaks[k] for k in range(own_post[0] + 1, min(nxt.pos + 1, len(breaks))))
             # … and "spaced 35 m across a 175 m block": a number with a cue of its own before it (not
             # the last number's, as in "10 m radius 1 times") leaves a different cue after it to the next
