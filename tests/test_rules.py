@@ -521,6 +521,11 @@ def read(text: str) -> str:
      "then north west and end at thirty eight point seven nine six eight north seventy five point one five three "
      "five west",
      "[Mv: 45, 200, 1, a, 3] [Mv: 135, 200, 1, n, n] [Mv: 225, 200, 1, n, n] [Mv: 315, 200, 1, n, n]"),
+    # a cue that ends one number's phrase before a pause is not the next number's
+    (f"{START} Drive a rectangle at 3 m altitude: 300 m east, 100 m south, 300 m west, 100 m north. {END}",
+     "[Mv: 90, 300, 1, a, 3] [Mv: 180, 100, 1, n, n] [Mv: 270, 300, 1, n, n] [Mv: 0, 100, 1, n, n]"),
+    (f"{START} Go 150 m on bearing 000 at 5 m depth, 150 m on bearing 120 at 10 m depth, then 150 m on bearing "
+     f"240 at 15 m depth. {END}", "[Mv: 0, 150, 1, d, 5] [Mv: 120, 150, 1, d, 10] [Mv: 240, 150, 1, d, 15]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -783,8 +783,11 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         j = v.pos - 1
         while j >= 0 and not sentence_break(j + 1) and words[j] in FILLER:
             j -= 1
+        # (not one that ends another number's phrase before a pause: "a rectangle at 3 m altitude: 400 m east, …")
+        told_before = j >= 2 and words[j - 1] in ("m", "mps", "deg") and _is(words[j - 2], "<n") and any(
+            breaks[k] for k in range(j + 1, v.pos + 1))
         if j >= 0 and not sentence_break(j + 1) and words[j] in CUE_ROLES and (n == 0 or j > values[n - 1].end) and (
-                words[j] not in POST_CUES):
+                words[j] not in POST_CUES) and not told_before:
             pre[n] = (j, CUE_ROLES[words[j]])
         # a cue right after it: "5 m depth", "20 m apart", "3 m off the bottom", "10 m radius"
         j = v.end + 1
