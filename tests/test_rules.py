@@ -526,6 +526,11 @@ def read(text: str) -> str:
      "[Mv: 90, 300, 1, a, 3] [Mv: 180, 100, 1, n, n] [Mv: 270, 300, 1, n, n] [Mv: 0, 100, 1, n, n]"),
     (f"{START} Go 150 m on bearing 000 at 5 m depth, 150 m on bearing 120 at 10 m depth, then 150 m on bearing "
      f"240 at 15 m depth. {END}", "[Mv: 0, 150, 1, d, 5] [Mv: 120, 150, 1, d, 10] [Mv: 240, 150, 1, d, 15]"),
+    # "150 m at 072": a bearing after a leg's length (and no list unit for a bearing written with its zero)
+    (f"{START} Pentagon, 120 m sides: go 120 m at bearing 000, 120 m at 072, 120 m at 144, 120 m at 216 and 120 m "
+     f"at 288. {END}",
+     "[Mv: 0, 120, 1, n, n] [Mv: 72, 120, 1, n, n] [Mv: 144, 120, 1, n, n] [Mv: 216, 120, 1, n, n] "
+     "[Mv: 288, 120, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -663,6 +663,9 @@ def _list_units(t: str) -> str:
     def repl(m: re.Match) -> str:
         nums = re.findall(_NUM, m.group("items"))
         lead = (m.group("lead") or "").strip() in _LIST_LEADS
+        if any(len(x) == 3 and x.startswith("0") for x in nums) or (
+                (m.group("lead") or "").strip() == "at" and re.search(rf"{_NUM}\s*(?:{_UNIT_RE})\s*$", t[:m.start()])):
+            return m.group(0)  # "150 m at 072, 150 m at 144 …": bearings, each after its leg's length
         last_joint = re.split(_NUM, m.group("items"))[-1]
         # "steer 030, 090 and 150, 50 m on each": a list ends with "and" before its last number
         if not lead and (len(nums) < 2 or not re.search(r"\b(?:and|or)\b", last_joint)):

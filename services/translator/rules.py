@@ -737,8 +737,15 @@ def _is_leg(seg: Segment, norm: Normalized) -> bool:
 def _on_bearing(seg: Segment, norm: Normalized) -> bool:
     """ "150 m on 110": a number without a unit after "on", beside a distance, is the leg's bearing."""
     return _core_move(seg, norm) and any(
-        not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0 and norm.words[v.pos - 1] == "on"
+        not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0 and _bearing_after(norm.words, v.pos)
         for v in seg.values)
+
+
+def _bearing_after(words: list[str], pos: int) -> bool:
+    """Whether the unitless number at ``pos`` is a bearing by the word before it: "150 m on 110", and "150 m
+    at 072" right after a length."""
+    return words[pos - 1] == "on" or (words[pos - 1] == "at" and pos > 2 and words[pos - 2] == "m"
+                                      and _is(words[pos - 3], "<n"))
 
 
 def _has_bearing(seg: Segment, norm: Normalized) -> bool:
@@ -922,7 +929,7 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
     vals = [v for v in seg.values if v.role != "count"]
     for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
         if (not v.role and not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0
-                and norm.words[v.pos - 1] == "on" and any(norm.units[x.index] == "m" for x in vals)):
+                and _bearing_after(norm.words, v.pos) and any(norm.units[x.index] == "m" for x in vals)):
             v.role = "bear"
             return "Mv"
     if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and (
