@@ -531,6 +531,9 @@ def read(text: str) -> str:
      f"at 288. {END}",
      "[Mv: 0, 120, 1, n, n] [Mv: 72, 120, 1, n, n] [Mv: 144, 120, 1, n, n] [Mv: 216, 120, 1, n, n] "
      "[Mv: 288, 120, 1, n, n]"),
+    # a depth said after the last side's compass point, past a pause, is the shape's
+    (f"{START} Square, 200 m sides, N-E-S-W, at 20 m depth. {END}",
+     "[Mv: 0, 200, 1, d, 20] [Mv: 90, 200, 1, n, n] [Mv: 180, 200, 1, n, n] [Mv: 270, 200, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -1364,6 +1364,15 @@ def _read(norm: Normalized) -> Reading:
                     c.said.add(role)
         if kind != "Mv" and not (shape_all and shape_legs < shape_all):
             shape, shape_legs = {}, 0
+        for c in new if kind == "Mv" and shape and shape_legs >= 2 and len(new) == 1 and seg.compass else ():
+            # "Square, 300 m sides, N-E-S-W, at 20 m depth": said after the last side's point, the shape's
+            z_said = [v for v in seg.values if v.role in ("depth", "alt") and any(
+                norm.breaks[k] for k in range(seg.start + 1, v.pos + 1))]
+            first_leg = cmds[-shape_legs] if shape_legs <= len(cmds) else None
+            if len(z_said) == 1 and first_leg is not None and first_leg.kind == "Mv" and not {"depth", "alt"} & set(
+                    first_leg.values) and all(c2.kind == "Mv" for c2 in cmds[-shape_legs:]):
+                role = z_said[0].role
+                first_leg.values[role] = c.values.pop(role)
         for c in new if kind == "Mv" and not (shape_n and shape_legs >= shape_n) else ():
             for role, value in shape.items():
                 if role in ("depth", "alt"):
