@@ -534,6 +534,10 @@ def read(text: str) -> str:
     # a depth said after the last side's compass point, past a pause, is the shape's
     (f"{START} Square, 200 m sides, N-E-S-W, at 20 m depth. {END}",
      "[Mv: 0, 200, 1, d, 20] [Mv: 90, 200, 1, n, n] [Mv: 180, 200, 1, n, n] [Mv: 270, 200, 1, n, n]"),
+    # the numbers listed after a shape's colon are its legs' bearings
+    ("st 38.7969N 75.1538W / dpt 5 / hex 80m legs: 000, 060, 120, 180, 240, 300 / fin 38.7968N 75.1535W",
+     "[Az: d, 5] [Mv: 0, 80, 1, n, n] [Mv: 60, 80, 1, n, n] [Mv: 120, 80, 1, n, n] [Mv: 180, 80, 1, n, n] "
+     "[Mv: 240, 80, 1, n, n] [Mv: 300, 80, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

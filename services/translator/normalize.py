@@ -398,6 +398,19 @@ def _diameters(t: str) -> str:
                   lambda m: f"radius {half(m.group(1))}", t)
 
 
+_SHAPE_WORDS = r"\b(?:hex|hexagon|pent|pentagon|oct|octagon|tri|triangle|box|square|sq|diamond|rectangle|rect)\b"
+# "hex 80m legs: 000, 060, 120, …", "pent 250m: 000 / 072 / 144": bearings listed after a shape's colon
+_SHAPE_LIST = re.compile(r":\s*(?=(?:\d{1,3}°?\s*[,/]\s*){2,}\d{1,3}°?(?![\d.])(?!\s*(?:m|ft|yd|km)\b))")
+
+
+def _shape_bearings(t: str) -> str:
+    """The numbers listed after a shape's colon are its legs' bearings: the word is said for them."""
+    def repl(m: re.Match) -> str:
+        said = re.split(r"[;|\n]|\s/\s", t[:m.start()])[-1]
+        return ": bearings " if re.search(_SHAPE_WORDS, said) else m.group(0)
+    return _SHAPE_LIST.sub(repl, t)
+
+
 def _prepare(text: str) -> str:
     t = unicodedata.normalize("NFKC", text)
     t = t.translate(str.maketrans({"’": "'", "‘": "'", "′": "'", "″": '"', "“": '"', "”": '"',
@@ -406,6 +419,7 @@ def _prepare(text: str) -> str:
     t = _coordinate_forms(t)
     t = _capital_letters(t)
     t = t.lower()
+    t = _shape_bearings(t)
     # "brg 090 -> 162 -> 234": a list of bearings (but "dep 20 → 045 1km": a leg after a depth)
     t = re.sub(r"(?<=\d)\s*(?:->|=>|→)\s*(?=\d+(?:\.\d+)?°?\s*(?:->|=>|→|;|,|$))", " , ", t)
     t = re.sub(r"->|=>|→|\||(?<![:/])//", " ; ", t)
