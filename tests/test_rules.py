@@ -657,7 +657,11 @@ def test_silent_classes_of_the_fresh_sets_are_read_or_refused():
                 f"everything at 3 m above the bottom. {END}") == f"{S} [Mv: 45, 250, 1, a, 3] [Tr: right, 20, 100, n, n] {E}"
     # values and no command read: refused, not a mission of two ends
     with pytest.raises(TranslationError, match="no command"):
-        rules.read(normalize("st 23.0241S 43.1522W / hex 150m sides d6: 000, 060, 120 / fin 23.0240S 43.1521W"))
+        rules.read(normalize("st 23.0241S 43.1522W / ref 12, 34, 56 / fin 23.0240S 43.1521W"))
+    # (a shape's bearings after its colon are its legs)
+    assert read("st 23.0241S 43.1522W / hex 150m sides d6: 000, 060, 120 / fin 23.0240S 43.1521W") == (
+        "[S: -23.0241, -43.1522] [Mv: 0, 150, 1, d, 6] [Mv: 60, 150, 1, n, n] [Mv: 120, 150, 1, n, n] "
+        "[E: -23.024, -43.1521]")
     # the start said after the end: each end as the words say, and said to be so
     r = rules.read(normalize("Transit 1.5 km on heading 200. We'll recover at 23.9069 N, 35.4767 E. Start is the dock "
                              "at 23.9200 N, 35.4850 E, of course."))
