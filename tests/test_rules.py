@@ -538,6 +538,11 @@ def read(text: str) -> str:
     ("st 38.7969N 75.1538W / dpt 5 / hex 80m legs: 000, 060, 120, 180, 240, 300 / fin 38.7968N 75.1535W",
      "[Az: d, 5] [Mv: 0, 80, 1, n, n] [Mv: 60, 80, 1, n, n] [Mv: 120, 80, 1, n, n] [Mv: 180, 80, 1, n, n] "
      "[Mv: 240, 80, 1, n, n] [Mv: 300, 80, 1, n, n]"),
+    # a repeat "the other way round"; "same direction" for a ring said after another
+    (f"{START} Spiral out counter-clockwise, five turns to 40 m, then do the same spiral the other way round. {END}",
+     "[Sp: 5, 40, ccw, n, n] [Sp: 5, 40, cw, n, n]"),
+    (f"{START} Circle once counter-clockwise with a 15 m radius; after that, one lap of a wider ring of 30 m "
+     f"radius, same direction. {END}", "[Cr: 1, 15, ccw, n, n] [Cr: 1, 30, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

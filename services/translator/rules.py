@@ -1634,6 +1634,12 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
                 c.values["bear"] = bearing
                 c.doubts.append(SAME_HEADING_NOTE)
     said_same = [k for k, w in enumerate(seg.words) if w == SAME_VALUE]
+    if any(seg.words[k + 1:k + 2] == ["direction"] for k in said_same):
+        # "… one lap of a wider ring of 30 m radius, same direction": the turn direction of the last one
+        turning = next((c.direction for c in reversed(cmds) if c.kind in ("Cr", "Sp") and c.direction), None)
+        for c in new:
+            if c.kind in ("Cr", "Sp") and c.direction is None:
+                c.direction = turning
     track_words = {w for k in said_same for w in seg.words[k + 1:k + 5]} & {"spacing", "extent", "side"}
     earlier = [c for c in cmds if c.kind == "Tr"]
     for c in new if track_words and earlier else ():
@@ -2055,6 +2061,12 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
     return [prev]
 
 
+def _other_way(words: list[str]) -> bool:
+    """"the other way round", "in the opposite direction", "reversed": a repeat turned the other way."""
+    return "opposite" in words or "reversed" in words or any(
+        a == "other" and b in ("way", "direction", "side") for a, b in zip(words, words[1:]))
+
+
 GROWING = ("wider", "larger", "bigger", "further", "out")  # "repeat that 10 m wider": the radius grows by it
 
 
@@ -2082,6 +2094,10 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
             copy.values.pop("speed", None)  # "the same approach leg again, at normal speed"
         if seg.dirs and copy.kind in ("Cr", "Sp"):
             copy.direction = seg.dirs[-1]
+        elif copy.kind in ("Cr", "Sp") and copy.direction and _other_way(seg.words):
+            copy.direction = "ccw" if copy.direction == "cw" else "cw"  # "the same spiral the other way round"
+        if copy.kind == "Tr" and copy.side and not seg.sides and _other_way(seg.words):
+            copy.side = "left" if copy.side == "right" else "right"
         if seg.sides and copy.kind == "Tr":
             copy.side = seg.sides[-1]
         if "doubled" in seg.words and "radius" in copy.values:
