@@ -543,6 +543,10 @@ def read(text: str) -> str:
      "[Sp: 5, 40, ccw, n, n] [Sp: 5, 40, cw, n, n]"),
     (f"{START} Circle once counter-clockwise with a 15 m radius; after that, one lap of a wider ring of 30 m "
      f"radius, same direction. {END}", "[Cr: 1, 15, ccw, n, n] [Cr: 1, 30, ccw, n, n]"),
+    # read from set S after its fresh figure (its one silent wrong mission): "loiter one full circle" is the
+    # loiter's turn, "a ring of imagery" what it gives
+    (f"{START} Head north-west 200 m and, once it gets there, loiter one full circle clockwise, 15 m radius, so we get "
+     f"a ring of imagery. {END}", "[Mv: 315, 200, 1, n, n] [Cr: 1, 15, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

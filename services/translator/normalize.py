@@ -507,6 +507,8 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(last|next|previous|other|same|first|second|third|final|inner|outer|middle) one\b"
                r"(?! (?:turn|lap|loop|time|orbit|hundred|thousand|point)s?\b)",
                r"\1 thing", t)  # "okay, last one before coffee"
+    t = re.sub(r"\b(?:a |the )?(?:ring|circle|loop)s? of (?:imagery|images|photos|pictures|stills|data|coverage|sonar)\b",
+               " coverage ", t)  # "so we get a ring of imagery": what it gives, not a command
     t = re.sub(r"\bin turn\b", " in order ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
     # "legs of 150 m on 090, 210 and 330, in that order": a list of bearings after a length
     t = re.sub(r"(\d\s*(?:m|metres|meters|km|yd|yards|ft|feet)\b,?\s+on)\s+(?=\d{1,3}°?\s*,\s*\d{1,3}°?\s*"

@@ -324,6 +324,9 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
         kind = None  # a count of the command already under way (but "… lawnmower …, then makes two circles …")
     if w == "loop" and cur.head in ("Cr", "Sp"):
         kind = None
+    if w in ("circle", "circles", "orbit", "orbits") and cur.head in ("Cr", "Sp") and i > 1 and not breaks[i] and (
+            _is(words[i - 1], "<n") or (words[i - 1] in ("full", "complete", "whole") and _is(words[i - 2], "<n"))):
+        kind = None  # "loiter one full circle clockwise": the loiter's turns
     if w in DESCENDING and i > 0 and not breaks[i] and words[i - 1] in (
             "seabed", "bottom", "seafloor", "floor", "slope", "shelf", "ground", "terrain", "reef", "wall"):
         kind = None  # "because the seabed drops off": the ground, not the vehicle
