@@ -714,7 +714,7 @@ def _canonical_words(t: str) -> tuple[list[str], list[str]]:
     # "north east" is northeast, but "north east south and west" is a list of four
     t = re.sub(r"\b(north|south)\s*(east|west)(?:erly|ward|wards)?\b(?!\s*,?\s*(?:and )?(?:north|south|east|west)\b)",
                r"\1\2", t)
-    # "that westbound leg is the template for …", "the end of the north leg": a leg said already, by its
+    # "that westbound leg is the template for …", "the end of the westbound leg": a leg said already, by its
     # direction — a name, not a new leg
     t = re.sub(r"\b(?:(that|this|its)\s+(?:north|south|east|west|northeast|northwest|southeast|southwest)"
                r"(?:erly|ward|wards|bound)?|(the)\s+(?:north|south|east|west)(?:bound|ward))\s+(leg|transit)\b",

@@ -43,7 +43,7 @@ HEAD_WORDS = {"circle", "circles", "orbit", "orbits", "loop", "loops", "ring", "
 RING_VERBS = {"circle", "circles", "circling", "orbit", "orbits", "orbiting", "loop", "loops", "looping", "loiter",
               "loiters", "loitering"}
 NOT_A_VERB_AFTER = {"the", "a", "an", "of", "this", "that", "each", "same", "first", "last", "final", "one", "thing"}
-# which rings a thing is said of: ("all",), ("group", k), ("ids", [i, …]), ("from_end", n), ("rest",)
+# which rings a thing is said of: ("all",), ("group", k), ("ids", [i, …]), ("from_end", n), ("middle",), ("rest",)
 Whom = tuple[Any, ...]
 # what was said: (how much it counts, of whom, role, value, number index or -1)
 Said = tuple[int, Whom, str, float | str, int]
