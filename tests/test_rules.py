@@ -547,6 +547,17 @@ def read(text: str) -> str:
     # loiter's turn, "a ring of imagery" what it gives
     (f"{START} Head north-west 200 m and, once it gets there, loiter one full circle clockwise, 15 m radius, so we get "
      f"a ring of imagery. {END}", "[Mv: 315, 200, 1, n, n] [Cr: 1, 15, cw, n, n]"),
+    # a depth said of "the first leg" / "the first one" is that leg's, not a change of its own
+    (f"{START} Six legs of 100 m each on bearings 000, 060, 120, 180, 240 and 300, in that order, the first one "
+     f"descending to 20 m depth and the rest holding it. {END}",
+     "[Mv: 0, 100, 1, d, 20] [Mv: 60, 100, 1, n, n] [Mv: 120, 100, 1, n, n] [Mv: 180, 100, 1, n, n] "
+     "[Mv: 240, 100, 1, n, n] [Mv: 300, 100, 1, n, n]"),
+    (f"{START} Run the first leg at 15 m depth; the rest simply hold that depth. The three legs are on bearings "
+     f"30, 150 and 270, in that order, each 300 m long. {END}",
+     "[Mv: 30, 300, 1, d, 15] [Mv: 150, 300, 1, n, n] [Mv: 270, 300, 1, n, n]"),
+    # ("the first thing after the start is a descent to 12 m" is a depth change of its own)
+    (f"{START} The first thing is a descent to 12 m depth. Then proceed on bearing 340 for 250 m. {END}",
+     "[Az: d, 12] [Mv: 340, 250, 1, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -179,6 +179,7 @@ class Cmd:
     unitless: list[str] = field(default_factory=list)  # lengths said without their unit
     sentence: int = 0  # the sentence it was said in
     sources: dict[str, int] = field(default_factory=dict)  # which number of the text each value is
+    first_leg: str = ""  # a depth change said of "the first leg" ("leg") or "the first one" ("one") of legs beside it
 
     def bearing(self) -> float | None:
         """A leg's bearing: its compass word's, else the number said for it."""
@@ -1338,6 +1339,12 @@ def _read(norm: Normalized) -> Reading:
         pending = []
         new, placed = _assign(kind, seg, norm)
         used |= placed
+        said_words = norm.words[seg.start:seg.stop]
+        first_of = next((b for a, b in zip(said_words, said_words[1:])
+                         if a == "first" and b in ("leg", "thing", "side", "one", "transit")), "")
+        for c in new if kind == "Az" and first_of else ():
+            # "…, the first one descending to 20 m depth and the rest holding it"
+            c.first_leg = "one" if first_of in ("thing", "one") else "leg"
         for c in new:
             c.sentence = seg.sentence
         if len(new) == 1 and prev is not None and prev.kind == kind:
@@ -1393,6 +1400,7 @@ def _read(norm: Normalized) -> Reading:
     for p in pending:  # attributes said last with nothing after them: the last command's
         if cmds and _fits(cmds[-1], p, norm):
             _merge(cmds[-1], p, norm)
+    _first_leg_depths(cmds)
     _relative_depths(cmds, norm)
     _distribute(cmds)
     said_before: dict[str, list[float]] = {}
@@ -1717,6 +1725,26 @@ def _retrace(seg: Segment, new: list[Cmd], cmds: list[Cmd]) -> None:
             c.values["dist"] = last.values["dist"]
             if RETRACE_NOTE not in c.doubts:
                 c.doubts.append(RETRACE_NOTE)
+
+
+def _first_leg_depths(cmds: list[Cmd]) -> None:
+    """A depth said of "the first leg" is that leg's, not a change of its own: "six legs of 150 m …,
+    the first one descending to 20 m depth and the rest holding it" (after the legs), "run the first
+    leg at 15 m depth; the rest simply hold that depth. The three legs are …" (before them)."""
+    for i in range(len(cmds) - 1, -1, -1):
+        c = cmds[i]
+        if c.kind != "Az" or not c.first_leg:
+            continue
+        run = _trailing_run(cmds[:i], lambda x: x.kind == "Mv")
+        # ("the first thing after the start is a descent to 12 m" names no leg: only "the first leg" does)
+        leg = run[0] if len(run) >= 2 and run[0].sentence == c.sentence else (
+            cmds[i + 1] if i + 1 < len(cmds) and cmds[i + 1].kind == "Mv" and c.first_leg == "leg" else None)
+        if leg is None or {"depth", "alt"} & set(leg.values):
+            continue
+        for role in ("depth", "alt"):
+            if role in c.values:
+                leg.values[role] = c.values[role]  # (not "said" of it: the others hold it, not share it)
+        del cmds[i]
 
 
 def _relative_depths(cmds: list[Cmd], norm: Normalized) -> None:
