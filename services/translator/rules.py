@@ -2115,8 +2115,7 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
              and norm.words[v.pos + 2:v.pos + 3] in (["more"], ["again"], ["over"])]
     if offsets and any(c.kind != "Mv" for c in originals):
         originals = [c for c in originals if c.kind != "Mv"]  # the pattern again, at the new place
-    copies = [Cmd(kind=c.kind, values=dict(c.values), compass=c.compass, direction=c.direction, side=c.side,
-                  doubts=[REPEAT_NOTE], sentence=seg.sentence if len(originals) > 1 else 0) for c in originals]
+    copies = [_said_again(c, seg.sentence if len(originals) > 1 else 0) for c in originals]
     z_mode, z_m = _z_in_force(cmds)
     for copy, original in zip(copies, originals):
         if seg.compass and copy.kind == "Mv" and len(copies) == 1:
@@ -2175,20 +2174,25 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                       doubts=[REPEAT_NOTE], sentence=seg.sentence)
             if seg.compass:
                 leg.compass = seg.compass[min(i, len(seg.compass) - 1)]
-            elif last_leg is not None and last_leg.bearing() is not None:
-                leg.compass, leg.values["bear"] = last_leg.compass, last_leg.values.get("bear", 0.0)
-                if leg.compass is not None:
-                    del leg.values["bear"]  # "… 100 m further": on, the way the last leg went
+            elif last_leg is not None and last_leg.compass is not None:
+                leg.compass = last_leg.compass  # "… 100 m further": on, the way the last leg went
+            elif last_leg is not None and "bear" in last_leg.values:
+                leg.values["bear"] = last_leg.values["bear"]
             else:
                 continue
             leg.said = set(leg.values)
             out.append(leg)
-        out += [copy if i == 0 else Cmd(kind=copy.kind, values={k: v for k, v in copy.values.items()
-                                                                  if k not in ("depth", "alt")},
-                                        compass=copy.compass, direction=copy.direction, side=copy.side,
-                                        doubts=[REPEAT_NOTE], sentence=copy.sentence, said=set(copy.said))
+        # (the next copies at the depth the first one set)
+        out += [copy if i == 0 else _said_again(copy, copy.sentence, {k: v for k, v in copy.values.items()
+                                                                        if k not in ("depth", "alt")})
                 for copy in copies]
     return out
+
+
+def _said_again(c: Cmd, sentence: int, values: dict[str, float] | None = None) -> Cmd:
+    """A copy of a command a repeat says again (with ``values`` instead of its own, where given)."""
+    return Cmd(kind=c.kind, values=dict(c.values if values is None else values), compass=c.compass,
+               direction=c.direction, side=c.side, doubts=[REPEAT_NOTE], sentence=sentence, said=set(c.said))
 
 
 # doubts that say what the words were taken to point at, with nothing guessed
