@@ -128,46 +128,34 @@ def _small_count(norm: Normalized, words: list[str], k: int) -> int | None:
 
 def _picked(norm: Normalized, c: _Clause, words: list[str], whole: _Set) -> bool:
     """Which rings the clause picks out, if any; False where it picks in a way not understood."""
+    def counted(n: int | None) -> int | None:  # how many the picking word picks ("the first two"), if said
+        if n is None:
+            return None
+        whole.used.add(n)
+        return int(norm.numbers[n])
+
     for k, w in enumerate(words):
         before = words[k - 1] if k else "the"
         if w in ORDINAL or w in FROM_START | FROM_END | OTHERS | {"middle"}:
             c.pick_word = w
         if w in ORDINAL and before in ("the", "a", "its", "then", "and", "with", "for"):
-            n = _small_count(norm, words, k)
-            if n is not None:
-                if w != "first":
-                    return False
-                whole.used.add(n)
-                c.picked = ("ids", list(range(int(norm.numbers[n]))))
-            else:
-                c.picked = ("ids", [ORDINAL[w]])
+            many = counted(_small_count(norm, words, k))
+            if many is not None and w != "first":
+                return False
+            c.picked = ("ids", list(range(many)) if many is not None else [ORDINAL[w]])
             return True
-        if (w in FROM_START or w in FROM_END) and k > 1 and words[k - 2] == "the" and _small_count(
-                norm, words, k - 2) is not None:
-            n = _small_count(norm, words, k - 2)  # "the two inner ones once, the outer one twice"
-            assert n is not None
-            whole.used.add(n)
-            many = int(norm.numbers[n])
+        if w in FROM_START | FROM_END:
+            # "the inner two", and "the two inner ones once, the outer one twice"
+            ahead = _small_count(norm, words, k) if before in ("the", "a", "and", "then", "but") else None
+            behind = _small_count(norm, words, k - 2) if k > 1 and words[k - 2] == "the" else None
+            if ahead is None and behind is None and before not in ("the", "a", "and", "then", "but"):
+                continue
+            many = counted(behind if behind is not None else ahead) or 1
             c.picked = ("ids", list(range(many))) if w in FROM_START else ("from_end", many)
             return True
-        if (w in FROM_START or w in FROM_END) and before in ("the", "a", "and", "then", "but"):
-            n = _small_count(norm, words, k)
-            many = 1 if n is None else int(norm.numbers[n])
-            if n is not None:
-                whole.used.add(n)
-            c.picked = ("ids", list(range(many))) if w in FROM_START else ("from_end", many)
-            return True
-        if w == "middle" and before == "the":
-            n = _small_count(norm, words, k)
-            if n is not None:
-                whole.used.add(n)
-            c.picked = ("middle",)  # "the inner one …; the middle one …; the outer one …"
-            return True
-        if w in OTHERS and before == "the":
-            n = _small_count(norm, words, k)
-            if n is not None:
-                whole.used.add(n)
-            c.picked = ("rest",)
+        if (w == "middle" or w in OTHERS) and before == "the":
+            counted(_small_count(norm, words, k))
+            c.picked = ("middle",) if w == "middle" else ("rest",)  # "… the middle one …", "the other two …"
             return True
     return True
 

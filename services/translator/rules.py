@@ -1459,10 +1459,10 @@ def _ring_set(segs: list[Segment], s_i: int, pending: list[Segment], norm: Norma
             sentence_start = stop
     # "… and at 10 m depth do one lap each on radii of …": said before the rings, of the first; "it
     # should fly two | rings around the pile": how many
-    said_before = [(v.role, norm.numbers[v.index], v.index) for p in pending for v in p.values] + [
-        (v.role, norm.numbers[v.index], v.index) for v in first.values if v.pos < first.start and v.role in ("depth", "alt")
-    ] + [("count", norm.numbers[v.index], v.index) for v in first.values if v.pos < first.start
-         and not norm.units[v.index] and v.role not in ("depth", "alt")]
+    said_before = [(v.role, norm.numbers[v.index], v.index) for p in pending for v in p.values]
+    for v in (v for v in first.values if v.pos < first.start):
+        if v.role in ("depth", "alt") or not norm.units[v.index]:
+            said_before.append((v.role if v.role in ("depth", "alt") else "count", norm.numbers[v.index], v.index))
     got = read_rings(norm, first.start, segs[stop - 1].stop, said_before)
     if got is None:
         return None
