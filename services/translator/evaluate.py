@@ -3,7 +3,9 @@ plus the paper's measures, and the wrong missions that came back with no command
 
 A mission is correct when its commands equal an expected one field by field: coordinates within
 1.5e-4°, bearings within 0.6°, other numbers within max(0.011, 0.6 %); a depth or altitude equal
-to the one already in force counts as no change.
+to the one already in force counts as no change, and an ``Az`` followed by a move that says no z is
+that move at the new z — the contract's two encodings of one plan (§1: ``[Az: a, 2] [Mv: 180, 60,
+1, n, n]`` and ``[Mv: 180, 60, 1, a, 2]`` are both correct).
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import difflib
 from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 
-from shared.language import COMMANDS, Adjust, Mission, parse_mission
+from shared.language import COMMANDS, Mission, parse_mission
 
 COORD_TOL_DEG = 1.5e-4
 BEARING_TOL_DEG = 0.6
@@ -29,13 +31,20 @@ def _close(a, b, field_name: str) -> bool:
 
 
 def comparable_commands(m: Mission) -> list[dict]:
-    """Commands as dicts, with z that repeats the z in force replaced by no change."""
-    z = ("d", 0.0)
-    out = []
+    """Commands as dicts, with z that repeats the z in force replaced by no change, and an ``Az``
+    folded into the move after it when that move says no z of its own."""
+    folded: list[dict] = []
     for c in m.commands:
         d = c.model_dump()
-        if isinstance(c, Adjust):
-            z = (c.z_mode, c.z_m)
+        if folded and folded[-1]["kind"] == "Az" and d["kind"] == "Mv" and d["z_mode"] == "n":
+            adjust = folded.pop()
+            d["z_mode"], d["z_m"] = adjust["z_mode"], adjust["z_m"]
+        folded.append(d)
+    z = ("d", 0.0)
+    out = []
+    for d in folded:
+        if d["kind"] == "Az":
+            z = (d["z_mode"], d["z_m"])
         elif d.get("z_mode", "n") != "n":
             if d["z_mode"] == z[0] and _close(d["z_m"], z[1], "z_m"):
                 d["z_mode"], d["z_m"] = "n", None
