@@ -245,3 +245,15 @@ def test_a_spaced_slash_between_numbers_ends_a_command_and_a_glued_one_lists():
     spaced, glued = normalize("alt4 / 135 250m"), normalize("r25/50/75")
     assert spaced.breaks[spaced.words.index("<n1>")] == ";"
     assert [glued.breaks[glued.words.index(w)] for w in ("<n1>", "<n2>")] == [",", ","]
+
+
+@pytest.mark.parametrize("text, slots", [
+    ("end right back at the start", []),
+    ("orbit right over the wreck, then right where it ends spiral out", []),
+    ("all right, run the lines", []),
+    ("run survey lines to the right there", ["right"]),
+    ("lawnmower right, 20 m spacing", ["right"]),
+    ("track right over 100 m", ["right"]),
+])
+def test_right_as_just_is_not_a_side(text, slots):
+    assert normalize(text).slots == slots

@@ -749,6 +749,24 @@ def _canonical_words(t: str) -> tuple[list[str], list[str]]:
     return out, breaks
 
 
+# after "right" these say it means "just" or "exactly" ("right back at", "right where it ends") ...
+_RIGHT_ADVERB_NEXT = frozenset(["back", "where", "there", "here", "next", "away", "after", "before", "beside",
+                                "alongside", "now", "into", "above", "below", "beneath", "behind"])
+# ... and these do when a place follows them ("right over the wreck", "right on top of it")
+_RIGHT_PLACE_NEXT = frozenset(["over", "around", "round", "on", "through", "along", "up", "down", "to"])
+
+
+def _adverb_right(words: list[str], i: int) -> bool:
+    nxt = words[i + 1:i + 3]
+    if i > 0 and words[i - 1] in ("the", "to", "its", "her"):
+        return False  # "survey lines to the right there": the side
+    if i > 0 and words[i - 1] == "all":
+        return True  # "all right"
+    if nxt[:1] and nxt[0] in _RIGHT_ADVERB_NEXT:
+        return True
+    return len(nxt) == 2 and nxt[0] in _RIGHT_PLACE_NEXT and (nxt[1] in ("the", "top", "it", "its") or nxt[1].startswith("<p"))
+
+
 def normalize(text: str) -> Normalized:
     """Normalise operator text for the model. Raises CoordinateError for malformed coordinates."""
     coords: list[tuple[float, float]] = []
@@ -760,7 +778,10 @@ def normalize(text: str) -> Normalized:
     slots: list[str] = []
     words = []
     canonical, breaks = _canonical_words(t)
-    for w in canonical:
+    for i, w in enumerate(canonical):
+        if w == "right" and _adverb_right(canonical, i):
+            words.append("just")  # "end right back at the start", "right over the wreck": not a side
+            continue
         if w in SLOT_WORDS:
             slots.append(w)
             w = f"<w{len(slots) - 1}>"
