@@ -485,7 +485,7 @@ def _prepare(text: str) -> str:
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",
     # "once at the buoy" — but "once at 20 m" is a count again
     t = re.sub(rf"\bonce\b(?! (?:it|the|there|that|this|we|you|they|done|complete|completed|finished|over|in|its|"
-               rf"she|shes|he|hes|were|youre|theyre|"
+               rf"she|shes|he|hes|were|youre|theyre|thats|theres|everythings|weve|youve|theyve|itll|wed|"
                rf"all|everything|at(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b|radius\b|diameter\b))|back|clear|past|"
                rf"on(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b|radius\b))|"
                rf"down|up|deployed|"
