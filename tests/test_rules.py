@@ -558,6 +558,10 @@ def read(text: str) -> str:
     # ("the first thing after the start is a descent to 12 m" is a depth change of its own)
     (f"{START} The first thing is a descent to 12 m depth. Then proceed on bearing 340 for 250 m. {END}",
      "[Az: d, 12] [Mv: 340, 250, 1, n, n]"),
+    # round 7, from sets R and S (studied once U and V were the fresh pair)
+    # what none of a run of rings said, said after it with "each", is every ring's
+    ("st 38.7969N 75.1538W / N 80m / orb r8 cw, r16 cw (2 turns ea) / fin 38.7968N 75.1535W",
+     "[Mv: 0, 80, 1, n, n] [Cr: 2, 8, cw, n, n] [Cr: 2, 16, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

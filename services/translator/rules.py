@@ -1241,6 +1241,19 @@ def _read(norm: Normalized) -> Reading:
                 used.add(v.index)
             pending.append(seg)
             continue
+        run = _trailing_run(cmds, lambda c, kind=prev.kind: c.kind == kind) if prev is not None else []
+        roles = {v.role for v in seg.values}
+        if (prev is not None and len(run) >= 2 and roles and not (seg.head or seg.verb or seg.compass or seg.sides)
+                and set(seg.words) & {"each", "apiece", "all"}
+                and all(r in ROLES_OF[prev.kind] and not any(r in c.said for c in run) for r in roles)
+                and all(d == prev.direction for d in seg.dirs)):
+            # "circ r10 ccw, r20 ccw, r30 ccw (1 turn ea)": what none of the run said, each of them does
+            for c in run:
+                for v in seg.values:
+                    c.values[v.role] = norm.numbers[v.index]
+                    c.said.add(v.role)
+            used.update(v.index for v in seg.values)
+            continue
         kind = _kind(seg, prev, norm)
         if (kind == "Mv" and seg.head is None and not seg.verb and not seg.compass and not _has_distance(seg, norm)
                 and not seg.strong_after and nxt is not None and nxt.verb and nxt.head is None
