@@ -62,6 +62,9 @@ _SMALL_NUMBER_WORDS = ("zero|one|two|three|four|five|six|seven|eight|nine|ten|el
                        "eighty|ninety")
 
 
+_BEARING_LIST_WORDS = frozenset(["headings", "bearings", "courses", "heading", "bearing", "course", "azimuths"])
+
+
 def _join_digit_runs(t: str) -> str:
     """Read "heading zero four five" or "one eight zero" as 045 / 180, as radio operators say
     bearings. text2num splits such runs apart. Runs after "point" are decimals: left alone."""
@@ -82,7 +85,12 @@ def _join_digit_runs(t: str) -> str:
         # "one zero three point eight" is 103.8 (a longitude read digit by digit); "two point five" stays
         joinable = (len(run) >= 3 or (len(run) == 2 and (run[0] in ("zero", "oh") or after == "point"))) and \
             before != "point" and after not in ("hundred", "thousand")
-        if joinable:
+        if joinable and len(run) in (6, 9, 12) and set(out[-5:]) & _BEARING_LIST_WORDS:
+            # "on courses zero six zero one eight zero and three zero zero": three bearings, not 60180
+            digits = "".join(_DIGIT_WORDS[w] for w in run)
+            out.extend(digits[k:k + 3] for k in range(0, len(digits), 3))
+            i = j
+        elif joinable:
             out.append("".join(_DIGIT_WORDS[w] for w in run))
             i = j
         elif run and before == "point":
@@ -540,6 +548,8 @@ def _prepare(text: str) -> str:
     # text2num reads "second" as the ordinal 2nd; as a unit it is always a second of time or arc.
     t = re.sub(r"\bseconds?\b", "sec", t)
     t = re.sub(r"\s+", " ", t).strip()
+    # "six three decimal three nine zero south": a spoken decimal point
+    t = re.sub(rf"\b({_SMALL_NUMBER_WORDS}|oh) decimal (?=(?:{_SMALL_NUMBER_WORDS}|oh)\b)", r"\1 point ", t)
     t = _join_digit_runs(t)
     t = _spoken_hundreds(t)
     # "twenty forty and one hundred" is a list, but text2num would read "forty and one hundred" as 4100.
