@@ -562,6 +562,12 @@ def read(text: str) -> str:
     # what none of a run of rings said, said after it with "each", is every ring's
     ("st 38.7969N 75.1538W / N 80m / orb r8 cw, r16 cw (2 turns ea) / fin 38.7968N 75.1535W",
      "[Mv: 0, 80, 1, n, n] [Cr: 2, 8, cw, n, n] [Cr: 2, 16, cw, n, n]"),
+    # "…, but before that leg she should dive to 8 m": the depth change first
+    (f"{START} She will run north 300 m at 1.5 m/s, but before that leg she should dive to 12 m. {END}",
+     "[Az: d, 12] [Mv: 0, 300, 1.5, n, n]"),
+    # "a second circle like the first but with a radius 10 m larger": the first again, changed
+    (f"{START} Circle once clockwise at 15 m radius, then a second circle like the first but with a radius 5 m "
+     f"larger. {END}", "[Cr: 1, 15, cw, n, n] [Cr: 1, 20, cw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
@@ -709,6 +715,13 @@ def test_one_position_said_for_both_the_start_and_the_end():
                              "starting and ending at 43.1700 N, 28.0000 E. The sea is calm for once."))
     assert print_mission(r.mission) == ("[S: 43.17, 28] " + " ".join(f"[Mv: {b}, 150, 0.9, n, n]" for b in (0, 72, 144, 216, 288))
                                         + " [E: 43.17, 28]")
+
+
+def test_the_end_said_first_and_a_position_not_said_to_be_an_end_is_the_start_and_noted():
+    r = rules.read(normalize("I'd like her recovered at 38.7968 N, 75.1535 W, after she has run east for 30 m from "
+                             "where we put her in, which is 38.7969 N, 75.1538 W."))
+    assert print_mission(r.mission) == f"{S} [Mv: 90, 30, 1, n, n] {E}"
+    assert 0 in r.doubts
 
 
 def test_the_end_may_be_the_launch_point_when_the_text_says_so():

@@ -54,6 +54,8 @@ STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subseque
                  "thereafter", "lastly"}
 LIGHT_VERBS = {"do", "does", "make", "run", "fly", "perform", "complete", "repeat", "again", "same"}
 REPEAT_WORDS = {"repeat", "repeats", "repeated", "repeating", "again", "redo", "another", "same"}
+# "a second circle like the first / the last / the previous one": which one it repeats
+LIKE_WHICH = {"first", "last", "previous", "earlier", "one", "other", "sec"}
 SAME_VALUE = "same-value"  # "same" naming a value said before ("at the same speed"), not a command
 # after a compass word, a word that makes it a place: "north-west of the dock", "the west coast"
 PLACE_NOUNS = {"of", "coast", "side", "shore", "bank", "wall", "edge", "flank", "corner", "face", "faces",
@@ -499,6 +501,14 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if w == "again" and cur.values and (cur.compass or cur.head or cur.verb or all(
                 norm.units[v.index] == "mps" for v in cur.values) or set(cur.words) & {"bearing", "heading", "course"}):
             w = ""  # "back west the same 120 m, again at 0.8 m/s", "… 4 m off the seabed again": as before
+        if (w == "like" and cur.head in ("Cr", "Sp", "Tr") and not cur.repeat and nxt_word in ("the", "that", "this")
+                and i + 2 < len(words) and (words[i + 2] in LIKE_WHICH or KIND_OF_HEAD.get(words[i + 2]) == cur.head)):
+            # "then a second circle like the first but with a radius 10 m larger": a repeat with changes
+            cur.repeat = True
+            cur.repeat_pos = i
+            cur.words.append(w)
+            i += 1
+            continue
         if w in REPEAT_WORDS and (w != "another" or nxt_word in KIND_OF_HEAD):
             if w != "another" and (cur.compass or cur.values) and not (cur.repeat and w == "again" and not cur.values):
                 # (but "repeat the last leg, south again 500 m" is one repeat)
@@ -629,7 +639,7 @@ def _names_a_place(words: list[str], v: Value, norm: Normalized) -> bool:
 
 
 REPEAT_NOTE = "a repeat of an earlier command"
-ORDER_NOTE = "said after the pattern it comes before ('before the box, though, …'): put before it"
+ORDER_NOTE = "said after the pattern or leg it comes before ('before the box, though, …'): put before it"
 SAME_HEADING_NOTE = "the bearing of the leg before ('on the same heading')"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
@@ -1070,7 +1080,8 @@ def read(norm: Normalized) -> Reading:
 
 
 END_WORDS = {"end", "ends", "ending", "finish", "finishes", "finishing", "recover", "recovers", "recovery",
-             "terminate", "terminates", "pickup", "pick", "home", "return", "returns", "back"}
+             "terminate", "terminates", "pickup", "pick", "home", "return", "returns", "back", "recovered", "recovering",
+             "finished", "ended", "terminated", "collected", "retrieved", "retrieve"}
 
 
 def _words_before(norm: Normalized, position: int, n: int) -> list[str]:
@@ -1097,7 +1108,10 @@ def _read(norm: Normalized) -> Reading:
         # "launched from the survey launch once it reaches the estuary … recover at <p>": where it
         # ends is said, where it starts is not
         raise NoStartError("no start position: the only position given is where the mission ends")
-    swapped = len(positions) >= 2 and _ends_at(norm, positions[0]) and _starts_at(norm, positions[-1])
+    # "recovered at <p>, after she has run … from where we put her in, which is <p>": the end said
+    # first, and the other position not said to be an end, is the start
+    swapped = len(positions) >= 2 and _ends_at(norm, positions[0]) and (_starts_at(norm, positions[-1]) or (
+        len(positions) == 2 and not _ends_at(norm, positions[-1])))
     if swapped:
         # "… We'll recover at <p>. Start is the dock at <p>, of course.": the words say which end is
         # which; taken as they say, and said to be so
@@ -1515,7 +1529,29 @@ def _done_before(segs: list[Segment]) -> list[Segment]:
             s.moved_before = True
         out = [s for s in out if s not in moved]
         out[target:target] = moved
+    k = 0
+    while k + 1 < len(out):
+        seg, nxt = out[k], out[k + 1]
+        if _before_that_tail(seg.words) and nxt.sentence == seg.sentence and nxt.head is not None:
+            # "she'll go south-west 800 m at 2 knots, but before that leg she should | dive to 8 m"
+            nxt.moved_before = True
+            out[k], out[k + 1] = nxt, seg
+            k += 1
+        k += 1
     return out
+
+
+_BEFORE_TAIL = {"she", "he", "it", "the", "vehicle", "auv", "should", "must", "will", "has", "have", "to", "needs",
+                "need", "we", "want", "her", "would", "like", "can", "please", "you", "first"}
+
+
+def _before_that_tail(words: list[str]) -> bool:
+    """Whether a segment ends "…, but before that leg she should" (what follows is done before it)."""
+    at = next((k for k in range(len(words) - 2, -1, -1) if words[k] == "before"), None)
+    if at is None or words[at + 1] not in ("that", "this", "the") or at + 2 >= len(words):
+        return False
+    noun = words[at + 2]
+    return noun in ("leg", "transit", "run", "one", "move") and all(w in _BEFORE_TAIL for w in words[at + 3:])
 
 
 def _participle(seg: Segment) -> bool:
