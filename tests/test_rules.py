@@ -568,6 +568,18 @@ def read(text: str) -> str:
     # "a second circle like the first but with a radius 10 m larger": the first again, changed
     (f"{START} Circle once clockwise at 15 m radius, then a second circle like the first but with a radius 5 m "
      f"larger. {END}", "[Cr: 1, 15, cw, n, n] [Cr: 1, 20, cw, n, n]"),
+    # a place described by a length and a compass point, then gone to "there"
+    (f"The wreck sits 90 m north-east of the launch point, {START[:-1]}, so send it there first at 6 m depth. {END}",
+     "[Mv: 45, 90, 1, d, 6]"),
+    (f"{START} The first buoy is 200 m due east: she should go there at 4 m depth and circle it once clockwise at 10 m "
+     f"radius. The second buoy lies 100 m due south of the first, and there I'd like the same again. {END}",
+     "[Mv: 90, 200, 1, d, 4] [Cr: 1, 10, cw, n, n] [Mv: 180, 100, 1, n, n] [Cr: 1, 10, cw, n, n]"),
+    # "across-track" is a width, "a full nautical mile" one, "two full turns … 30 m out" a circle, and a depth
+    # reached "as she goes" the leg's
+    (f"{START} Lawnmower on the right, lines 20 m apart covering 100 m across-track, all of them at 3 m altitude. {END}",
+     "[Tr: right, 20, 100, a, 3]"),
+    (f"{START} She goes east a full nautical mile, going down to 18 m depth as she goes. Then two full turns "
+     f"anticlockwise around that spot, 30 m out. {END}", "[Mv: 90, 1852, 1, d, 18] [Cr: 2, 30, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

@@ -486,8 +486,10 @@ def _prepare(text: str) -> str:
     t = re.sub(r"(\d)\s*(m|ft|feet|metres?|meters?) over (?:the )?(bottom|seabed|seafloor|sea floor|reef)\b", r"\1 \2 above the \3",
                t)  # "≈3m over bottom": an altitude, not an extent
     t = re.sub(r"\b(?:one|1) (each|apiece)\b", r"1 times \1", t)  # "radii of 12, 24 and 36 m, one each"
+    t = re.sub(r"\ba (?:full|good|whole|single) (nautical mile|kilomet(?:er|re)|cable)\b", r"1 \1", t)  # "a full nautical mile"
     t = re.sub(r"(?<!half )(?<!of )(?<!and )\ba (nautical mile|kilomet(?:er|re)|cable)\b(?! and a half)"
                r"(?= (?:on|at|heading|bearing|course|due|north|south|east|west)\b)", r"1 \1", t)  # "then a nautical mile on 090°"
+    t = re.sub(r"\b(across|along|cross)[- ]track\b", r"\1", t)  # "300 m across-track": a width, no lawnmower
     # "the reported sinking position", "the dive site": a place, no depth change
     t = re.sub(r"\b(sinking|dive|diving|descent|drop|splash) (position|site|point|location|spot|zone)\b", r"\2", t)
     # "once" is a turn count, except as a conjunction: "once it is there", "once over the site",

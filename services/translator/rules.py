@@ -144,6 +144,7 @@ class Segment:
     positions_seen: int = 0  # how many positions came before it ended
     moved_before: bool = False  # said after a pattern, done before it ("before the box, though, …")
     retrace: bool = False  # "come back the way it went", "on the reciprocal": the last leg backwards
+    places: list[tuple[Value, str]] = field(default_factory=list)  # "120 m south of the launch": a length, a point
 
     def empty(self) -> bool:
         return not (self.values or self.compass or self.sides or self.dirs or self.head or self.repeat or self.retrace)
@@ -354,7 +355,7 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
         if not cur.empty():
             segs.append(cur)
         cur = Segment(strong_before=next_strong, ignored=cur.ignored if cur.empty() else [], sentence=sentence,
-                      start=cur.start if cur.empty() else i)
+                      start=cur.start if cur.empty() else i, places=cur.places if cur.empty() else [])
 
     i = 0
     while i < len(words):
@@ -523,9 +524,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             if slot in COMPASS_DEG and i + 1 < len(words) and (words[i + 1] in PLACE_NOUNS or (
                     words[i + 1] == "end" and i > 0 and words[i - 1] == "the" and not breaks[i + 1])):  # "at the north end"
                 cur.words.append(slot)  # "somewhere north-west of the dock": a place, not a leg
-                if cur.values and cur.values[-1].end == i - 1 and norm.units[cur.values[-1].index] == "m" and \
-                        words[i + 1] == "of":
-                    cur.ignored.append(cur.values.pop().index)  # "roughly 300 m west of the wellhead": where it is
+                if cur.values and cur.values[-1].end in (i - 1, i - 2 if words[i - 1] == "due" else i - 1) and \
+                        norm.units[cur.values[-1].index] == "m" and words[i + 1] == "of":
+                    place = cur.values.pop()
+                    cur.ignored.append(place.index)  # "roughly 300 m west of the wellhead": where it is
+                    cur.places.append((place, slot))
                 i += 1
                 continue
             if slot in COMPASS_DEG and i > 0 and words[i - 1] in ("step", "steps", "stepping", "stepped") and (
@@ -644,9 +647,9 @@ SAME_HEADING_NOTE = "the bearing of the leg before ('on the same heading')"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
 def _counts_turns(words: list[str], end: int) -> bool:
-    """Whether the number ending at ``end`` counts turns: "2 turns", "2 ccw turns"."""
+    """Whether the number ending at ``end`` counts turns: "2 turns", "2 ccw turns", "two full turns"."""
     j = end + 1
-    while j < len(words) and _is(words[j], "<w"):
+    while j < len(words) and (_is(words[j], "<w") or words[j] in ("full", "complete", "whole")):
         j += 1
     return j < len(words) and words[j] in TURN_WORDS
 
@@ -936,7 +939,7 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
         return "Mv"
     if seg.dirs and prev is not None and prev.kind in ("Cr", "Sp"):
         return prev.kind
-    if any(v.role == "turns" and v.cue in TURN_WORDS for v in seg.values) and any(
+    if any(v.role == "turns" and (v.cue in TURN_WORDS or _counts_turns(norm.words, v.end)) for v in seg.values) and any(
             norm.units[v.index] == "m" for v in seg.values) and not (prev is not None and prev.kind in ("Cr", "Sp")):
         seg.kind_guess = "no command word: a circle assumed from its turns and radius"
         return "Cr"  # "… north 300 m, then one turn at a 15 m radius clockwise": turns and a radius make a circle
@@ -1158,6 +1161,32 @@ def _read(norm: Normalized) -> Reading:
             cmds.extend(new)
             last_new = new
             continue
+        there = _goes_there(seg, segs[:s_i], context, norm)
+        if there is not None:
+            # "the bommie sits 120 m south-south-east of the launch spot …, so please send it there
+            # first": the leg to the place described; "the second buoy lies 400 m due north of the
+            # first, and there I'd like the same again": that leg, then what is done there
+            value, slot = there
+            value.role = "dist"
+            used.add(value.index)
+            if seg.head is None and not seg.repeat and not _has_distance(seg, norm):
+                seg.values.insert(0, value)
+                seg.compass.append(slot)
+                seg.verb = True
+                seg.kind_guess = PLACE_NOTE  # (a note on the leg it makes: where the words put it)
+            else:
+                leg = Cmd(kind="Mv", values={"dist": norm.numbers[value.index]}, compass=slot, doubts=[PLACE_NOTE],
+                          sentence=seg.sentence, said={"dist"})
+                cmds.append(leg)
+                prev = leg
+        elif (prev is not None and prev.kind == "Mv" and last_new == [prev] and s_i > 0 and not segs[s_i - 1].verb
+              and _names_there(seg) and not prev.values.keys() & {"depth", "alt"} and seg.values
+              and all(v.role in ("depth", "alt", "speed") and v.role not in prev.values for v in seg.values)
+              and not (seg.head or seg.compass or seg.repeat)):
+            # "the first buoy is 600 m due east: she should go there at 7 m depth and …": that leg's
+            _merge(prev, seg, norm)
+            used.update(v.index for v in seg.values)
+            continue
         if (seg.compass and not (seg.head or seg.verb or seg.values or seg.dirs or seg.sides) and nxt is not None
                 and not nxt.compass and _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
             continue  # "the swell is from the north-west, so … head 315 for 400 m": why, not where
@@ -1238,8 +1267,9 @@ def _read(norm: Normalized) -> Reading:
                 continue
         if (seg.head == "Az" and seg.values and not seg.compass and not seg.strong_before and not seg.leads
                 and _participle(seg) and prev is not None and prev.kind == "Mv"
-                and not prev.values.keys() & {"depth", "alt"} and set(seg.words) & {"on", "during", "along"}):
-            # "run her on 315 for 500 m, descending to 40 m on that leg": the leg's depth
+                and not prev.values.keys() & {"depth", "alt"} and set(seg.words) & {"on", "during", "along", "as", "while"}):
+            # "run her on 315 for 500 m, descending to 40 m on that leg", "…, going down to 18 m as she goes":
+            # the leg's depth
             for v in seg.values:
                 v.role = v.role if v.role in ("depth", "alt") else "depth"
                 prev.values[v.role] = norm.numbers[v.index]
@@ -1552,6 +1582,31 @@ def _before_that_tail(words: list[str]) -> bool:
         return False
     noun = words[at + 2]
     return noun in ("leg", "transit", "run", "one", "move") and all(w in _BEFORE_TAIL for w in words[at + 3:])
+
+
+PLACE_NOTE = "a leg to the place the text describes ('… lies 400 m north of the first, and there …')"
+
+
+def _names_there(seg: Segment) -> bool:
+    """Whether a segment sends the vehicle "there" ("send it there first", "and there I'd like …")."""
+    return "there" in seg.words and not {"from", "here"} & set(seg.words[max(0, seg.words.index("there") - 1):][:1])
+
+
+def _goes_there(seg: Segment, before: list[Segment], context: list[Segment],
+                norm: Normalized) -> tuple[Value, str] | None:
+    """The place a segment that goes "there" goes to: a length and a compass point said of a place
+    ("… sits 120 m SSE of the launch spot"), in it or in the last segment before it that described
+    one, none taken yet; None when the segment says its own way or no place was described."""
+    if not _names_there(seg) or seg.compass or _has_bearing(seg, norm) or seg.retrace:
+        return None
+    if seg.head is None and not seg.repeat and _has_distance(seg, norm):
+        return None
+    for cand in [seg, *reversed(before), *reversed(context)]:
+        if cand.places:
+            return cand.places.pop(0)
+        if cand is not seg and (cand.compass or cand.head or cand.repeat):
+            return None  # a leg or a pattern said since: "there" is where that ends
+    return None
 
 
 def _participle(seg: Segment) -> bool:
@@ -2130,7 +2185,7 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
         if of_kind and "first" in seg.words:
             return of_kind[:1]  # "repeat the first pass at 15 m depth"
         return of_kind[-1:] or [prev]
-    if prev.kind == "Mv" and (set(seg.words) & {"there", "here"} or (
+    if prev.kind == "Mv" and (set(seg.words) & {"there", "here"} or PLACE_NOTE in prev.doubts or (
             not seg.strong_before and set(seg.words) & REPEATED_NOUNS - {"again"} and prev.sentence == seg.sentence)):
         return [next((c for c in reversed(cmds) if c.kind != "Mv"), prev)]
     group = [c for c in cmds if c.sentence == seg.sentence] or [c for c in cmds if c.sentence == cmds[-1].sentence]
@@ -2148,7 +2203,7 @@ def _other_way(words: list[str]) -> bool:
         a == "other" and b in ("way", "direction", "side") for a, b in zip(words, words[1:]))
 
 
-GROWING = ("wider", "larger", "bigger", "further", "out")  # "repeat that 10 m wider": the radius grows by it
+GROWING = ("wider", "larger", "bigger", "further")  # "repeat that 10 m wider": the radius grows by it
 
 
 def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> list[Cmd]:
@@ -2245,7 +2300,7 @@ def _said_again(c: Cmd, sentence: int, values: dict[str, float] | None = None) -
 
 
 # doubts that say what the words were taken to point at, with nothing guessed
-NOTES = frozenset({REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE})
+NOTES = frozenset({REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE, PLACE_NOTE})
 
 
 WENT_IN = ({"went", "goes", "was", "is"}, {"in", "splashed", "deployed", "dropped", "put", "launched", "lowered"})
