@@ -580,6 +580,19 @@ def read(text: str) -> str:
      "[Tr: right, 20, 100, a, 3]"),
     (f"{START} She goes east a full nautical mile, going down to 18 m depth as she goes. Then two full turns "
      f"anticlockwise around that spot, 30 m out. {END}", "[Mv: 90, 1852, 1, d, 18] [Cr: 2, 30, ccw, n, n]"),
+    # "rings one inside the other" counts nothing; "to the left of the transit line" names a line; what is said
+    # "for the spiral" after it is the spiral's; a side said before "by a lawnmower" and "a 3-turn" before
+    # "anticlockwise spiral" are theirs
+    (f"{START} Three rings, one inside the other, with radii of 10, 20 and 30 m, all clockwise, a single lap each. "
+     f"{END}", "[Cr: 1, 10, cw, n, n] [Cr: 1, 20, cw, n, n] [Cr: 1, 30, cw, n, n]"),
+    (f"{START} It transits 200 m on a bearing of 060 and covers the bed with a lawnmower to the left of the transit "
+     f"line, 30 m spacing and 150 m extent. {END}", "[Mv: 60, 200, 1, n, n] [Tr: left, 30, 150, n, n]"),
+    (f"{START} Steer east for 300 m. Then spiral out five turns anticlockwise to 50 m, and for the spiral please keep "
+     f"her 3 m above the bottom. {END}", "[Mv: 90, 300, 1, n, n] [Sp: 5, 50, ccw, a, 3]"),
+    (f"{START} The baseline runs 300 m on a bearing of 200 and the block is extended to the right of the baseline by "
+     f"a lawnmower with 20 m spacing and 100 m extent. {END}", "[Mv: 200, 300, 1, n, n] [Tr: right, 20, 100, n, n]"),
+    (f"{START} The vehicle then moves 400 m due south, where it completes a three-turn anticlockwise spiral out to "
+     f"30 m. {END}", "[Mv: 180, 400, 1, n, n] [Sp: 3, 30, ccw, n, n]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

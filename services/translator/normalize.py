@@ -500,6 +500,9 @@ def _prepare(text: str) -> str:
                rf"on(?! (?:a |an )?(?:\d|(?:{_SMALL_NUMBER_WORDS})\b|radius\b))|"
                rf"down|up|deployed|"
                rf"submerged|launched)\b)", " 1 times ", t)
+    # "rings one inside the other", "one after the other", "one by one": no number
+    t = re.sub(r"\bone (inside|within|outside|around|after|behind|beside) (the other|another)\b", r"thing \1 \2", t)
+    t = re.sub(r"\bone (?:by one|another)\b", "singly", t)
     # "one" as a pronoun ("it's a long one", "the next one") is no number
     t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
                r"which\b|is\b|was\b|of\b|for\b|to\b|we\b|at\b(?![^.;,]{0,25}\b(?:m|ft|feet|yards?|yd|km|meters?|metres?)\b)))", r"\1 thing", t)

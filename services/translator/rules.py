@@ -212,8 +212,8 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
         return False
     if {"same", "identical", "mirror", "another", "new"} & set(words[j + 1:i]):
         return False  # "and the same orbit": a repeat, read as one; "the mirror-image lawnmower": a new one
-    if j > 0 and words[j - 1] in AFTER_WORDS:
-        return True
+    if j > 0 and (words[j - 1] in AFTER_WORDS or words[j - 1] in ("for", "during")):
+        return True  # (and "for the spiral please keep her 3 m above the bottom": that spiral's)
     if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
         return False  # "do the circle at 20 m", "repeat the spiral"
     k = i + 1
@@ -476,7 +476,9 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             # "…, and finally 200 m west, all legs being run at 5 m depth", "…, then north 150 m, everything at
             # 1.5 m/s and 5 m deep": the run's, not the last leg's
             close(False)
-        if w in ("leg", "transit", "run") and i > 0 and words[i - 1] in ("that", "this", "its", "same"):
+        if w in ("leg", "transit", "run") and i > 0 and (words[i - 1] in ("that", "this", "its", "same") or (
+                words[i - 1] == "the" and words[i + 1:i + 2] in (["line"], ["leg"], ["track"], ["direction"]))):
+            # (and "to the left of the transit line": a line named, no new leg)
             cur.words.append(w)  # "that leg is the template for …": the leg said, named
             i += 1
             continue
@@ -548,6 +550,10 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
                 if ((cur.dirs and (cur.values or cur.head)) or (cur.head in (None, "Mv") and _is_leg(cur, norm))) and (
                         not _selecting(cur)):
                     close(False)  # "… go north 150 m and finish with a ccw spiral": the spiral's direction
+                    last = segs[-1] if segs else None
+                    if (last is not None and last.values and i >= 3 and words[i - 1] in TURN_WORDS
+                            and last.values[-1].pos == i - 2 and words[i - 3] in ("a", "an")):
+                        cur.values.append(last.values.pop())  # "… where it completes a 3-turn | ccw spiral": its turns
                 cur.dirs.append(slot)
             i += 1
             continue
@@ -1299,6 +1305,10 @@ def _read(norm: Normalized) -> Reading:
             used.update(v.index for v in seg.values)
             continue
         kind = _kind(seg, prev, norm)
+        before = segs[s_i - 1] if s_i > 0 else None
+        if (kind == "Tr" and not seg.sides and before is not None and before.sides and not before.head
+                and before.sentence == seg.sentence and not before.strong_after):
+            seg.sides = before.sides  # "… and the block is extended to the right of the baseline by a | lawnmower …"
         if (kind == "Mv" and seg.head is None and not seg.verb and not seg.compass and not _has_distance(seg, norm)
                 and not seg.strong_after and nxt is not None and nxt.verb and nxt.head is None
                 and not _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
