@@ -142,6 +142,8 @@ def test_words_are_canonical(text, words):
     # spoken: three bearings said digit by digit in one breath after "courses"; "decimal" for the point
     ("on headings one two zero two four zero", "on headings <n0> <n1>", [120, 240], ["", ""]),
     ("depth four decimal five meters", "depth <n0> m", [4.5], ["m"]),
+    ("rings one inside the other, one by one", "rings thing inside the other", [], []),
+    ("trincomalee is the long one start at", "trincomalee is the long thing start at", [], []),
     ("every one counter-clockwise", "every thing ccw", [], []),
     ("diameters of 30, 60 and 90 m, 6 m deep", "radii <n0> m <n1> m and <n2> m <n3> m deep", [15, 30, 45, 6],
      ["m", "m", "m", "m"]),

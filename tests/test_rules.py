@@ -593,6 +593,18 @@ def read(text: str) -> str:
      f"a lawnmower with 20 m spacing and 100 m extent. {END}", "[Mv: 200, 300, 1, n, n] [Tr: right, 20, 100, n, n]"),
     (f"{START} The vehicle then moves 400 m due south, where it completes a three-turn anticlockwise spiral out to "
      f"30 m. {END}", "[Mv: 180, 400, 1, n, n] [Sp: 3, 30, ccw, n, n]"),
+    # a rectangle "200 m by 80 m" gives its legs the long and the short side in turn; "keep it 2 m off the
+    # bottom and run every leg at 1.5 m/s" after the legs is theirs
+    (f"{START} Run a rectangle 200 m by 80 m going east first, then south, then west, then north. {END}",
+     "[Mv: 90, 200, 1, n, n] [Mv: 180, 80, 1, n, n] [Mv: 270, 200, 1, n, n] [Mv: 0, 80, 1, n, n]"),
+    (f"{START} Fly east 100 m, south 50 m, west 100 m, then north 50 m to close it. Keep it 2 m off the bottom and "
+     f"run every leg at 1.5 m/s. {END}", "[Mv: 90, 100, 1.5, a, 2] [Mv: 180, 50, 1.5, n, n] "
+     "[Mv: 270, 100, 1.5, n, n] [Mv: 0, 50, 1.5, n, n]"),
+    # spoken, one breath: "the same again but 5 m deeper" after a depth change and a spiral is the spiral, deeper
+    ("start at thirty eight point seven nine six nine north seventy five point one five three eight west descend to "
+     "fifteen meters and then spiral out three turns counter clockwise to a radius of thirty meters then the same again "
+     "but five meters deeper and end at thirty eight point seven nine six eight north seventy five point one five three "
+     "five west", "[Az: d, 15] [Sp: 3, 30, ccw, n, n] [Sp: 3, 30, ccw, d, 20]"),
 ])
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"

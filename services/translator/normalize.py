@@ -505,7 +505,8 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\bone (?:by one|another)\b", "singly", t)
     # "one" as a pronoun ("it's a long one", "the next one") is no number
     t = re.sub(r"\b((?:a|an|the|this|that|each|every)(?: [a-z]+)?) one\b(?= *(?:[.,;:!?)]|$|and\b|but\b|so\b|then\b|"
-               r"which\b|is\b|was\b|of\b|for\b|to\b|we\b|at\b(?![^.;,]{0,25}\b(?:m|ft|feet|yards?|yd|km|meters?|metres?)\b)))", r"\1 thing", t)
+               r"which\b|is\b|was\b|of\b|for\b|to\b|we\b|start\b|launch\b|"
+               r"at\b(?![^.;,]{0,25}\b(?:m|ft|feet|yards?|yd|km|meters?|metres?)\b)))", r"\1 thing", t)
     # a value for every leg: "at 1.2 m/s the whole way"
     t = re.sub(r"\b(?:the (?:whole|entire) (?:way|time|mission|run|survey|route|thing|lot|job|dive|plan)"
                r"|all the way(?! (?:back|home|to)\b)"

@@ -1143,6 +1143,7 @@ def _read(norm: Normalized) -> Reading:
     pending: list[Segment] = []  # attribute-only segments waiting for the command they belong to
     shape: dict[str, float] = {}  # what a shape said before its legs gives them ("a 200 m square at 1 m/s")
     shape_legs = shape_n = shape_all = 0
+    shape_sides: list[float] = []  # "a rectangle 200 m by 80 m": its sides' lengths, in turn
     last_new: list[Cmd] = []  # the commands the last segment made
     read_to = 0  # segments before this one were read with the one before them (a set of rings)
     for s_i, seg in enumerate(segs):
@@ -1261,8 +1262,14 @@ def _read(norm: Normalized) -> Reading:
                 if not shape_all and not shape_n and set(seg.words) & {"all", "every"} and seg.head_word in (
                         "legs", "sides"):
                     shape_all = len(norm.words)  # "All straight legs at 1.3 m/s.": every leg the text says
+                lengths = [v for v in seg.values if norm.units[v.index] in ("m", "") and v.role in ("", "dist")]
+                shape_sides = [norm.numbers[v.index] for v in lengths] if len(lengths) == 2 and "by" in norm.words[
+                    lengths[0].pos + 1:lengths[1].pos] else []
                 # "At 1.4 m/s and 6 m off the bottom, fly a box of 90 m sides: west, north, …": the shape's
                 for v in [v for p in pending for v in p.values] + seg.values:
+                    if shape_sides and v in lengths:
+                        used.add(v.index)
+                        continue
                     role = v.role or ("dist" if norm.units[v.index] in ("m", "") else "")
                     if role in ("extent", "radius"):
                         role = "dist"  # "all four legs are 250 m long": a length of a shape's legs is their distance
@@ -1303,6 +1310,24 @@ def _read(norm: Normalized) -> Reading:
                     c.values[v.role] = norm.numbers[v.index]
                     c.said.add(v.role)
             used.update(v.index for v in seg.values)
+            continue
+        if (prev is not None and prev.kind == "Mv" and seg.verb and not (seg.head or seg.compass or seg.repeat)
+                and seg.values and not _has_bearing(seg, norm) and not _has_distance(seg, norm)
+                and set(seg.words) & {"every", "each", "all"}
+                and set(norm.words[seg.start:seg.stop]) & {"leg", "legs", "side", "sides"}
+                and all(v.role in ("speed", "depth", "alt") for p in pending for v in p.values + seg.values)):
+            # "… then north 80 m to close it. Keep it 2 m off the bottom and run every leg at 1.5 m/s": the legs'
+            run = _trailing_run(cmds, lambda c: c.kind == "Mv")
+            for v in [v for p in pending for v in p.values] + seg.values:
+                used.add(v.index)
+                if v.role == "speed":
+                    for c in run:
+                        c.values["speed"] = norm.numbers[v.index]
+                        c.said.add("speed")
+                elif not any(c.values.keys() & {"depth", "alt"} for c in run):
+                    run[0].values[v.role] = norm.numbers[v.index]
+                    run[0].said.add(v.role)
+            pending = []
             continue
         kind = _kind(seg, prev, norm)
         before = segs[s_i - 1] if s_i > 0 else None
@@ -1440,7 +1465,7 @@ def _read(norm: Normalized) -> Reading:
                     c.values.setdefault(role, value)
                     c.said.add(role)
         if kind != "Mv" and not (shape_all and shape_legs < shape_all):
-            shape, shape_legs = {}, 0
+            shape, shape_legs, shape_sides = {}, 0, []
         for c in new if kind == "Mv" and shape and shape_legs >= 2 and len(new) == 1 and seg.compass else ():
             # "Square, 300 m sides, N-E-S-W, at 20 m depth": said after the last side's point, the shape's
             z_said = [v for v in seg.values if v.role in ("depth", "alt") and any(
@@ -1451,6 +1476,9 @@ def _read(norm: Normalized) -> Reading:
                 role = z_said[0].role
                 first_leg.values[role] = c.values.pop(role)
         for c in new if kind == "Mv" and not (shape_n and shape_legs >= shape_n) else ():
+            if shape_sides and "dist" not in c.values:
+                c.values["dist"] = shape_sides[shape_legs % 2]  # the long side, the short side, in turn
+                c.said.add("dist")
             for role, value in shape.items():
                 if role in ("depth", "alt"):
                     if shape_legs == 0 and "depth" not in c.values and "alt" not in c.values:
@@ -2203,7 +2231,9 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
                    for v in seg.values)  # "thereafter do the same again 2 m deeper": the changes the copies make
     if (relative and not seg.dirs and {"same", "again"} <= set(seg.words)
             and not {"there", "here"} & set(seg.words) and len(group) >= 2):
-        return group
+        # (a depth change among them is what the repeat's own change replaces: "descend to 15 m and
+        # spiral out …, then the same again but 5 m deeper" is the spiral at 20 m)
+        return [c for c in group if c.kind != "Az"] or group
     return [prev]
 
 
