@@ -605,9 +605,22 @@ def read(text: str) -> str:
      "fifteen meters and then spiral out three turns counter clockwise to a radius of thirty meters then the same again "
      "but five meters deeper and end at thirty eight point seven nine six eight north seventy five point one five three "
      "five west", "[Az: d, 15] [Sp: 3, 30, ccw, n, n] [Sp: 3, 30, ccw, d, 20]"),
+    # selectors after a verb: "Run the first two legs at 2 m/s and the last two at 1 m/s"
+    (f"{START} Go 100 m on bearing 080, then 50 m on 170, then 100 m on 260 and finally 50 m on 350. Run the first "
+     f"two legs at 2 m/s and the last two at 1 m/s. {END}",
+     "[Mv: 80, 100, 2, n, n] [Mv: 170, 50, 2, n, n] [Mv: 260, 100, 1, n, n] [Mv: 350, 50, 1, n, n]"),
 ])
+
 def test_classes_of_phrasing(text, middle):
     assert read(text) == f"{S} {middle} {E}"
+
+
+def test_a_pattern_named_in_a_remark_is_not_flown_and_that_is_said():
+    r = rules.read(normalize(f"{START} Spiral outward counter-clockwise, 4 turns, to a 50 m radius; the current there "
+                             f"has scoured a ring around the head, which is why we prefer a spiral to straight lines. "
+                             f"{END}"))
+    assert print_mission(r.mission) == f"{S} [Sp: 4, 50, ccw, n, n] {E}"
+    assert rules.REMARK_NOTE in r.doubts[1] and not r.guessed()
 
 
 def test_words_before_the_start_are_context_and_said_to_be():

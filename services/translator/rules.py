@@ -652,6 +652,11 @@ ORDER_NOTE = "said after the pattern or leg it comes before ('before the box, th
 SAME_HEADING_NOTE = "the bearing of the leg before ('on the same heading')"
 # words of the story around a mission, not of the mission: "so we keep it short and on the surface: start at …"
 STORY_WORDS = {"we", "i", "our", "us", "they", "want", "wants", "need", "needs", "client", "team", "because", "since"}
+# a sentence that names a pattern with one of these, and says nothing else, tells why, not what
+REMARK_WORDS = {"is", "are", "was", "were", "has", "have", "had", "prefer", "prefers", "why", "because", "than",
+                "instead", "rather"}
+
+
 def _counts_turns(words: list[str], end: int) -> bool:
     """Whether the number ending at ``end`` counts turns: "2 turns", "2 ccw turns", "two full turns"."""
     j = end + 1
@@ -891,8 +896,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
             claimed.add(own_post[0])
         if choices:
             v.role, v.cue = choices[0], cue_word
-        elif not unit and _count_noun(words, v.end + 1):
-            v.role, v.cue = "count", _count_noun(words, v.end + 1)  # "6 legs", "3 clockwise circles"
+        elif not unit and _count_noun(words, v.end + 1) and not sentence_break(v.end + 1):
+            v.role, v.cue = "count", _count_noun(words, v.end + 1)  # "6 legs", "3 clockwise circles"; not "…on 350. Run"
         elif not unit and v.pos > 0 and words[v.pos - 1] in ("all", "both") and number == int(number) and number < 20:
             v.role, v.cue = "count", "all"  # "…, once each, all three counter-clockwise"
     for v in values:
@@ -1237,6 +1242,11 @@ def _read(norm: Normalized) -> Reading:
         if (seg.head in ("Cr", "Sp", "Tr") and not (seg.values or seg.dirs or seg.sides or seg.repeat or seg.compass)
                 and prev is not None and prev.kind == seg.head):
             continue  # "…, and, wherever the lawnmower finishes, orbit …": the one just said
+        if seg.head in ("Cr", "Sp", "Tr") and prev is not None and not pending and _remark(seg, segs, norm):
+            # "…, which is why we prefer a spiral to straight lines here", "the wave focusing there has
+            # scoured a ring around the head": a pattern named in a remark is not flown; said so
+            prev.doubts.append(REMARK_NOTE)
+            continue
         if _select(seg, cmds, norm, used):
             continue
         if prev is not None and _z_for_run(seg, cmds, norm, used) and not seg.values:
@@ -1645,6 +1655,17 @@ def _goes_there(seg: Segment, before: list[Segment], context: list[Segment],
         if cand is not seg and (cand.compass or cand.head or cand.repeat):
             return None  # a leg or a pattern said since: "there" is where that ends
     return None
+
+
+REMARK_NOTE = "a pattern named in a remark after it ('… which is why we prefer a spiral to straight lines') was not read"
+
+
+def _remark(seg: Segment, segs: list[Segment], norm: Normalized) -> bool:
+    """Whether a segment is part of a sentence that names patterns and says nothing of them — no
+    value, direction, side, compass point, repeat or verb of going — and has a word of a remark."""
+    sentence = [s for s in segs if s.sentence == seg.sentence]
+    return not any(s.values or s.dirs or s.sides or s.compass or s.repeat or s.verb or s.places for s in sentence) and bool(
+        REMARK_WORDS & {w for s in sentence for w in norm.words[s.start:s.stop]})
 
 
 def _participle(seg: Segment) -> bool:
@@ -2071,7 +2092,12 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     counter-clockwise", "both long legs at 1.5 m/s and the short ones at 0.8 m/s", "the first two at
     10 m depth and the last two at 14 m") to the commands of the run before it that each selector
     picks. False, and nothing changed, where the segment is not of that shape."""
-    leads = bool(seg.words) and seg.words[0] in SELECTORS | set(EVERY_ONE)  # "all legs being run at …": no leg
+    said = norm.words[seg.start:seg.stop]
+    # "Run the first two legs at 2 m/s and the last two at 1 m/s": a verb before the selectors says no new leg
+    verb_first = len(said) > 2 and said[0] in ("run", "fly", "do") and (
+        said[1] in SELECTORS or (said[1] == "the" and said[2] in SELECTORS))
+    start = seg.start + verb_first
+    leads = verb_first or (bool(seg.words) and seg.words[0] in SELECTORS | set(EVERY_ONE))  # "all legs being run at …": no leg
     # "…, every ring counter-clockwise", "each circle at 8 m depth": the word names the run, no new one
     # (the head word closed the segment before it, so "every" is that one's last word)
     every_before = bool(seg.head) and seg.start > 0 and norm.words[seg.start - 1] in EVERY_ONE
@@ -2089,7 +2115,7 @@ def _select(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     groups: list[tuple[str, int, list[Value], list[str]]] = []  # selector, count, values, turn directions
     values = {v.pos: v for v in seg.values}
     before: list[Value] = []
-    j = seg.start - 1 if every_before and names_run else seg.start
+    j = seg.start - 1 if every_before and names_run else start
     while j < seg.stop:
         w = words[j]
         if w in SELECTORS or (w in ("both", "all") and j + 1 < seg.stop and words[j + 1] in SELECTORS) or (
@@ -2340,7 +2366,8 @@ def _said_again(c: Cmd, sentence: int, values: dict[str, float] | None = None) -
 
 
 # doubts that say what the words were taken to point at, with nothing guessed
-NOTES = frozenset({REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE, PLACE_NOTE})
+NOTES = frozenset({REPEAT_NOTE, RELATIVE_NOTE, ORDER_NOTE, SAME_HEADING_NOTE, RETRACE_NOTE, EACH_LEG_NOTE, PLACE_NOTE,
+                   REMARK_NOTE})
 
 
 WENT_IN = ({"went", "goes", "was", "is"}, {"in", "splashed", "deployed", "dropped", "put", "launched", "lowered"})
