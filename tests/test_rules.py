@@ -559,6 +559,13 @@ def read(text: str) -> str:
     (f"{START} The first thing is a descent to 12 m depth. Then proceed on bearing 340 for 250 m. {END}",
      "[Az: d, 12] [Mv: 340, 250, 1, n, n]"),
     # round 7, from sets R and S (studied once U and V were the fresh pair)
+    # a depth cue between a length and a bare number is the bare number's: "hdg 180 800m dpt 9 spd 1.5"
+    ("st 38.7969N 75.1538W; hdg 180 800m dpt 9 spd 1.5; fin 38.7968N 75.1535W", "[Mv: 180, 800, 1.5, d, 9]"),
+    # a lawnmower's side said last in its cell; a bearing word after a depth change starts the leg (spoken)
+    ("st 38.7969N 75.1538W; LM sp20 ext100 L; fin 38.7968N 75.1535W", "[Tr: left, 20, 100, n, n]"),
+    ("start at thirty eight point seven nine six nine north seventy five point one five three eight west dive to "
+     "fifteen meters course zero four five for six hundred meters and end at thirty eight point seven nine six eight "
+     "north seventy five point one five three five west", "[Az: d, 15] [Mv: 45, 600, 1, n, n]"),
     # what none of a run of rings said, said after it with "each", is every ring's
     ("st 38.7969N 75.1538W / N 80m / orb r8 cw, r16 cw (2 turns ea) / fin 38.7968N 75.1535W",
      "[Mv: 0, 80, 1, n, n] [Cr: 2, 8, cw, n, n] [Cr: 2, 16, cw, n, n]"),

@@ -345,6 +345,9 @@ def _shorthand(t: str) -> str:
     t = re.sub(r"\b(sp|r)\s*=?\s*(?=-?\d)", lambda m: "spacing " if m.group(1) == "sp" else "radius ", t)  # "r-15", "r=15"
     t = re.sub(r"\b(?:lawnmower|lm|track|trk|mow|lawn|mower|bous|boustro|boustrophedon|survey|lines|sweep|side)[\s,]+(l|r)\b",
                lambda m: m.group(0)[:-1] + ("left" if m.group(1) == "l" else "right"), t)
+    # … and its side said last in its cell: "LM sp50 ext250 R;"
+    t = re.sub(r"(\b(?:lawnmower|lm|mow|lawn|mower|trk|track|boustro\w*|sweep)\b[^/;|\n]*?\d\s*(?:m\b)?)\s+(l|r)\b"
+               r"(?=\s*(?:[/;|,\n]|->|$))", lambda m: m.group(1) + (" left" if m.group(2) == "l" else " right"), t)
     t = _SHORTHAND_RE.sub(lambda m: _SHORTHAND[m.group(1)], t)
     t = re.sub(r"\b(?:wet|splash)\b(?=\s*[:@]?\s*[-+]?\d)", " start at ", t)  # "wet 44.61N …", not "once it's wet"
     # "@1.5": a bare number after "@" is a speed, in the language's unit

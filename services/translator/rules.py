@@ -562,8 +562,11 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             close(False)  # "circles cw: r=10m x2, r=20m x2, r=30m x1": each radius with its turns
         if w in ("heading", "bearing", "course", "azimuth", "headings", "bearings") and i + 1 < len(words) and _is(
                 words[i + 1], "<n") and (_is_leg(cur, norm) or cur.head not in (None, "Az", "Poly") or (
-                    brk and cur.words[:1] in (["depth"], ["altitude"]) and len(cur.values) == 1)):
-            close(True)  # "… 3 times, heading 090 300 m": a bearing starts the next leg; "dep 30ft, hdg 315 …": a cell
+                    brk and cur.words[:1] in (["depth"], ["altitude"]) and len(cur.values) == 1) or (
+                    cur.head == "Az" and cur.values and not cur.compass)):
+            # "… 3 times, heading 090 300 m": a bearing starts the next leg; "dep 30ft, hdg 315 …": a cell;
+            # "dive to fifteen meters course zero four five for six hundred meters": a depth change, then a leg
+            close(True)
         if _is(w, "<n"):
             k = int(w[2:-1])
             end = i + 1 if norm.units[k] and i + 1 < len(words) and words[i + 1] == norm.units[k] else i
@@ -850,7 +853,12 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         # cue of its own (or a unit that says its role): "radius 10 m depth 5 m", "10 m radius 2 times"
         if own_post and n + 1 < len(values) and pre.get(n + 1) and pre[n + 1][0] == own_post[0]:
             nxt = values[n + 1]
-            nxt_has_other = (n + 1) in post or norm.units[nxt.index] in ("mps", "deg")
+            # (a depth cue before a unitless number whose own cue after it leads into the one after
+            # it is that number's: "hdg 180 800m dpt 9 spd 1.5")
+            nxt_has_other = ((n + 1) in post and not (
+                not norm.units[nxt.index] and unit and set(own_post[1]) <= {"depth", "alt"} and n + 2 < len(values)
+                and pre.get(n + 2)
+                and pre[n + 2][0] == post[n + 1][0])) or norm.units[nxt.index] in ("mps", "deg")
             fits_next = _fits_unit(own_post[1], norm.units[nxt.index])
             # "20 m apart for a 100 m": the cue touches this number and not the next; "radius 10 m
             # depth 5 m": this number has its own cue before it, so the one between is the next's
