@@ -616,6 +616,14 @@ def read(text: str) -> str:
     (f"{START} Go 100 m on bearing 080, then 50 m on 170, then 100 m on 260 and finally 50 m on 350. Run the first "
      f"two legs at 2 m/s and the last two at 1 m/s. {END}",
      "[Mv: 80, 100, 2, n, n] [Mv: 170, 50, 2, n, n] [Mv: 260, 100, 1, n, n] [Mv: 350, 50, 1, n, n]"),
+    # "dive to 20 m and send it 500 m on 045", "200 m legs on 045, 135 and 225", "an 80 m swath", "ascend to 6 m
+    # and do one clockwise loop"
+    (f"{START} Dive to 20 m, and send it 500 m on 045 at 1.5 m/s. Then run 200 m legs on 135, 225 and 315, in that "
+     f"order. {END}", "[Az: d, 20] [Mv: 45, 500, 1.5, n, n] [Mv: 135, 200, 1, n, n] [Mv: 225, 200, 1, n, n] "
+     "[Mv: 315, 200, 1, n, n]"),
+    (f"{START} Run the lawnmower to the right, lines every 20 m across an 80 m swath, flown 3 m above the bottom. "
+     f"After it finishes, ascend to 6 m and do one clockwise loop of 10 m radius. {END}",
+     "[Tr: right, 20, 80, a, 3] [Az: d, 6] [Cr: 1, 10, cw, n, n]"),
 ])
 
 def test_classes_of_phrasing(text, middle):

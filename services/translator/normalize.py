@@ -527,8 +527,8 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\b(?:a |the )?(?:ring|circle|loop)s? of (?:imagery|images|photos|pictures|stills|data|coverage|sonar)\b",
                " coverage ", t)  # "so we get a ring of imagery": what it gives, not a command
     t = re.sub(r"\bin turn\b", " in order ", t)  # "on bearings 0, 72 and 144 in turn": no count of turns
-    # "legs of 150 m on 090, 210 and 330, in that order": a list of bearings after a length
-    t = re.sub(r"(\d\s*(?:m|metres|meters|km|yd|yards|ft|feet)\b,?\s+on)\s+(?=\d{1,3}°?\s*,\s*\d{1,3}°?\s*"
+    # "legs of 150 m on 090, 210 and 330, in that order", "200 m legs on 045, 135, …": a list of bearings after a length
+    t = re.sub(r"(\d\s*(?:m|metres|meters|km|yd|yards|ft|feet)\b(?: (?:legs?|sides?))?,?\s+on)\s+(?=\d{1,3}°?\s*,\s*\d{1,3}°?\s*"
                r"(?:,\s*\d{1,3}°?\s*)*,?\s*and\s+\d{1,3}°?(?![\d.]))", r"\1 bearings ", t)
     t = re.sub(r"\bthe (two|three|four|both)(?= *(?:[.,;:!?)]|$))", " them ", t)  # "… compare the two."
     # "a wreck in about 14 m of water", "the maintained depth is advertised as 16 m": the place, not the plan

@@ -49,7 +49,7 @@ MOVE_VERBS = {"move", "moves", "moving", "go", "goes", "going", "head", "heads",
               "steer", "steers", "drive", "drives", "driving", "run", "runs", "navigate", "continue", "continues",
               "swim", "fly", "sail", "advance", "push", "traverse", "motor", "steam", "leg", "come",
               "shift", "translate", "jog", "step", "press", "carry", "cross", "nudge", "hop", "dash",
-              "drift", "glide", "creep", "mv", "reposition", "relocate", "displace"}
+              "drift", "glide", "creep", "mv", "reposition", "relocate", "displace", "send", "sends"}
 STRONG_BREAKS = {"then", "next", "afterwards", "afterward", "finally", "subsequently", "followed", "later",
                  "thereafter", "lastly"}
 LIGHT_VERBS = {"do", "does", "make", "run", "fly", "perform", "complete", "repeat", "again", "same"}
@@ -272,6 +272,8 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     w = words[i]
     breaks = breaks or [""] * len(words)
     kind = KIND_OF_HEAD.get(w)
+    if w in ("swath", "swaths", "coverage") and cur.head == "Tr" and i > 1 and words[i - 1] == "m" and _is(words[i - 2], "<n"):
+        return None  # "lines every 20 m across an 80 m swath": the lawnmower's width, not another one
     if w in POLYGONS:
         kind = "Poly"
     if w == "survey" and not (i + 1 < len(words) and words[i + 1] in {"lines", "line", "pattern", "grid", "lanes",
@@ -443,10 +445,12 @@ def _segments(norm: Normalized) -> tuple[list[Segment], list[int]]:
             else:
                 last = cur.values[-1] if cur.values else None
                 count = [last] if last is not None and not norm.units[last.index] and norm.numbers[last.index] in range(
-                    2, 21) and words[last.pos - 1] not in CUE_ROLES and all(
+                    1, 21) and words[last.pos - 1] not in CUE_ROLES and all(
                     _is(x, "<w") or x in COUNT_ADJECTIVES for x in words[last.end + 1:i]) else []
                 if count:
-                    cur.values.pop()  # "come up to 5 m above the seabed and put two circles …": the circles' count
+                    # "come up to 5 m above the seabed and put two circles …", "… ascend to 6 m and do one
+                    # clockwise loop": the circles' count
+                    cur.values.pop()
                 # "… lawnmower …, and when the lines are done makes two counter-clockwise circles": the circles'
                 turning = [x for x in words[max(0, i - 3):i] if _is(x, "<w") and norm.slots[int(x[2:-1])] in ("cw", "ccw")
                            ] if kind in ("Cr", "Sp") and cur.head not in ("Cr", "Sp") else []
