@@ -624,6 +624,15 @@ def read(text: str) -> str:
     (f"{START} Run the lawnmower to the right, lines every 20 m across an 80 m swath, flown 3 m above the bottom. "
      f"After it finishes, ascend to 6 m and do one clockwise loop of 10 m radius. {END}",
      "[Tr: right, 20, 80, a, 3] [Az: d, 6] [Cr: 1, 10, cw, n, n]"),
+    # "spiral again …, this time five turns out to 40 m": the repeat's radius; "with the altitude opened up to
+    # 3 m for the spiral": its altitude; "Before it sets off west, …": the leg is said later
+    (f"{START} Spiral clockwise for three turns out to a 24 m radius. Next, shift 40 m west and spiral again in the "
+     f"same direction, this time five turns out to 40 m. {END}",
+     "[Sp: 3, 24, cw, n, n] [Mv: 270, 40, 1, n, n] [Sp: 5, 40, cw, n, n]"),
+    (f"{START} It spirals outward clockwise over four turns to a radius of 40 m, with the altitude opened up to 3 m "
+     f"for the spiral. {END}", "[Sp: 4, 40, cw, a, 3]"),
+    (f"{START} Go south 300 m. Before it sets off west, bring it up to 4 m depth; then go west 200 m. {END}",
+     "[Mv: 180, 300, 1, n, n] [Az: d, 4] [Mv: 270, 200, 1, n, n]"),
 ])
 
 def test_classes_of_phrasing(text, middle):

@@ -96,7 +96,8 @@ FILLER = {"of", "a", "an", "the", "to", "at", "is", "about", "approximately", "r
           "be", "by", "with", "and", "approx", "circa", "nominal", "constant", "steady", "maintain", "hold",
           "keeping", "keep", "holding", "target", "its", "line", "lines", "lane", "lanes", "track", "sea",
           "please", "exactly", "just", "only", "for", "in", "on", "must", "should", "we", "want", "that",
-          "held", "kept"}  # "with the altitude held at 4 m"
+          "held", "kept", "opened", "raised", "increased", "reduced", "lowered", "changed"}
+# ("with the altitude held at 4 m", "with the altitude opened up to 3 m for the spiral")
 ROLES_OF = {"Mv": ("bear", "dist", "speed", "depth", "alt"), "Tr": ("spacing", "extent", "depth", "alt"),
             "Az": ("depth", "alt"), "Cr": ("turns", "radius", "depth", "alt"), "Sp": ("turns", "radius", "depth", "alt")}
 REQUIRED = {"Mv": ("dist",), "Tr": ("spacing", "extent"), "Cr": ("radius",), "Sp": ("radius",), "Az": ()}
@@ -1214,6 +1215,9 @@ def _read(norm: Normalized) -> Reading:
         if (seg.compass and not (seg.head or seg.verb or seg.values or seg.dirs or seg.sides) and nxt is not None
                 and not nxt.compass and _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
             continue  # "the swell is from the north-west, so … head 315 for 400 m": why, not where
+        if (seg.compass and not (seg.head or seg.values or seg.dirs or seg.sides) and seg.words[:1] in (
+                ["before"], ["until"], ["when"]) and any(later.compass == seg.compass for later in segs[s_i + 1:])):
+            continue  # "Before it sets off west, bring it up to 4 m; then … go west 200 m": the leg said later
         if (seg.compass and not (seg.head or seg.values or seg.dirs or seg.sides) and not seg.strong_after
                 and nxt is not None and nxt.verb and not nxt.head and not nxt.compass and not _has_bearing(nxt, norm)
                 and _has_distance(nxt, norm)):
@@ -2334,8 +2338,8 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                     copy.values["radius"] = original.values["radius"] + delta
                 elif v.role and v.role in ROLES_OF.get(copy.kind, ()):
                     copy.values[v.role] = delta
-                elif not v.role and norm.units[v.index] == "m" and copy.kind in ("Cr", "Sp"):
-                    copy.values["radius"] = delta  # "orbit once more at 24 m, same direction"
+                elif v.role in ("", "dist") and norm.units[v.index] == "m" and copy.kind in ("Cr", "Sp"):
+                    copy.values["radius"] = delta  # "orbit once more at 24 m, same direction", "… five turns out to 40 m"
     z_mode, z_m = _z_in_force(cmds)
     for copy in copies:
         # a copy flown at the depth already held says none: "circle at 4 m depth, then repeat the
