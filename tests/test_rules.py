@@ -633,6 +633,17 @@ def read(text: str) -> str:
      f"for the spiral. {END}", "[Sp: 4, 40, cw, a, 3]"),
     (f"{START} Go south 300 m. Before it sets off west, bring it up to 4 m depth; then go west 200 m. {END}",
      "[Mv: 180, 300, 1, n, n] [Az: d, 4] [Mv: 270, 200, 1, n, n]"),
+    # "a 70 m square: north, east, south, west. … cut across on 045 for 99 m": the last point is a leg too
+    (f"{START} At 6 m depth, fly a 70 m square: north, east, south, west. Once it is back at the starting corner, "
+     f"cut across on 045 for 99 m to the far corner. {END}", "[Mv: 0, 70, 1, d, 6] [Mv: 90, 70, 1, n, n] "
+     "[Mv: 180, 70, 1, n, n] [Mv: 270, 70, 1, n, n] [Mv: 45, 99, 1, n, n]"),
+    # "orbit cw twice again at the same radius"; "fly single counter-clockwise laps with radii of …, then repeat
+    # the smallest one 10 m deeper"
+    (f"{START} Orbit cw twice, 25 m radius. Come up to 10 m and orbit cw twice again at the same radius. {END}",
+     "[Cr: 2, 25, cw, n, n] [Az: d, 10] [Cr: 2, 25, cw, n, n]"),
+    (f"{START} At 35 m depth, go east 500 m. Around that point fly single counter-clockwise laps with radii of 20, 40 "
+     f"and 60 m, then repeat the smallest one 10 m deeper. {END}", "[Mv: 90, 500, 1, d, 35] [Cr: 1, 20, ccw, n, n] "
+     "[Cr: 1, 40, ccw, n, n] [Cr: 1, 60, ccw, n, n] [Cr: 1, 20, ccw, d, 45]"),
 ])
 
 def test_classes_of_phrasing(text, middle):

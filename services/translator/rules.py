@@ -1213,8 +1213,11 @@ def _read(norm: Normalized) -> Reading:
             used.update(v.index for v in seg.values)
             continue
         if (seg.compass and not (seg.head or seg.verb or seg.values or seg.dirs or seg.sides) and nxt is not None
-                and not nxt.compass and _has_bearing(nxt, norm) and _has_distance(nxt, norm)):
-            continue  # "the swell is from the north-west, so … head 315 for 400 m": why, not where
+                and not nxt.compass and _has_bearing(nxt, norm) and _has_distance(nxt, norm)
+                and not (s_i > 0 and segs[s_i - 1].compass and segs[s_i - 1].sentence == seg.sentence)):
+            # "the swell is from the north-west, so … head 315 for 400 m": why, not where (but not the
+            # last of a shape's points: "a 70 m square: north, east, south, west. … cut across on 045 for 99 m")
+            continue
         if (seg.compass and not (seg.head or seg.values or seg.dirs or seg.sides) and seg.words[:1] in (
                 ["before"], ["until"], ["when"]) and any(later.compass == seg.compass for later in segs[s_i + 1:])):
             continue  # "Before it sets off west, bring it up to 4 m; then … go west 200 m": the leg said later
@@ -1831,6 +1834,13 @@ def _same_values(seg: Segment, new: list[Cmd], cmds: list[Cmd], context: list[Se
         for c in new:
             if c.kind in ("Cr", "Sp") and c.direction is None:
                 c.direction = turning
+    if any(seg.words[k + 1:k + 2] in (["radius"], ["size"], ["diameter"]) for k in said_same):
+        # "Come up to 10 m and orbit cw twice again at the same radius": the last ring's
+        radius = next((c.values["radius"] for c in reversed(cmds) if c.kind in ("Cr", "Sp") and "radius" in c.values),
+                      None)
+        for c in new if radius is not None else ():
+            if c.kind in ("Cr", "Sp") and "radius" not in c.values:
+                c.values["radius"] = radius
     track_words = {w for k in said_same for w in seg.words[k + 1:k + 5]} & {"spacing", "extent", "side"}
     earlier = [c for c in cmds if c.kind == "Tr"]
     for c in new if track_words and earlier else ():
@@ -2246,6 +2256,13 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
         picked = [next((c for c in reversed(cmds) if c.kind == k), None) for k in dict.fromkeys(named)]
         if all(picked):
             return [c for c in picked if c is not None]
+    rings = [c for c in cmds if c.kind in ("Cr", "Sp") and "radius" in c.values]
+    sized = set(seg.words) & {"smallest", "tightest", "innermost", "inner", "largest", "biggest", "widest",
+                              "outermost", "outer"}
+    if sized and rings:
+        # "then repeat the smallest one 10 m deeper": the ring that word picks
+        pick = min if sized & {"smallest", "tightest", "innermost", "inner"} else max
+        return [pick(rings, key=lambda c: c.values["radius"])]
     head = seg.head or ("Mv" if set(seg.words) & {"leg", "legs", "transit", "pass"} else None)  # "repeat the last leg"
     if head in ("Cr", "Sp") and set(seg.words) & {"ripple", "ripples", "rings", "circles", "both", "spirals"}:
         # "do the same ripple again", "repeat both circles there": the last run of rings, whole
