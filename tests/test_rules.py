@@ -644,6 +644,15 @@ def read(text: str) -> str:
     (f"{START} At 35 m depth, go east 500 m. Around that point fly single counter-clockwise laps with radii of 20, 40 "
      f"and 60 m, then repeat the smallest one 10 m deeper. {END}", "[Mv: 90, 500, 1, d, 35] [Cr: 1, 20, ccw, n, n] "
      "[Cr: 1, 40, ccw, n, n] [Cr: 1, 60, ccw, n, n] [Cr: 1, 20, ccw, d, 45]"),
+    # "come back the same distance on 290"; "repeat that spiral, 5 m closer to the bottom"; "… north 800 m,
+    # climbing to 10 m depth for the transit"
+    (f"{START} Go 150 m on bearing 110; loop once anticlockwise with a radius of 20 m; then come back the same "
+     f"distance on 290. {END}", "[Mv: 110, 150, 1, n, n] [Cr: 1, 20, ccw, n, n] [Mv: 290, 150, 1, n, n]"),
+    (f"{START} 10 m off the seabed, take it 100 m on bearing 200. From there spiral out clockwise, four turns to a "
+     f"radius of 40 m. Then repeat that spiral, 5 m closer to the bottom. {END}",
+     "[Mv: 200, 100, 1, a, 10] [Sp: 4, 40, cw, n, n] [Sp: 4, 40, cw, a, 5]"),
+    (f"{START} Circle twice clockwise on a 15 m radius. Finally come back north 80 m at 1.5 m/s, climbing to 10 m "
+     f"depth for the transit. {END}", "[Cr: 2, 15, cw, n, n] [Mv: 0, 80, 1.5, d, 10]"),
 ])
 
 def test_classes_of_phrasing(text, middle):

@@ -830,8 +830,8 @@ def _cue_roles(norm: Normalized, values: list[Value]) -> None:
         told_before = j >= 2 and words[j - 1] in ("m", "mps", "deg") and _is(words[j - 2], "<n") and any(
             breaks[k] for k in range(j + 1, v.pos + 1))
         if j >= 0 and not sentence_break(j + 1) and words[j] in CUE_ROLES and (n == 0 or j > values[n - 1].end) and (
-                words[j] not in POST_CUES) and not told_before:
-            pre[n] = (j, CUE_ROLES[words[j]])
+                words[j] not in POST_CUES) and not told_before and not (j > 0 and words[j - 1] == "same"):
+            pre[n] = (j, CUE_ROLES[words[j]])  # (not "the same distance on 290": a value named, not this one)
         # a cue right after it: "5 m depth", "20 m apart", "3 m off the bottom", "10 m radius"
         j = v.end + 1
         while (j + 1 < len(words) and words[j] in ("of", "the", "in", "from", "above", "below", "line", "lane", "track")
@@ -970,7 +970,9 @@ def _kind(seg: Segment, prev: Cmd | None, norm: Normalized) -> str | None:
     vals = [v for v in seg.values if v.role != "count"]
     for v in vals:  # "500 m on 045": a bare bearing after "on", beside a distance
         if (not v.role and not norm.units[v.index] and 0 <= norm.numbers[v.index] < 360 and v.pos > 0
-                and _bearing_after(norm.words, v.pos) and any(norm.units[x.index] == "m" for x in vals)):
+                and _bearing_after(norm.words, v.pos) and (any(norm.units[x.index] == "m" for x in vals) or any(
+                    a == SAME_VALUE and b in ("distance", "length") for a, b in zip(seg.words, seg.words[1:])))):
+            # (or beside "the same distance": "then come back the same distance on 290")
             v.role = "bear"
             return "Mv"
     if (len(vals) >= 2 and not vals[0].role and not norm.units[vals[0].index] and (
@@ -1309,9 +1311,11 @@ def _read(norm: Normalized) -> Reading:
                 continue
         if (seg.head == "Az" and seg.values and not seg.compass and not seg.strong_before and not seg.leads
                 and _participle(seg) and prev is not None and prev.kind == "Mv"
-                and not prev.values.keys() & {"depth", "alt"} and set(seg.words) & {"on", "during", "along", "as", "while"}):
-            # "run her on 315 for 500 m, descending to 40 m on that leg", "…, going down to 18 m as she goes":
-            # the leg's depth
+                and not prev.values.keys() & {"depth", "alt"} and (set(seg.words) & {"on", "during", "along", "as", "while"} or (
+                    "for" in seg.words and set(norm.words[seg.start:seg.stop + 1]) & {
+                        "transit", "leg", "way", "run", "passage"}))):
+            # "run her on 315 for 500 m, descending to 40 m on that leg", "…, going down to 18 m as she goes",
+            # "… north 800 m, climbing to 10 m depth for the transit": the leg's depth
             for v in seg.values:
                 v.role = v.role if v.role in ("depth", "alt") else "depth"
                 prev.values[v.role] = norm.numbers[v.index]
@@ -2341,6 +2345,10 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
         if _counts_commands(v, norm) or v in offsets or v in times:
             continue  # "the same two circles": how many, said above
         word = norm.words[v.pos + 2] if v.pos + 2 < len(norm.words) else ""
+        if word in ("closer", "nearer") and set(norm.words[v.pos + 3:v.pos + 6]) & {"bottom", "seabed", "seafloor", "floor"}:
+            word = "deeper"  # "repeat that spiral, 5 m closer to the bottom"
+        elif word in ("closer", "nearer") and "surface" in norm.words[v.pos + 3:v.pos + 6]:
+            word = "shallower"
         delta = norm.numbers[v.index]
         first = copies[0]
         if word in ("deeper", "lower", "shallower", "higher") and z_mode == "depth":
