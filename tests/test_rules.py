@@ -653,6 +653,12 @@ def read(text: str) -> str:
      "[Mv: 200, 100, 1, a, 10] [Sp: 4, 40, cw, n, n] [Sp: 4, 40, cw, a, 5]"),
     (f"{START} Circle twice clockwise on a 15 m radius. Finally come back north 80 m at 1.5 m/s, climbing to 10 m "
      f"depth for the transit. {END}", "[Cr: 2, 15, cw, n, n] [Mv: 0, 80, 1.5, d, 10]"),
+    # "repeat that orbit twice more, each 10 m deeper than the last"; "…, and then the same again but to the right"
+    (f"{START} Head 090 for 450 m at 20 m depth, then orbit clockwise once at a 50 m radius. Repeat that orbit twice "
+     f"more, each 10 m deeper than the last. {END}", "[Mv: 90, 450, 1, d, 20] [Cr: 1, 50, cw, n, n] "
+     "[Cr: 1, 50, cw, d, 30] [Cr: 1, 50, cw, d, 40]"),
+    (f"{START} Go 150 m on a heading of 020, then run a lawnmower to the left, 10 m spacing over 50 m, and then the "
+     f"same again but to the right. {END}", "[Mv: 20, 150, 1, n, n] [Tr: left, 10, 50, n, n] [Tr: right, 10, 50, n, n]"),
 ])
 
 def test_classes_of_phrasing(text, middle):

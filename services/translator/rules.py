@@ -2295,7 +2295,10 @@ def _repeated(seg: Segment, cmds: list[Cmd], norm: Normalized) -> list[Cmd]:
     if (relative and not seg.dirs and {"same", "again"} <= set(seg.words)
             and not {"there", "here"} & set(seg.words) and len(group) >= 2):
         # (a depth change among them is what the repeat's own change replaces: "descend to 15 m and
-        # spiral out …, then the same again but 5 m deeper" is the spiral at 20 m)
+        # spiral out …, then the same again but 5 m deeper" is the spiral at 20 m; a side it changes says
+        # it is the lawnmower: "…, run a lawnmower to the left, …, and then the same again but to the right")
+        if seg.sides and any(c.kind == "Tr" for c in group):
+            return [c for c in group if c.kind == "Tr"]
         return [c for c in group if c.kind != "Az"] or group
     return [prev]
 
@@ -2314,6 +2317,7 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
     lawnmower again but to the right"), a depth or altitude relative to the one in force ("5 m
     deeper", on the first copy), a radius ("10 m wider", "twice as wide") or any value it names."""
     originals = _repeated(seg, cmds, norm)
+    step: tuple[str, float] | None = None  # a change of z each copy makes again ("each 10 m deeper than the last")
     # "then the same again 50 m further east, and once more another 50 m further east": a leg to
     # each copy's place first; "repeat that pair twice more": that many copies
     offsets = [v for v in seg.values if norm.units[v.index] == "m"
@@ -2353,10 +2357,12 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
         first = copies[0]
         if word in ("deeper", "lower", "shallower", "higher") and z_mode == "depth":
             first.values.pop("alt", None)
-            first.values["depth"] = z_m + delta if word in ("deeper", "lower") else z_m - delta
+            step = ("depth", delta if word in ("deeper", "lower") else -delta)
+            first.values["depth"] = z_m + step[1]
         elif word in ("deeper", "lower", "shallower", "higher") and z_mode == "alt":
             first.values.pop("depth", None)
-            first.values["alt"] = z_m - delta if word in ("deeper", "lower") else z_m + delta
+            step = ("alt", -delta if word in ("deeper", "lower") else delta)
+            first.values["alt"] = z_m + step[1]
         else:
             for copy, original in zip(copies, originals):
                 if word in GROWING and "radius" in original.values:
@@ -2393,10 +2399,16 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                 continue
             leg.said = set(leg.values)
             out.append(leg)
-        # (the next copies at the depth the first one set)
-        out += [copy if i == 0 else _said_again(copy, copy.sentence, {k: v for k, v in copy.values.items()
-                                                                        if k not in ("depth", "alt")})
-                for copy in copies]
+        # (the next copies at the depth the first one set; "each 10 m deeper than the last": each deeper again)
+        each = step is not None and "each" in seg.words
+        for copy in copies:
+            if i == 0:
+                out.append(copy)
+                continue
+            values = {k: v for k, v in copy.values.items() if k not in ("depth", "alt")}
+            if each and step is not None and step[0] in copy.values:
+                values[step[0]] = copy.values[step[0]] + i * step[1]
+            out.append(_said_again(copy, copy.sentence, values))
     return out
 
 
