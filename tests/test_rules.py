@@ -659,6 +659,9 @@ def read(text: str) -> str:
      "[Cr: 1, 50, cw, d, 30] [Cr: 1, 50, cw, d, 40]"),
     (f"{START} Go 150 m on a heading of 020, then run a lawnmower to the left, 10 m spacing over 50 m, and then the "
      f"same again but to the right. {END}", "[Mv: 20, 150, 1, n, n] [Tr: left, 10, 50, n, n] [Tr: right, 10, 50, n, n]"),
+    # "then repeat the circle 20 m wider, and once more 20 m wider again": a copy for each
+    (f"{START} Circle clockwise once with a radius of 20 m, then repeat the circle 20 m wider, and once more 20 m "
+     f"wider again. {END}", "[Cr: 1, 20, cw, n, n] [Cr: 1, 40, cw, n, n] [Cr: 1, 60, cw, n, n]"),
 ])
 
 def test_classes_of_phrasing(text, middle):

@@ -2324,6 +2324,18 @@ def _repeat(seg: Segment, cmds: list[Cmd], norm: Normalized, used: set[int]) -> 
                and norm.words[v.pos + 2:v.pos + 3] in (["further"], ["farther"])]
     times = [v for v in seg.values if not norm.units[v.index] and norm.words[v.pos + 1:v.pos + 2] == ["times"]
              and norm.words[v.pos + 2:v.pos + 3] in (["more"], ["again"], ["over"])]
+    grow = [v for v in seg.values if norm.units[v.index] == "m" and " ".join(norm.words[v.pos + 2:v.pos + 3]) in GROWING]
+    if len(grow) >= 2 and len(originals) == 1 and "radius" in originals[0].values and not offsets:
+        # "then repeat the circle 20 m wider, and once more 20 m wider again": a copy for each growth
+        radius = originals[0].values["radius"]
+        grown = []
+        for v in grow:
+            radius += norm.numbers[v.index]
+            grown.append(_said_again(originals[0], seg.sentence))
+            grown[-1].values["radius"] = radius
+            grown[-1].said = set(grown[-1].values)
+        used.update(v.index for v in seg.values)
+        return grown
     if offsets and any(c.kind != "Mv" for c in originals):
         originals = [c for c in originals if c.kind != "Mv"]  # the pattern again, at the new place
     copies = [_said_again(c, seg.sentence if len(originals) > 1 else 0) for c in originals]
