@@ -662,6 +662,11 @@ def read(text: str) -> str:
     # "then repeat the circle 20 m wider, and once more 20 m wider again": a copy for each
     (f"{START} Circle clockwise once with a radius of 20 m, then repeat the circle 20 m wider, and once more 20 m "
      f"wider again. {END}", "[Cr: 1, 20, cw, n, n] [Cr: 1, 40, cw, n, n] [Cr: 1, 60, cw, n, n]"),
+    # "a zig zag of four legs, 100 m each, alternating NE and SE, starting NE, at 1.5 m/s": the legs, every one at
+    # that speed
+    (f"{START} Then a zig zag of four legs of 100 m each, alternating north-east and south-east, starting north-east, "
+     f"at 1.5 m/s. {END}", "[Mv: 45, 100, 1.5, n, n] [Mv: 135, 100, 1.5, n, n] [Mv: 45, 100, 1.5, n, n] "
+     "[Mv: 135, 100, 1.5, n, n]"),
 ])
 
 def test_classes_of_phrasing(text, middle):

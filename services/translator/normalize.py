@@ -617,7 +617,8 @@ _ALTERNATING = re.compile(
     r"(?P<d>\d+(?:\.\d+)?\s*(?:m|km|yd|ft|metres|meters|nm|nmi)\b)(?:\s+(?:each|long|apiece))?\s*,?\s*"
     r"(?:alternating|alternately|alternate)\s+(?:between\s+|on\s+)?(?:(?:bearings?|headings?|courses?)\s+)?"
     rf"(?P<a>{_WAY})\s+(?:and|with)\s+(?:(?:bearing|heading|course)\s+)?(?P<b>{_WAY})"
-    rf"(?:\s*,?\s*(?:and\s+)?starting\s+(?:with\s+|on\s+)?(?:(?:bearing|heading|course)\s+)?(?P<s>{_WAY}))?")
+    rf"(?:\s*,?\s*(?:and\s+)?starting\s+(?:with\s+|on\s+)?(?:(?:bearing|heading|course)\s+)?(?P<s>{_WAY}))?"
+    r"(?P<v>\s*,?\s*at\s+\d+(?:\.\d+)?\s*(?:m/s|mps|(?:meters?|metres?) per second|knots?|kn|kts?)(?![\w/]))?")
 
 
 def _alternating_legs(t: str) -> str:
@@ -629,7 +630,12 @@ def _alternating_legs(t: str) -> str:
         if m["s"] and m["s"].replace("-", "") == b.replace("-", ""):
             a, b = b, a  # "… starting with 150"
         ways = [a if i % 2 == 0 else b for i in range(n)]
-        return " , ".join(f"{m['d']} on {w}" if w[0].isdigit() else f"{m['d']} {w}" for w in ways) + " , "
+        speed = f" {m['v'].strip(' ,')}" if m["v"] else ""  # "… starting with 030, at 1.5 m/s": every leg's
+        return " , ".join(f"{m['d']} on {w}{speed}" if w[0].isdigit() else f"{m['d']} {w}{speed}" for w in ways) + " , "
+    # (spoken, "alternating north east and south east starting north east": the points are intercardinal)
+    t = re.sub(r"\b(alternating|alternately|alternate|starting(?: with| on)?)\s+(north|south)\s+(east|west)\b",
+               r"\1 \2\3", t)
+    t = re.sub(r"\b(alternating|alternately|alternate)(\s+\w+)\s+and\s+(north|south)\s+(east|west)\b", r"\1\2 and \3\4", t)
     return _ALTERNATING.sub(repl, t)
 
 

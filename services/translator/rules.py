@@ -273,6 +273,9 @@ def _head_kind(words: list[str], i: int, cur: Segment, breaks: list[str] | None 
     w = words[i]
     breaks = breaks or [""] * len(words)
     kind = KIND_OF_HEAD.get(w)
+    if w in ("zigzag", "zig") and norm is not None and _legs_follow(words, breaks, i, norm) and not any(
+            x in ("spacing", "extent", "apart", "lines", "side") for x in words[i + 1:i + 8]):
+        return "Poly"  # "a zig zag of four legs, 100 m each, alternating NE and SE": the legs, not a lawnmower
     if w in ("swath", "swaths", "coverage") and cur.head == "Tr" and i > 1 and words[i - 1] == "m" and _is(words[i - 2], "<n"):
         return None  # "lines every 20 m across an 80 m swath": the lawnmower's width, not another one
     if w in POLYGONS:
