@@ -667,6 +667,18 @@ def read(text: str) -> str:
     (f"{START} Then a zig zag of four legs of 100 m each, alternating north-east and south-east, starting north-east, "
      f"at 1.5 m/s. {END}", "[Mv: 45, 100, 1.5, n, n] [Mv: 135, 100, 1.5, n, n] [Mv: 45, 100, 1.5, n, n] "
      "[Mv: 135, 100, 1.5, n, n]"),
+    # read from sets U and V after their fresh figures were taken (their silent wrong missions and the one
+    # reading this round broke): depths said of rings "respectively"; "spd .8"; spoken "slow point eight
+    # meters per second"; "that leg sets the lines for the lawnmower, which steps …" names the lawnmower
+    (f"{START} Circle counter-clockwise once at 20 m radius, then once at 40 m and once at 60 m; at depths of 10, 8 "
+     f"and 6 m respectively. {END}", "[Cr: 1, 20, ccw, d, 10] [Cr: 1, 40, ccw, d, 8] [Cr: 1, 60, ccw, d, 6]"),
+    ("st 38.7969N 75.1538W / W 250m spd .8 dpt6 / circ cw x3 r12 / fin 38.7968N 75.1535W",
+     "[Mv: 270, 250, 0.8, d, 6] [Cr: 3, 12, cw, n, n]"),
+    ("launch at thirty eight point seven nine six nine north seventy five point one five three eight west go north two "
+     "hundred meters at six meters depth nice and slow point eight meters per second finish thirty eight point seven "
+     "nine six eight north seventy five point one five three five west", "[Mv: 0, 200, 0.8, d, 6]"),
+    (f"{START} Turn onto 100 and go 300 m; that leg sets the lines for the lawnmower, which steps to the right 30 m "
+     f"at a time over 90 m. {END}", "[Mv: 100, 300, 1, n, n] [Tr: right, 30, 90, n, n]"),
 ])
 
 def test_classes_of_phrasing(text, middle):
@@ -828,6 +840,13 @@ def test_one_position_said_for_both_the_start_and_the_end():
 def test_the_end_said_first_and_a_position_not_said_to_be_an_end_is_the_start_and_noted():
     r = rules.read(normalize("I'd like her recovered at 38.7968 N, 75.1535 W, after she has run east for 30 m from "
                              "where we put her in, which is 38.7969 N, 75.1538 W."))
+    assert print_mission(r.mission) == f"{S} [Mv: 90, 30, 1, n, n] {E}"
+    assert 0 in r.doubts
+
+
+def test_the_end_point_said_first_with_is_is_taken_as_the_end_and_noted():
+    r = rules.read(normalize("The end point is 38.7968 N, 75.1535 W; I'm putting that first. The start is 38.7969 N, "
+                             "75.1538 W. From the start, go east 30 m."))
     assert print_mission(r.mission) == f"{S} [Mv: 90, 30, 1, n, n] {E}"
     assert 0 in r.doubts
 

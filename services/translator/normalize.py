@@ -315,6 +315,7 @@ def _cells_and_symbols(t: str) -> str:
 
 def _shorthand(t: str) -> str:
     t = _cells_and_symbols(t)
+    t = re.sub(r"(?:(?<=[\s@=:])|^)\.(?=\d)", "0.", t)  # "spd .8", "@.8kts": a decimal without its zero
     t = re.sub(r"\banti[\s-]?clk\b", "counterclockwise", t)
     t = re.sub(r"(?<=\d)\s*ms\b", " mps", t)  # "@1.5ms": metres a second
     t = re.sub(r"\bv\s*=\s*(?=\d)", "speed ", t)  # "v=1.2m/s"
@@ -577,6 +578,9 @@ def _prepare(text: str) -> str:
     t = alpha2digit(t, "en", threshold=0)
     # "at point five meters per second": a decimal with its zero left out
     t = re.sub(r"\b(at|of|to|is|by|and|for|about|only) point (\d+)\b(?![.\d])", r"\1 0.\2", t)
+    # … after any word, before its unit: "nice and slow point eight meters per second"
+    t = re.sub(r"\b([a-z]+) point (\d+)\b(?![.\d])(?=\s*(?:m/s|mps|meters?|metres?|m|knots?|kts?|kn|feet|ft)\b)",
+               r"\1 0.\2", t)
     t = re.sub(r"\b(?:minus|negative)\s+(?=\d)", "-", t)
     # ordinals ("first", "2nd leg") are not values, but words that pick commands out of a list
     t = re.sub(r"\b(\d+)(?:st|nd|rd|th)\b", lambda m: f" {_ORDINAL_WORDS.get(int(m.group(1)), '')} ", t)

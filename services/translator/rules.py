@@ -213,8 +213,15 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
         return False
     if {"same", "identical", "mirror", "another", "new"} & set(words[j + 1:i]):
         return False  # "and the same orbit": a repeat, read as one; "the mirror-image lawnmower": a new one
-    if j > 0 and (words[j - 1] in AFTER_WORDS or words[j - 1] in ("for", "during")):
-        return True  # (and "for the spiral please keep her 3 m above the bottom": that spiral's)
+    if j > 0 and words[j - 1] in AFTER_WORDS:
+        return True
+    start = next((k for k, x in enumerate(words) if _is(x, "<p")), len(words))
+    if j > 0 and words[j - 1] in ("for", "during") and any(
+            KIND_OF_HEAD.get(words[k]) == KIND_OF_HEAD[words[i]] and any(breaks[m] for m in range(k + 1, j))
+            for k in range(start, j - 1)):
+        return True  # "… spiral out …, and for the spiral please keep her 3 m above the bottom": that spiral's,
+        # said before
+        # (not "that leg sets the lines for the lawnmower, which steps …": the lawnmower, first said here)
     if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
         return False  # "do the circle at 20 m", "repeat the spiral"
     k = i + 1
@@ -1123,7 +1130,8 @@ def _words_before(norm: Normalized, position: int, n: int) -> list[str]:
 
 def _ends_at(norm: Normalized, position: int) -> bool:
     """Whether the words just before position ``position`` say the mission ends there."""
-    before = [w for w in _words_before(norm, position, 3) if w not in ("at", "to", "the", "up", "on", "position", "point")]
+    before = [w for w in _words_before(norm, position, 3) if w not in (
+        "at", "to", "the", "up", "on", "position", "point", "is", "will", "be")]  # (and "the end point is <p>")
     return bool(before) and before[-1] in END_WORDS
 
 
@@ -1380,7 +1388,7 @@ def _read(norm: Normalized) -> Reading:
         if kind is None and _respectively(seg, last_new, norm):
             # "on bearings 20, 110, 200 and 290, with legs of 300, 450, 300 and 450 m respectively"
             for c, v in zip(last_new, seg.values):
-                role = v.role or ("dist" if c.kind == "Mv" else "radius")
+                role = _listed_z(seg) or v.role or ("dist" if c.kind == "Mv" else "radius")
                 c.values[role] = norm.numbers[v.index]
                 c.said.add(role)
                 used.add(v.index)
@@ -1707,8 +1715,16 @@ def _respectively(seg: Segment, made: list[Cmd], norm: Normalized) -> bool:
     if units != {"m"} or len({c.kind for c in made}) != 1:
         return False
     role = "dist" if made[0].kind == "Mv" else "radius" if made[0].kind in ("Cr", "Sp") else ""
+    z_role = _listed_z(seg)
+    if z_role and "respectively" in seg.words and not any(c.values.keys() & {"depth", "alt"} for c in made):
+        return True  # "three circles … with radii of 20, 40 and 60 m, at depths of 10, 8 and 6 m respectively"
     return bool(role) and ("respectively" in seg.words or all(role not in c.values for c in made)) and all(
         v.role in ("", role) for v in seg.values)
+
+
+def _listed_z(seg: Segment) -> str:
+    """"depth" or "alt" where a list of values is said to be depths or altitudes, else ""."""
+    return "depth" if "depths" in seg.words else "alt" if {"altitudes", "heights"} & set(seg.words) else ""
 
 
 def _told_before(context: list[Segment], segs: list[Segment], norm: Normalized) -> set[int]:
