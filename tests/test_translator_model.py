@@ -46,16 +46,18 @@ def run(translator, cases):
 
 # Written independently of the generator, by helpers who saw only the language contract and the
 # case format (README: "The translator's figures"). Each set was first measured fresh, then its
-# failures were studied and their classes fixed (R and S were the fresh pair of the last round:
-# measured by their totals only, then S's one silent wrong mission read once their figures were
-# taken; T was written during it to be studied). Frozen: never edited to fit.
-INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefghijklmnopqrst"}
+# failures were studied and their classes fixed (U and V were the fresh pair of the last round:
+# measured by their totals only, then their silent wrong missions and the one reading the round
+# broke read once their figures were taken; W was written during it to be studied). Frozen: never
+# edited to fit.
+INDEPENDENT = {name: Path(__file__).with_name("data") / f"independent_{name}.jsonl" for name in "abcdefghijklmnopqrstuvw"}
 
 
 @pytest.mark.parametrize("name, floor", [("a", 0.95), ("b", 0.95), ("c", 0.95), ("d", 0.96), ("e", 0.94),
                                          ("f", 0.95), ("g", 0.96), ("h", 0.96), ("i", 0.97), ("j", 0.95),
                                          ("k", 0.94), ("l", 0.97), ("m", 0.94), ("n", 0.92), ("o", 0.89),
-                                         ("p", 0.92), ("q", 0.94), ("r", 0.94), ("s", 0.89), ("t", 0.89)])
+                                         ("p", 0.92), ("q", 0.94), ("r", 0.96), ("s", 0.96), ("t", 0.91),
+                                         ("u", 0.90), ("v", 0.91), ("w", 0.93)])
 def test_independent_sets(fast, name, floor):
     """Floors a little under what is measured today (see the README), so a regression fails; every
     reject refused; a wrong mission with no command marked uncertain at most 2 in 100."""
