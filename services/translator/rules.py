@@ -215,13 +215,13 @@ def _reference(words: list[str], breaks: list[str], i: int) -> bool:
         return False  # "and the same orbit": a repeat, read as one; "the mirror-image lawnmower": a new one
     if j > 0 and words[j - 1] in AFTER_WORDS:
         return True
+    # "… spiral out …, and for the spiral please keep her 3 m above the bottom": that spiral, said
+    # before (not "that leg sets the lines for the lawnmower, which steps …": first said there)
     start = next((k for k, x in enumerate(words) if _is(x, "<p")), len(words))
     if j > 0 and words[j - 1] in ("for", "during") and any(
             KIND_OF_HEAD.get(words[k]) == KIND_OF_HEAD[words[i]] and any(breaks[m] for m in range(k + 1, j))
             for k in range(start, j - 1)):
-        return True  # "… spiral out …, and for the spiral please keep her 3 m above the bottom": that spiral's,
-        # said before
-        # (not "that leg sets the lines for the lawnmower, which steps …": the lawnmower, first said here)
+        return True
     if j > 0 and (words[j - 1] in LIGHT_VERBS or words[j - 1] in REPEAT_WORDS or words[j - 1] in MOVE_VERBS):
         return False  # "do the circle at 20 m", "repeat the spiral"
     k = i + 1
@@ -1359,7 +1359,7 @@ def _read(norm: Normalized) -> Reading:
                 and seg.values and not _has_bearing(seg, norm) and not _has_distance(seg, norm)
                 and set(seg.words) & {"every", "each", "all"}
                 and set(norm.words[seg.start:seg.stop]) & {"leg", "legs", "side", "sides"}
-                and all(v.role in ("speed", "depth", "alt") for p in pending for v in p.values + seg.values)):
+                and all(v.role in ("speed", "depth", "alt") for v in [v for p in pending for v in p.values] + seg.values)):
             # "… then north 80 m to close it. Keep it 2 m off the bottom and run every leg at 1.5 m/s": the legs'
             run = _trailing_run(cmds, lambda c: c.kind == "Mv")
             for v in [v for p in pending for v in p.values] + seg.values:
