@@ -1671,7 +1671,8 @@ PLACE_NOTE = "a leg to the place the text describes ('… lies 400 m north of th
 
 def _names_there(seg: Segment) -> bool:
     """Whether a segment sends the vehicle "there" ("send it there first", "and there I'd like …")."""
-    return "there" in seg.words and not {"from", "here"} & set(seg.words[max(0, seg.words.index("there") - 1):][:1])
+    at = seg.words.index("there") if "there" in seg.words else -1
+    return at >= 0 and not (at > 0 and seg.words[at - 1] in ("from", "here"))  # (not "from there")
 
 
 def _goes_there(seg: Segment, before: list[Segment], context: list[Segment],
