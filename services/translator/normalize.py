@@ -493,13 +493,14 @@ def _prepare(text: str) -> str:
     t = re.sub(r"\ba (?:full|good|whole|single) (nautical mile|kilomet(?:er|re)|cable)\b", r"1 \1", t)  # "a full nautical mile"
     t = re.sub(r"(?<!half )(?<!of )(?<!and )\ba (nautical mile|kilomet(?:er|re)|cable)\b(?! and a half)"
                r"(?= (?:on|at|heading|bearing|course|due|north|south|east|west)\b)", r"1 \1", t)  # "then a nautical mile on 090°"
+    # "the altitude opened up to 3 m": the verb before the cue, so the cue still reaches its number
     t = re.sub(r"\b(opened|raised|increased|eased|lowered|reduced) (?:up|down) to\b", r"\1 to", t)
     # "fly single counter-clockwise laps with radii of 20, 40 and 60 m": laps flown are circles
     t = re.sub(r"\b(fly|flies|do|does|make|makes)((?:\s+single)?(?:\s+(?:clockwise|ccw|cw))?)\s+"
                r"(?:laps|loops)\b(?=\s+(?:with|of|at)\b)", r"\1\2 circles", t)
     # "repeat the smallest one 10 m deeper": a pronoun, no number
     t = re.sub(r"\bthe (smallest|largest|biggest|widest|tightest|innermost|outermost|inner|outer|middle|final) one\b",
-               r"the \1 thing", t)  # "the altitude opened up to 3 m"
+               r"the \1 thing", t)
     t = re.sub(r"\b(across|along|cross)[- ]track\b", r"\1", t)  # "300 m across-track": a width, no lawnmower
     # "the reported sinking position", "the dive site": a place, no depth change
     t = re.sub(r"\b(sinking|dive|diving|descent|drop|splash) (position|site|point|location|spot|zone)\b", r"\2", t)
